@@ -37,6 +37,12 @@ class FrontendConfig(BaseModel):
         "deviations (of both anchors) plus both submaps' half-diagonals; None = pure appearance.",
     )
     index_pool: int = Field(50, ge=1, description="ttt: index hits considered before gating (top_n are kept).")
+    hypotheses: bool = Field(
+        True,
+        description="ttt: when the TEASER-style solver or its verification fails, rank one pose per "
+        "putative match (keypoint positions + main orientations) by the overlap depth MSE and verify "
+        "the best hypotheses_verify of them (slam/hypotheses.py); false = TEASER only.")
+    hypotheses_verify: int = Field(3, ge=1, le=50, description="ttt: best single-match hypotheses fully verified.")
     noise_bound_m: float = Field(6.0, gt=0, description="Registration noise bound (m) of the consistency graph.")
     verify_rmse_m: float = Field(2.0, gt=0, description="Accept a loop closure if the depth RMSE over the overlap is below this (m).")
     min_overlap: float = Field(0.25, gt=0, le=1, description="Smallest overlap fraction (of the smaller map) to accept.")

@@ -37,6 +37,7 @@ from cslam_sim.mapping.features import (
 )
 from cslam_sim.slam.config import FrontendConfig
 from cslam_sim.slam.ga import GaConfig, register_ga
+from cslam_sim.slam.hypotheses import oriented_poses, rank_hypotheses
 from cslam_sim.slam.icp import register_icp
 from cslam_sim.slam.registration import RegistrationConfig, register_correspondences
 from cslam_sim.slam.verify import VerifyConfig, verify_alignment
@@ -177,9 +178,25 @@ class TttFrontend:
         src = np.column_stack([fa.xy[m[:, 0]], fa.depth[m[:, 0]]])
         dst = np.column_stack([fb.xy[m[:, 1]], fb.depth[m[:, 1]]])
         res = register_correspondences(src, dst, self.reg_cfg)
-        if not res.success:
-            return Attempt(other, 0.0, False, res.pose, res.dz, reason=res.message or "registration failed")
-        return _verify(entry, other, res.pose, res.dz, 0.0, self.vcfg)
+        if res.success:
+            att = _verify(entry, other, res.pose, res.dz, 0.0, self.vcfg)
+        else:
+            att = Attempt(other, 0.0, False, res.pose, res.dz, reason=res.message or "registration failed")
+        if att.accepted or not self.cfg.hypotheses:
+            return att
+        return self._hypotheses(entry, other, fa, fb, m, att)
+
+    def _hypotheses(self, entry: MapEntry, other: MapEntry, fa: Features, fb: Features,
+                    m: np.ndarray, failed: Attempt) -> Attempt:
+        """Fallback: single-match oriented hypotheses, best overlap fits verified."""
+        ranked = rank_hypotheses(entry.grid, other.grid, oriented_poses(fa, fb, m),
+                                 min_overlap_fraction=self.cfg.min_overlap)
+        for h in ranked[: self.cfg.hypotheses_verify]:
+            att = _verify(entry, other, h.pose, h.dz, 0.0, self.vcfg)
+            if att.accepted:
+                return att
+        return Attempt(other, 0.0, False, failed.pose, failed.dz,
+                       reason=f"{failed.reason}; {len(ranked)} hypotheses refused")
 
 
 def anchor_gap(entry: MapEntry, other: MapEntry, server: "Server", n_sigma: float) -> tuple[float, float]:
