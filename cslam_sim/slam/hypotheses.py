@@ -29,6 +29,7 @@ import numpy as np
 from cslam_sim.core.grid import Grid
 from cslam_sim.core.se2 import rot2, wrap_angle
 from cslam_sim.mapping.features import Features
+from cslam_sim.slam.verify import source_cells
 
 
 @dataclass(frozen=True)
@@ -57,16 +58,6 @@ def oriented_poses(src: Features, dst: Features, matches: np.ndarray) -> np.ndar
     return np.column_stack([tx, ty, yaw])
 
 
-def sample_cells(grid: Grid, count: int) -> tuple[np.ndarray, np.ndarray]:
-    """About ``count`` valid cell centres of ``grid`` on a regular stride and their depths."""
-    xs, ys = grid.cell_centers()
-    ii, jj = np.nonzero(grid.valid)
-    if ii.size > count:
-        keep = np.linspace(0, ii.size - 1, count).astype(np.int64)
-        ii, jj = ii[keep], jj[keep]
-    return np.stack([xs[jj], ys[ii]], axis=1), np.asarray(grid.z[ii, jj], dtype=float)
-
-
 def rank_hypotheses(
     src_grid: Grid, dst_grid: Grid, poses: np.ndarray, *, cells: int = 600,
     min_overlap_fraction: float = 0.2,
@@ -74,7 +65,7 @@ def rank_hypotheses(
     """Score each pose by the overlap depth MSE on ``cells`` source cells; the hypotheses
     whose overlap is at least ``min_overlap_fraction`` of them, best (lowest MSE) first.
     Duplicates (same pose to a tenth of a cell and degree) are scored once."""
-    xy, z_src = sample_cells(src_grid, cells)
+    xy, z_src = source_cells(src_grid, cells)
     if len(xy) == 0 or len(poses) == 0:
         return []
     r = src_grid.resolution_m

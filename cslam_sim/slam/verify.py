@@ -143,7 +143,8 @@ class Verification:
     """Why it was refused ('' when accepted)."""
 
 
-def _source_cells(grid: Grid, max_cells: int) -> tuple[np.ndarray, np.ndarray]:
+def source_cells(grid: Grid, max_cells: int) -> tuple[np.ndarray, np.ndarray]:
+    """At most ``max_cells`` valid cell centres of ``grid`` on a regular stride, and their depths."""
     xs, ys = grid.cell_centers()
     ii, jj = np.nonzero(grid.valid)
     if ii.size > max_cells:
@@ -163,7 +164,7 @@ def overlap_residuals(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Source cell centres in the overlap, their moved positions and residuals
     ``z_dst(T(x)) − z_src(x) − dz``."""
-    xy, z_src = _source_cells(src_grid, max_cells)
+    xy, z_src = source_cells(src_grid, max_cells)
     moved = transform_xy(pose, xy)
     z_dst = dst_grid.sample(moved[:, 0], moved[:, 1])
     ok = np.isfinite(z_dst)
