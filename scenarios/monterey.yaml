@@ -3,7 +3,9 @@
 # The DEM is about 1.9 km x 2.3 km; depths 13-224 m with steep canyon walls.
 name: monterey
 seed: 1
-duration_s: 3000
+# 7000 s: both lawnmowers finish (about 7 legs each), so their surveys cross; at 3000 s they
+# barely overlapped (7 near submap pairs, no inter-vehicle closure).
+duration_s: 7000
 terrain:
   kind: grid
   path: package:monterey/*.tif
@@ -23,6 +25,6 @@ submaps:
   pings: 300
   resolution_m: 5
 comms:
-  mac: {kind: csma, initial_backoff_max_s: 20}
+  mac: {kind: csma, initial_backoff_max_s: 60}
 server:
   vehicle: auv1
