@@ -37,7 +37,9 @@ codec:
   kind: ido
 comms:
   # the clients close submaps on the same ping: a random wait before the first carrier
-  # sense keeps their frames from colliding at the server every time
-  mac: {kind: csma, initial_backoff_max_s: 20}
+  # sense keeps their frames from colliding at the server every time. An IDO submap is a
+  # ~15 s frame at 200 bps and carrier sense misses 20 % of frames (p_detection 0.8):
+  # measured, seed 1, 10 of 46 frames collided with a 20 s window, 2 of 46 with 60 s.
+  mac: {kind: csma, initial_backoff_max_s: 60}
 server:
   vehicle: auv1
