@@ -43,6 +43,11 @@ class FrontendConfig(BaseModel):
         "putative match (keypoint positions + main orientations) by the overlap depth MSE and verify "
         "the best hypotheses_verify of them (slam/hypotheses.py); false = TEASER only.")
     hypotheses_verify: int = Field(3, ge=1, le=50, description="ttt: best single-match hypotheses fully verified.")
+    hypotheses_max_mse_ratio: float = Field(
+        0.2, gt=0, le=1,
+        description="ttt: verify a hypothesis only if its coarse overlap MSE is at most this fraction of "
+        "the median over the pair's hypotheses (a right pose stands out; measured on the default "
+        "mission: accepted ones ≤ 0.13, 95 % of different-place pairs' best ≥ 0.18); 1 = no gate.")
     noise_bound_m: float = Field(6.0, gt=0, description="Registration noise bound (m) of the consistency graph.")
     verify_rmse_m: float = Field(2.0, gt=0, description="Accept a loop closure if the depth RMSE over the overlap is below this (m).")
     min_overlap: float = Field(0.25, gt=0, le=1, description="Smallest overlap fraction (of the smaller map) to accept.")

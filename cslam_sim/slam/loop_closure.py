@@ -191,7 +191,12 @@ class TttFrontend:
         """Fallback: single-match oriented hypotheses, best overlap fits verified."""
         ranked = rank_hypotheses(entry.grid, other.grid, oriented_poses(fa, fb, m),
                                  min_overlap_fraction=self.cfg.min_overlap)
+        # a right pose stands out from the pair's other hypotheses (only judged with enough of them)
+        gate = (self.cfg.hypotheses_max_mse_ratio * float(np.median([h.mse_m2 for h in ranked]))
+                if len(ranked) >= 10 else np.inf)
         for h in ranked[: self.cfg.hypotheses_verify]:
+            if h.mse_m2 > gate:
+                break  # ranked by MSE: the rest are worse
             att = _verify(entry, other, h.pose, h.dz, 0.0, self.vcfg)
             if att.accepted:
                 return att
