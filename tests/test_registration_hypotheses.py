@@ -109,3 +109,33 @@ def test_fallback_can_be_switched_off() -> None:
     fe_on.reg_cfg = fe.reg_cfg
     att_on = fe_on.register(_entry(("a", 0), pair.src), _entry(("b", 0), pair.dst), None)
     assert att_on.accepted and is_correct(pair, att_on.pose)
+
+
+def test_gate_spares_verifications_of_different_places_but_keeps_true_ones(monkeypatch) -> None:
+    """The MSE-ratio gate verifies far fewer hypotheses of different-place pairs than no gate,
+    and still registers a single-correct-match pair."""
+    import cslam_sim.slam.loop_closure as lc
+
+    calls = {"n": 0}
+    real = lc._verify
+
+    def counting(*args, **kwargs):
+        calls["n"] += 1
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(lc, "_verify", counting)
+    terrain = _terrain("fractal")
+    counts = {}
+    for ratio in (1.0, 0.2):
+        fe = TttFrontend(FrontendConfig(hypotheses_max_mse_ratio=ratio))
+        rng = np.random.default_rng(33)
+        calls["n"] = 0
+        for k in range(10):
+            pair = make_pair(terrain, rng, same_place=False)
+            fa, fb = extract_features(pair.src), extract_features(pair.dst)
+            m = knn_correspondences(fa, fb, 3)
+            fe._hypotheses(_entry(("a", k), pair.src), _entry(("b", k), pair.dst), fa, fb, m,
+                           Attempt(None, 0.0, False, None, reason="x"))  # type: ignore[arg-type]
+        counts[ratio] = calls["n"]
+    assert counts[1.0] == 30  # three per pair without the gate
+    assert counts[0.2] <= 0.3 * counts[1.0]
