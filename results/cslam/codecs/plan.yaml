@@ -10,6 +10,14 @@
   variant: id
   seed: 3
   grid: {}
+- run_id: id_seed4
+  variant: id
+  seed: 4
+  grid: {}
+- run_id: id_seed5
+  variant: id
+  seed: 5
+  grid: {}
 - run_id: pca-f_seed1
   variant: pca-f
   seed: 1
@@ -21,6 +29,14 @@
 - run_id: pca-f_seed3
   variant: pca-f
   seed: 3
+  grid: {}
+- run_id: pca-f_seed4
+  variant: pca-f
+  seed: 4
+  grid: {}
+- run_id: pca-f_seed5
+  variant: pca-f
+  seed: 5
   grid: {}
 - run_id: pca-s_seed1
   variant: pca-s
@@ -34,6 +50,14 @@
   variant: pca-s
   seed: 3
   grid: {}
+- run_id: pca-s_seed4
+  variant: pca-s
+  seed: 4
+  grid: {}
+- run_id: pca-s_seed5
+  variant: pca-s
+  seed: 5
+  grid: {}
 - run_id: sgp-50_seed1
   variant: sgp-50
   seed: 1
@@ -45,4 +69,12 @@
 - run_id: sgp-50_seed3
   variant: sgp-50
   seed: 3
+  grid: {}
+- run_id: sgp-50_seed4
+  variant: sgp-50
+  seed: 4
+  grid: {}
+- run_id: sgp-50_seed5
+  variant: sgp-50
+  seed: 5
   grid: {}
