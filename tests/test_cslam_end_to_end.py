@@ -44,3 +44,19 @@ def test_network_losses_leave_the_server_consistent(small_scenario):
     assert pk["submaps_fused"] == own + pk["delivered"]
     assert m["loop_closures"]["decode_failures"] == 0
     assert m["ate_m"] <= m["dr_ate_m"] * 1.05
+
+
+def test_hypothesis_fallback_adds_true_closures_on_ido_maps(small_scenario):
+    """On IDO-restored submaps the oriented-hypothesis fallback finds at least as many true
+    loop closures as the TEASER chain alone, more in total, and keeps the inlier rate."""
+    small_scenario["codec"] = {"kind": "ido"}
+    small_scenario["comms"] = {"channel": {"kind": "ideal"}}
+    true_closures = {}
+    for on in (False, True):
+        small_scenario["server"] = {"frontend": {"hypotheses": on}}
+        res = run_scenario(load_scenario(small_scenario))
+        accepted = [r for r in res.loop_closure_rows if r["accepted"]]
+        true_closures[on] = sum(bool(r["true_inlier"]) for r in accepted)
+        if on:
+            assert res.metrics["loop_closures"]["inlier_rate"] >= 0.8
+    assert true_closures[True] > true_closures[False]
