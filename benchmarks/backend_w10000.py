@@ -151,6 +151,18 @@ def main() -> int:
     return 0
 
 
+def reading(thresholds: list[float], rows: list) -> list[str]:
+    """How the result depends on the threshold, from the GNC rows of this run."""
+    out = ["Reading: GNC-TLS needs its threshold within the inliers' residual envelope. Looser, false",
+           "closures between nearby nodes can be satisfied by bending the graph a little along the",
+           "way (each true edge still below the threshold) and GNC settles in that wrong basin;",
+           "tighter, true closures are dropped. In this run:"]
+    for t, (_, err, rej, kept, _, _) in zip(thresholds, rows):
+        out.append(f"- threshold {t:g}: RMSE {err:.4g}; {1 - rej:.2%} of the outliers kept,"
+                   f" {1 - kept:.2%} of the true closures dropped.")
+    return out + [""]
+
+
 def write_report(args: argparse.Namespace, n: int, n_edges: int, n_lc: int, n_out: int,
                  t_ref: float, rows: list, noise: tuple[float, float]) -> None:
     gnc = rows[0]  # the first threshold (0.05 by default) is the one judged
@@ -191,15 +203,11 @@ def write_report(args: argparse.Namespace, n: int, n_edges: int, n_lc: int, n_ou
         f" outliers rejected ≥ 95 % → **{'met' if gnc[2] >= 0.95 else 'missed'}** ({gnc[2]:.2%})."),
         "Wall times are on a shared 2-core machine.",
         "",
-        "Reading: GNC-TLS needs its threshold within the inliers' residual envelope. Looser than",
-        "about twice the largest true residual, false closures between nearby nodes can be",
-        "satisfied by bending the graph a little along the way (each true edge still far below",
-        "the threshold), and GNC settles in that wrong basin: with threshold 0.5, 0.75 % of the",
-        "outliers kept move the map by tens of units although 99 % are rejected. Starting GNC",
-        "from the outlier-free optimum does not help (measured: RMSE 42.1 at 0.5), nor adding",
-        "the closures incrementally in 1000-node batches (44.0): the first least-squares solve",
-        "with every closure at weight 1 already moves the graph into that basin.",
-        "Tighter than the calibrated 99 % gate, true closures are dropped (0.017: 3.7 %).",
+    ]
+    lines += reading(args.inlier_thresholds, rows[: len(args.inlier_thresholds)])
+    lines += [
+        "Two diagnostics of the wrong basin (GNC started from the outlier-free optimum; closures",
+        "added in 1000-node batches) are not repeated here; their results are in docs/backend.md.",
         "",
     ]
     args.out.parent.mkdir(parents=True, exist_ok=True)

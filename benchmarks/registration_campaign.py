@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from cslam_sim.core.se2 import transform_points, wrap_angle
-from cslam_sim.mapping.features import extract_features, pairwise_sq_dist
+from cslam_sim.mapping.features import extract_features, knn_correspondences
 from cslam_sim.slam.registration import register_correspondences
 from cslam_sim.slam.verify import verify_alignment
 from cslam_sim.world.terrain import build_terrain
@@ -57,12 +57,7 @@ def register_top_k(src, dst, k: int):
     fa, fb = extract_features(src), extract_features(dst)
     if len(fa) == 0 or len(fb) == 0:
         return False, np.zeros(3), 0.0
-    d = pairwise_sq_dist(fa.shape, fb.shape)
-    kk = min(k, len(fb))
-    ia = np.repeat(np.arange(len(fa)), kk)
-    ib = np.argsort(d, axis=1, kind="stable")[:, :kk].ravel()
-    order = np.argsort(d[ia, ib], kind="stable")
-    ia, ib = ia[order], ib[order]
+    ia, ib = knn_correspondences(fa, fb, k).T
     res = register_correspondences(np.column_stack([fa.xy[ia], fa.depth[ia]]),
                                    np.column_stack([fb.xy[ib], fb.depth[ib]]))
     if not res.success:
@@ -143,7 +138,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--pairs", type=int, default=60, help="pairs per kind and per case")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--top-k", type=int, default=0,
-                   help="match each source feature to its k nearest descriptors (0: mutual NN)")
+                   help="match each source feature to its k nearest descriptors (0 or 1: mutual NN)")
     args = p.parse_args(argv)
     rows = run(args.pairs, args.seed, args.top_k)
     stem = "campaign" if not args.top_k else f"campaign_top{args.top_k}"

@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from cslam_sim.core.se2 import rot2, wrap_angle
-from cslam_sim.mapping.features import extract_features, pairwise_sq_dist
+from cslam_sim.mapping.features import extract_features, knn_correspondences
 from cslam_sim.slam.registration import RegistrationConfig, register_correspondences
 from cslam_sim.world.terrain import build_terrain
 
@@ -144,12 +144,7 @@ def feature_correspondences(pair, k: int) -> tuple[np.ndarray, np.ndarray]:
     fa, fb = extract_features(pair.src), extract_features(pair.dst)
     if len(fa) == 0 or len(fb) == 0:
         return np.zeros((0, 3)), np.zeros((0, 3))
-    d = pairwise_sq_dist(fa.shape, fb.shape)
-    kk = min(k, len(fb))
-    ia = np.repeat(np.arange(len(fa)), kk)
-    ib = np.argsort(d, axis=1, kind="stable")[:, :kk].ravel()
-    order = np.argsort(d[ia, ib], kind="stable")
-    ia, ib = ia[order], ib[order]
+    ia, ib = knn_correspondences(fa, fb, k).T
     return (np.column_stack([fa.xy[ia], fa.depth[ia]]),
             np.column_stack([fb.xy[ib], fb.depth[ib]]))
 

@@ -6,10 +6,10 @@ from __future__ import annotations
 import numpy as np
 
 from cslam_sim.core.se2 import transform_points, wrap_angle
-from cslam_sim.mapping.features import Features, extract_features
+from cslam_sim.mapping.features import Features, extract_features, knn_correspondences
 from cslam_sim.slam.config import FrontendConfig
 from cslam_sim.slam.hypotheses import oriented_poses, rank_hypotheses
-from cslam_sim.slam.loop_closure import Attempt, MapEntry, TttFrontend, knn_correspondences
+from cslam_sim.slam.loop_closure import Attempt, MapEntry, TttFrontend
 from test_registration_grids import _terrain, is_correct, make_pair
 
 

@@ -245,3 +245,19 @@ def match_features(
         back = np.argmin(d, axis=0)
         ok &= back[nn] == ia
     return np.stack([ia[ok], nn[ok]], axis=1).astype(np.int64)
+
+
+def knn_correspondences(a: Features, b: Features, k: int) -> np.ndarray:
+    """Each feature of ``a`` paired with its ``k`` nearest descriptors in ``b`` (shape L2),
+    best pairs first: (M, 2) index pairs. ``k == 1`` is mutual nearest neighbours."""
+    if k == 1:
+        return match_features(a, b, ratio=None, mutual=True)
+    if len(a) == 0 or len(b) == 0:
+        return np.zeros((0, 2), dtype=np.int64)
+    d = pairwise_sq_dist(a.shape, b.shape)
+    k = min(k, d.shape[1])
+    nn = np.argpartition(d, k - 1, axis=1)[:, :k]
+    ia = np.repeat(np.arange(len(a)), k)
+    ib = nn.ravel()
+    order = np.argsort(d[ia, ib], kind="stable")
+    return np.stack([ia[order], ib[order]], axis=1).astype(np.int64)

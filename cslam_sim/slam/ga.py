@@ -36,6 +36,7 @@ from cslam_sim.core.grid import Grid
 from cslam_sim.core.se2 import wrap_angle
 from cslam_sim.errors import ConfigError
 from cslam_sim.slam.registration import RegistrationResult
+from cslam_sim.slam.verify import source_cells
 
 
 class GaConfig(BaseModel):
@@ -68,16 +69,6 @@ class GaConfig(BaseModel):
     accept_mse_m2: float = Field(
         1.0, gt=0, description="Success needs a best overlap MSE below this, m²."
     )
-
-
-def _source_cells(grid: Grid, max_cells: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Valid cell centres (K, 2), depths (K,) and flat cell indices of the source grid."""
-    xs, ys = grid.cell_centers()
-    flat = np.flatnonzero(grid.valid.ravel())
-    if flat.size > max_cells:
-        flat = flat[np.linspace(0, flat.size - 1, max_cells).astype(np.int64)]
-    ii, jj = np.divmod(flat, grid.shape[1])
-    return np.column_stack([xs[jj], ys[ii]]), np.asarray(grid.z[ii, jj], dtype=float), flat
 
 
 def _fitness(genomes: np.ndarray, xy: np.ndarray, z_src: np.ndarray, centre: np.ndarray,
@@ -184,7 +175,7 @@ def register_ga(
     cfg = cfg or GaConfig()
     t0 = time.perf_counter()
     lo, hi = _check_box(search_box)
-    xy, z_src, flat = _source_cells(src_grid, cfg.max_cells)
+    xy, z_src, flat = source_cells(src_grid, cfg.max_cells)
     if xy.shape[0] < 10:
         raise ConfigError("register_ga.src_grid", "needs at least 10 valid cells")
     centre = np.array([src_grid.x0 + src_grid.width_m / 2, src_grid.y0 + src_grid.height_m / 2])

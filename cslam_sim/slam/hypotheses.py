@@ -27,9 +27,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from cslam_sim.core.grid import Grid
-from cslam_sim.core.se2 import rot2, wrap_angle
+from cslam_sim.core.se2 import wrap_angle
 from cslam_sim.mapping.features import Features
-from cslam_sim.slam.verify import source_cells
+from cslam_sim.slam.verify import source_cells, transform_xy
 
 
 @dataclass(frozen=True)
@@ -65,7 +65,7 @@ def rank_hypotheses(
     """Score each pose by the overlap depth MSE on ``cells`` source cells; the hypotheses
     whose overlap is at least ``min_overlap_fraction`` of them, best (lowest MSE) first.
     Duplicates (same pose to a tenth of a cell and degree) are scored once."""
-    xy, z_src = source_cells(src_grid, cells)
+    xy, z_src, _ = source_cells(src_grid, cells)
     if len(xy) == 0 or len(poses) == 0:
         return []
     r = src_grid.resolution_m
@@ -76,7 +76,7 @@ def rank_hypotheses(
         if key in seen:
             continue
         seen.add(key)
-        moved = xy @ rot2(float(pose[2])).T + pose[:2]
+        moved = transform_xy(pose, xy)
         z_dst = dst_grid.sample(moved[:, 0], moved[:, 1])
         ok = np.isfinite(z_dst)
         frac = float(ok.mean())

@@ -32,8 +32,7 @@ from cslam_sim.mapping.features import (
     FeatureConfig,
     Features,
     extract_features,
-    match_features,
-    pairwise_sq_dist,
+    knn_correspondences,
 )
 from cslam_sim.slam.config import FrontendConfig
 from cslam_sim.slam.ga import GaConfig, register_ga
@@ -46,6 +45,10 @@ if TYPE_CHECKING:
     from cslam_sim.slam.server import Server
 
 FRONTENDS: Registry = Registry("frontend")
+
+MIN_HYPOTHESES_FOR_GATE = 10
+"""Fewest ranked hypotheses of a pair for their median MSE to judge whether the best stands
+out (``FrontendConfig.hypotheses_max_mse_ratio``); with fewer, the best are verified."""
 
 
 @dataclass
@@ -121,22 +124,6 @@ def smooth_grid(grid: Grid, sigma_cells: float) -> Grid:
     return grid.with_z(np.where(ok, num / np.maximum(den, 1e-9), np.nan))
 
 
-def knn_correspondences(a: Features, b: Features, k: int) -> np.ndarray:
-    """Each feature of ``a`` paired with its ``k`` nearest descriptors in ``b`` (shape L2),
-    best pairs first: (M, 2) index pairs. ``k == 1`` is mutual nearest neighbours."""
-    if k == 1:
-        return match_features(a, b, ratio=None, mutual=True)
-    if len(a) == 0 or len(b) == 0:
-        return np.zeros((0, 2), dtype=np.int64)
-    d = pairwise_sq_dist(a.shape, b.shape)
-    k = min(k, d.shape[1])
-    nn = np.argpartition(d, k - 1, axis=1)[:, :k]
-    ia = np.repeat(np.arange(len(a)), k)
-    ib = nn.ravel()
-    order = np.argsort(d[ia, ib], kind="stable")
-    return np.stack([ia[order], ib[order]], axis=1).astype(np.int64)
-
-
 @FRONTENDS.register("ttt")
 class TttFrontend:
     """Features + Shape BoW + TEASER-style registration + verification."""
@@ -193,7 +180,7 @@ class TttFrontend:
                                  min_overlap_fraction=self.cfg.min_overlap)
         # a right pose stands out from the pair's other hypotheses (only judged with enough of them)
         gate = (self.cfg.hypotheses_max_mse_ratio * float(np.median([h.mse_m2 for h in ranked]))
-                if len(ranked) >= 10 else np.inf)
+                if len(ranked) >= MIN_HYPOTHESES_FOR_GATE else np.inf)
         for h in ranked[: self.cfg.hypotheses_verify]:
             if h.mse_m2 > gate:
                 break  # ranked by MSE: the rest are worse

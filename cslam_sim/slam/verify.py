@@ -143,15 +143,15 @@ class Verification:
     """Why it was refused ('' when accepted)."""
 
 
-def source_cells(grid: Grid, max_cells: int) -> tuple[np.ndarray, np.ndarray]:
-    """At most ``max_cells`` valid cell centres of ``grid`` on a regular stride, and their depths."""
+def source_cells(grid: Grid, max_cells: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """At most ``max_cells`` valid cells of ``grid`` on a regular stride (row-major order):
+    their centres (K, 2), depths (K,) and flat cell indices ``i·cols + j`` (K,)."""
     xs, ys = grid.cell_centers()
-    ii, jj = np.nonzero(grid.valid)
-    if ii.size > max_cells:
-        keep = np.linspace(0, ii.size - 1, max_cells).astype(np.int64)
-        ii, jj = ii[keep], jj[keep]
-    xy = np.stack([xs[jj], ys[ii]], axis=1)
-    return xy, np.asarray(grid.z[ii, jj], dtype=float)
+    flat = np.flatnonzero(grid.valid.ravel())
+    if flat.size > max_cells:
+        flat = flat[np.linspace(0, flat.size - 1, max_cells).astype(np.int64)]
+    ii, jj = np.divmod(flat, grid.shape[1])
+    return np.stack([xs[jj], ys[ii]], axis=1), np.asarray(grid.z[ii, jj], dtype=float), flat
 
 
 def transform_xy(pose: np.ndarray, xy: np.ndarray) -> np.ndarray:
@@ -164,7 +164,7 @@ def overlap_residuals(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Source cell centres in the overlap, their moved positions and residuals
     ``z_dst(T(x)) − z_src(x) − dz``."""
-    xy, z_src = source_cells(src_grid, max_cells)
+    xy, z_src, _ = source_cells(src_grid, max_cells)
     moved = transform_xy(pose, xy)
     z_dst = dst_grid.sample(moved[:, 0], moved[:, 1])
     ok = np.isfinite(z_dst)
