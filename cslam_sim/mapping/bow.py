@@ -116,10 +116,15 @@ def quantize(shapes: np.ndarray, words: np.ndarray, batch: int = 2048) -> np.nda
         return np.zeros(0, dtype=np.int64)
     w2 = (words * words).sum(1)
     out = np.empty(len(shapes), dtype=np.int64)
+    buf = np.empty((min(batch, len(shapes)), len(words)), dtype=np.float32)
     for start in range(0, len(shapes), batch):
         s = shapes[start : start + batch]
-        # ‖s‖² is constant per row, so argmin(‖w‖² − 2 s·w) is the nearest word.
-        out[start : start + batch] = np.argmin(w2[None, :] - 2.0 * (s @ words.T), axis=1)
+        # ‖s‖² is constant per row, so argmin(‖w‖² − 2 s·w) is the nearest word; computed
+        # in one buffer (‖w‖² + (−2 s·w) is the same float32 value as ‖w‖² − 2 s·w)
+        sw = np.matmul(s, words.T, out=buf[: len(s)])
+        sw *= -2.0
+        sw += w2[None, :]
+        out[start : start + batch] = np.argmin(sw, axis=1)
     return out
 
 
@@ -371,6 +376,12 @@ class ShapeBowIndex:
         """``query`` with the dense retrieval features of ``grid``."""
         return self.query(extract_features(grid, RETRIEVAL_FEATURES), top_n, exclude)
 
+    def grid_vector(self, grid: Grid) -> dict[int, float]:
+        """TF-IDF vector of ``grid``'s dense retrieval features: what ``query_grid`` and
+        ``add_grid`` compute, for a caller that both queries and adds the same grid (the
+        quantisation against the vocabulary is then done once)."""
+        return self.bow_vector(extract_features(grid, RETRIEVAL_FEATURES))
+
     def query(
         self,
         features: Features,
@@ -379,9 +390,18 @@ class ShapeBowIndex:
     ) -> list[tuple[Hashable, float]]:
         """Top ``top_n`` ``(submap_id, score)`` by cosine similarity, best first; ties by
         insertion order. ``exclude`` is a set of ids or a predicate ``id -> bool``."""
+        return self.query_vector(self.bow_vector(features), top_n, exclude)
+
+    def query_vector(
+        self,
+        query: dict[int, float],
+        top_n: int = 5,
+        exclude: Callable[[Hashable], bool] | set[Hashable] | None = None,
+    ) -> list[tuple[Hashable, float]]:
+        """``query`` by a TF-IDF vector (``bow_vector``; its words ascending, the
+        accumulation order)."""
         scores = np.zeros(len(self._id_list))
         touched: list[np.ndarray] = []
-        query = self.bow_vector(features)  # ascending words: the accumulation order
         for word, docs, weights in self._postings.lists(query):
             scores[docs] += query[word] * weights  # one posting per doc and word
             touched.append(docs)

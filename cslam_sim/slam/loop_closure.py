@@ -204,6 +204,8 @@ class TttFrontend:
         return entry.features
 
     def add(self, entry: MapEntry, bow: dict[int, float] | None = None) -> dict[int, float]:
+        if bow is None:
+            bow = entry.cache.pop("bow", None)
         if bow is not None:
             return self.index.add_vector(entry.key, bow)
         return self.index.add_grid(entry.key, entry.grid)
@@ -211,8 +213,10 @@ class TttFrontend:
     def candidates(self, entry: MapEntry, view: FrontendView) -> list[tuple[MapEntry, float]]:
         gap = self.cfg.min_candidate_gap
         pool = self.cfg.index_pool if self.cfg.gate_sigma is not None else self.cfg.top_n
-        hits = self.index.query_grid(entry.grid, top_n=pool,
-                                     exclude=lambda k: not _far_enough(entry, k, gap))
+        # the entry's vector is kept for ``add``, which follows the query
+        vector = entry.cache["bow"] = self.index.grid_vector(entry.grid)
+        hits = self.index.query_vector(vector, top_n=pool,
+                                       exclude=lambda k: not _far_enough(entry, k, gap))
         out = []
         for k, s in hits:
             other = view.entries[k]
