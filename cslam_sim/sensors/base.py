@@ -41,6 +41,11 @@ class Sensor(Protocol):
         """One measurement from the true ``pose`` [x, y, yaw] at ``vehicle_depth_m``."""
         ...
 
+    # Optional: ``measure_many(poses (P, 3), vehicle_depths_m (P,)) -> list`` gives the P
+    # measurements ``measure`` would give one after another (same values and random
+    # draws); the engine then senses blocks of measurements at once (the MBES casts a
+    # block's rays together).
+
 
 SensorFactory = Callable[[Any, World, np.random.Generator], Sensor]
 

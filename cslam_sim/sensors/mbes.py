@@ -69,65 +69,97 @@ class Mbes:
         """The ``Sensor`` interface: one ping (see :meth:`ping`)."""
         return self.ping(pose, vehicle_depth_m)
 
+    def measure_many(self, poses: np.ndarray, vehicle_depths_m: np.ndarray) -> list[np.ndarray]:
+        """The ``Sensor`` batch interface: :meth:`pings`."""
+        return self.pings(poses, vehicle_depths_m)
+
     def ping(self, pose: np.ndarray, vehicle_depth_m: float) -> np.ndarray:
         """One ping from true ``pose`` [x, y, yaw] at ``vehicle_depth_m``.
 
         Returns (K, 3) vehicle-frame points ``[x_fwd, y_port, depth]`` for the K beams
         that returned."""
-        s = self.slant_ranges(pose, vehicle_depth_m)
+        return self.pings(np.asarray(pose, dtype=float)[None, :], np.array([vehicle_depth_m]))[0]
+
+    def pings(self, poses: np.ndarray, vehicle_depths_m: np.ndarray) -> list[np.ndarray]:
+        """Consecutive pings from the true ``poses`` (P, 3) at ``vehicle_depths_m`` (P,):
+        one (K_p, 3) array per ping, as :meth:`ping` would return one at a time. The rays of
+        all pings are cast together (one march and one bisection for the batch); the noise
+        and dropouts are drawn ping by ping, in the same order as single pings draw them,
+        so a batch gives the same points bit for bit."""
+        poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+        depths = np.asarray(vehicle_depths_m, dtype=float).reshape(-1)
+        s = self.slant_ranges_many(poses, depths)  # (P, beams)
         cfg = self.cfg
         ok = np.isfinite(s) & (s <= cfg.max_range_m)
-        if cfg.dropout_prob > 0:
-            ok &= self.rng.random(s.shape) >= cfg.dropout_prob
-        noise = self.rng.standard_normal(s.shape) * cfg.range_noise_frac
+        noise = np.empty_like(s)
+        for k in range(len(s)):  # this ping's draws, then the next ping's
+            if cfg.dropout_prob > 0:
+                ok[k] &= self.rng.random(s.shape[1]) >= cfg.dropout_prob
+            noise[k] = self.rng.standard_normal(s.shape[1])
+        noise *= cfg.range_noise_frac
         s_meas = s * (1.0 + noise)
         a = self.angles
         y_port = s_meas * np.sin(a)
-        depth = vehicle_depth_m + s_meas * np.cos(a)
-        pts = np.stack([np.zeros_like(y_port), y_port, depth], axis=1)
-        return pts[ok]
+        depth = depths[:, None] + s_meas * np.cos(a)
+        pts = np.stack([np.zeros_like(y_port), y_port, depth], axis=2)  # (P, beams, 3)
+        return [pts[k][ok[k]] for k in range(len(s))]
 
     def slant_ranges(self, pose: np.ndarray, vehicle_depth_m: float) -> np.ndarray:
         """Exact (noise-free) slant range of each beam to the first seabed (or object, or
         wall) crossing; NaN where there is none within ``max_range_m``, the ray leaves the
         terrain or it lands in a no-data hole."""
-        x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
+        return self.slant_ranges_many(np.asarray(pose, dtype=float)[None, :],
+                                      np.array([vehicle_depth_m], dtype=float))[0]
+
+    def slant_ranges_many(self, poses: np.ndarray, vehicle_depths_m: np.ndarray) -> np.ndarray:
+        """:meth:`slant_ranges` of P pings at once: (P, beams). Every ray's arithmetic is
+        the single ping's, element by element (the pings only share the array passes)."""
+        poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+        depths = np.asarray(vehicle_depths_m, dtype=float).reshape(-1)
+        n_pings, beams = len(poses), self.angles.size
         a = self.angles
-        # port direction of the vehicle in the world frame
-        px, py = -np.sin(yaw), np.cos(yaw)
         sin_a, cos_a = np.sin(a), np.cos(a)
+        x, y = poses[:, 0].copy(), poses[:, 1].copy()
+        # port direction of the vehicle in the world frame, ping by ping
+        px = np.array([-np.sin(float(yaw)) for yaw in poses[:, 2]])
+        py = np.array([np.cos(float(yaw)) for yaw in poses[:, 2]])
         seabed = self._seabed
-        below = seabed(np.array([x]), np.array([y]))[0]
-        alt = below - vehicle_depth_m if np.isfinite(below) else np.nan
+        below = seabed(x, y)
+        alt = np.where(np.isfinite(below), below - depths, np.nan)
         s_max = self.cfg.max_range_m
-        if np.isfinite(alt) and alt > 0:
+        ground = np.isfinite(alt) & (alt > 0)
+        with np.errstate(invalid="ignore"):
             # march from a fraction of the flat-seabed range out to max range
-            s_flat = alt / np.maximum(cos_a, 1e-3)
+            s_flat = alt[:, None] / np.maximum(cos_a, 1e-3)[None, :]
             s_hi = np.minimum(np.maximum(2.5 * s_flat, 0.3 * s_max), s_max)
-        else:
-            s_hi = np.full(a.shape, s_max)
+        s_hi = np.where(ground[:, None], s_hi, s_max).ravel()  # (P * beams,)
         n = self.march_steps
         if self._frac.size != n:
             self._frac = np.linspace(0.0, 1.0, n + 1)[1:]
-        frac = self._frac
-        s_grid = s_hi[None, :] * frac[:, None]  # (n, beams)
+        s_grid = s_hi[None, :] * self._frac[:, None]  # (n, rays)
+        # per ray: its ping's position, port direction and depth; its beam's angle
+        ray_x, ray_y = np.repeat(x, beams), np.repeat(y, beams)
+        ray_px, ray_py = np.repeat(px, beams), np.repeat(py, beams)
+        ray_d = np.repeat(depths, beams)
+        ray_sin, ray_cos = np.tile(sin_a, n_pings), np.tile(cos_a, n_pings)
 
         def gap(s: np.ndarray, cols: Cols) -> np.ndarray:
             """Seabed depth minus ray depth: > 0 while the ray is above the seabed."""
-            sa = sin_a[cols]
-            xs = x + s * sa * px
-            ys = y + s * sa * py
+            sa = ray_sin[cols]
+            xs = ray_x[cols] + s * sa * ray_px[cols]
+            ys = ray_y[cols] + s * sa * ray_py[cols]
             return (seabed(xs.ravel(), ys.ravel()).reshape(s.shape)
-                    - (vehicle_depth_m + s * cos_a[cols]))
+                    - (ray_d[cols] + s * ray_cos[cols]))
 
-        s, stop = first_crossing(gap, s_grid, self.refine_steps)
-        if self.scene is None:
-            return s
-        # objects and walls: exact entry points, kept where nearer than the seabed
-        dirs = np.stack([sin_a * px, sin_a * py, cos_a], axis=1)
-        origins = np.tile([x, y, vehicle_depth_m], (a.size, 1))
-        t_obj, _, _ = self.scene.intersect(origins, dirs, np.minimum(stop, s_max))
-        return np.where(t_obj < np.where(np.isfinite(s), s, np.inf), t_obj, s)
+        groups = np.repeat(np.arange(n_pings), beams) if n_pings > 1 else None
+        s, stop = first_crossing(gap, s_grid, self.refine_steps, groups=groups)
+        if self.scene is not None:
+            # objects and walls: exact entry points, kept where nearer than the seabed
+            dirs = np.stack([ray_sin * ray_px, ray_sin * ray_py, ray_cos], axis=1)
+            origins = np.stack([ray_x, ray_y, ray_d], axis=1)
+            t_obj, _, _ = self.scene.intersect(origins, dirs, np.minimum(stop, s_max))
+            s = np.where(t_obj < np.where(np.isfinite(s), s, np.inf), t_obj, s)
+        return s.reshape(n_pings, beams)
 
 
 @SENSORS.register("mbes", config=MbesConfig)

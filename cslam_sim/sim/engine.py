@@ -128,21 +128,30 @@ class Mission:
         track = self.tracks[slot.vehicle]
         log = self.pings[slot.vehicle]
         dt = 1.0 / slot.sensor.rate_hz
-        for t, true, dr, cov, depth in track.states_at(measurement_times(track, slot.sensor.rate_hz)):
-            if t > self.env.now:
-                yield self.env.timeout(t - self.env.now)
+        states = track.states_at(measurement_times(track, slot.sensor.rate_hz))
+        for block in _blocks(states, MEASURE_BLOCK if hasattr(slot.sensor, "measure_many") else 1):
+            # the true track is known in advance, so a block of measurements is sensed at
+            # once (same values as one by one); each is used at its own time below
             w0 = time.perf_counter()
-            measurement = slot.sensor.measure(true, depth)
-            w1 = time.perf_counter()
-            log.t_s.append(float(t))
-            product = slot.builder.add(t, dr, true, cov, measurement, dt)
-            w2 = time.perf_counter()
-            self.stage_wall_s["sensing"] += w1 - w0
-            self.stage_wall_s["submapping"] += w2 - w1
-            log.wall_s.append(w2 - w0)
-            log.interval_s.append(dt)
-            if product is not None:
-                self.product_events.publish(product)
+            if len(block) > 1:
+                measurements = slot.sensor.measure_many(np.array([b[1] for b in block]),
+                                                        np.array([b[4] for b in block]))
+            else:
+                measurements = [slot.sensor.measure(block[0][1], block[0][4])]
+            sense_s = (time.perf_counter() - w0) / len(block)
+            self.stage_wall_s["sensing"] += sense_s * len(block)
+            for (t, true, dr, cov, _), measurement in zip(block, measurements):
+                if t > self.env.now:
+                    yield self.env.timeout(t - self.env.now)
+                w1 = time.perf_counter()
+                log.t_s.append(float(t))
+                product = slot.builder.add(t, dr, true, cov, measurement, dt)
+                w2 = time.perf_counter()
+                self.stage_wall_s["submapping"] += w2 - w1
+                log.wall_s.append(sense_s + w2 - w1)
+                log.interval_s.append(dt)
+                if product is not None:
+                    self.product_events.publish(product)
         product = slot.builder.finish(final=True)
         if product is not None:
             self.product_events.publish(product)
@@ -188,6 +197,22 @@ class Mission:
                   file=sys.stderr, flush=True)
         else:
             self.env.run(until=until)
+
+
+MEASURE_BLOCK = 32
+"""Measurements a sensor with ``measure_many`` senses at once (its rays cast together)."""
+
+
+def _blocks(items, size: int):  # noqa: ANN001, ANN202 - any iterable, a generator of lists
+    """Consecutive lists of ``size`` items (the last one shorter)."""
+    block: list = []
+    for item in items:
+        block.append(item)
+        if len(block) == size:
+            yield block
+            block = []
+    if block:
+        yield block
 
 
 def measurement_times(track: VehicleTrack, rate_hz: float) -> np.ndarray:

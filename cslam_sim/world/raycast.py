@@ -72,8 +72,8 @@ class RayHits:
         return self.kind != HIT_NONE
 
 
-def first_crossing(gap: GapFn, s_grid: np.ndarray, refine_steps: int
-                   ) -> tuple[np.ndarray, np.ndarray]:
+def first_crossing(gap: GapFn, s_grid: np.ndarray, refine_steps: int,
+                   groups: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """First range where ``gap`` (> 0 above the seabed) turns non-positive, per ray.
 
     ``s_grid`` (n, N): increasing sample ranges of each ray (column); ``gap(s, cols)``
@@ -89,7 +89,9 @@ def first_crossing(gap: GapFn, s_grid: np.ndarray, refine_steps: int
     ray landed in the hole. Returns the crossing range (N,; NaN: none, or lost in a hole)
     and the range at which the ray stops (N,: the crossing, or about where it was lost;
     +inf when it never reached the seabed). Without holes this is one march and one
-    bisection."""
+    bisection. ``groups`` (N,) labels rays that belong together (one sonar ping each, when
+    several pings are cast at once): the extra bisections after a hole are counted per
+    group, so a batch of pings refines each ray exactly as a ping cast alone would."""
     n = s_grid.shape[0]
     cols = np.arange(s_grid.shape[1])
     g = gap(s_grid, ALL)
@@ -104,8 +106,13 @@ def first_crossing(gap: GapFn, s_grid: np.ndarray, refine_steps: int
     # final linear interpolation between the bracket ends
     g2 = gap(np.stack([lo, hi]), ALL)
     glo, ghi = g2[0], g2[1]
-    redo = np.flatnonzero(crossed & ~(np.isfinite(glo) & np.isfinite(ghi)))
-    if redo.size:  # brackets that closed on a hole (only these rays are refined further)
+    redo_all = np.flatnonzero(crossed & ~(np.isfinite(glo) & np.isfinite(ghi)))
+    # brackets that closed on a hole (only these rays are refined further), group by group
+    batches = [redo_all] if groups is None or not redo_all.size else [
+        redo_all[groups[redo_all] == g] for g in np.unique(groups[redo_all])]
+    for redo in batches:
+        if not redo.size:
+            continue
         has = above_before.any(axis=0)[redo]
         span = first[redo] - np.where(has, last_above[redo], -1)
         extra = int(np.ceil(np.log2(max(int(span.max()), 1)))) + 2
