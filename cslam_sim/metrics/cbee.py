@@ -154,19 +154,25 @@ def _layout(
     else:  # too many (cell, submap) groups for one 63-bit key
         order = np.lexsort((tie, group))
     del tie
-    g_sorted = group[order]
+    g_sorted = group.take(order)
     first = np.r_[True, g_sorted[1:] != g_sorted[:-1]]
     starts = np.flatnonzero(first)
     run_start = np.repeat(starts, np.diff(np.r_[starts, len(order)]))
-    rank = np.arange(len(order)) - run_start
-    keep = order[rank < per_cell]  # still sorted by (group, key)
-    g_kept = group[keep]
+    kept = (np.arange(len(order)) - run_start) < per_cell
+    keep = order[kept]  # still sorted by (group, key)
+    # the kept points' group, cell, row, column and submap follow from the sorted group
+    # numbers (group = cell * n_sub + submap, cell = row * cells + col): only the
+    # coordinates need a gather, in one pass over (x, y, depth) rows
+    g_kept = g_sorted[kept]
     first_k = np.r_[True, g_kept[1:] != g_kept[:-1]]
     g_start = np.flatnonzero(first_k)
     g_count = np.diff(np.r_[g_start, len(keep)])
+    cell_k, sub_k = np.divmod(g_kept, n_sub)
+    row_k, col_k = np.divmod(cell_k, cells)
     lay = _Layout(
-        xyz=pts[keep], sub=codes[keep], cell=cell[keep], row=row[keep], col=col[keep],
-        g_start=g_start, g_count=g_count, g_cell=cell[keep][g_start], shape=(cells, cells),
+        xyz=pts.take(keep, axis=0), sub=sub_k.astype(codes.dtype, copy=False), cell=cell_k,
+        row=row_k, col=col_k, g_start=g_start, g_count=g_count, g_cell=cell_k[g_start],
+        shape=(cells, cells),
     )
     return lay, x0, y0, dx, dy
 
