@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from cslam_sim.codecs.config import codec_label
+from cslam_sim.core.allocator import keep_freed_memory
 from cslam_sim.core.rng import RngStreams
 from cslam_sim.experiments.reporting import (
     loop_closure_metrics,
@@ -45,6 +46,7 @@ def run_scenario(scenario: Scenario, progress: bool = False, store_path: str | P
     runs (one transaction per submap; closed into a single file at the end); by default
     the store lives in memory and is dropped with the run."""
     wall0 = time.perf_counter()
+    keep_freed_memory()  # big freed arrays are reused, not faulted in afresh
     mission = Mission(scenario)
     store = SqliteStore(store_path, mode="w") if store_path is not None else None
     hooks = {}
