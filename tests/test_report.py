@@ -10,6 +10,7 @@ import pytest
 
 from cslam_sim.cli import main
 from cslam_sim.experiments.report import (
+    SERVER_CPU,
     SERVER_TIME,
     add_derived,
     bootstrap_mean_ci,
@@ -39,7 +40,8 @@ def small_runs(tmp_path, axes=("comms.map_loss",)):
                        "loop_closures.inliers": 10 - seed - (3 if variant == "ido" else 0),
                        "loop_closures.inlier_rate": 0.9,
                        "packets.submaps_fused": 20,
-                       "timing.stages_s.server": 10.0 * seed}
+                       "timing.stages_s.server": 10.0 * seed,
+                       "timing.server_cpu_s": 4.0 * seed}
                 rows.append(row)
     rows[-1] = {**rows[-1], "status": "failed", "consistency_error_m": np.nan}
     d = tmp_path / "sweep"
@@ -90,7 +92,9 @@ def test_server_time_per_fused_submap(tmp_path):
     assert axes == ["comms.map_loss"]
     out = add_derived(df)
     assert np.allclose(out[SERVER_TIME], 10.0 * df["seed"] / 20)
+    assert np.allclose(out[SERVER_CPU], 4.0 * df["seed"] / 20)
     assert SERVER_TIME not in add_derived(df.drop(columns=["packets.submaps_fused"])).columns
+    assert SERVER_CPU not in add_derived(df.drop(columns=["timing.server_cpu_s"])).columns
 
 
 def test_paired_ratios_pair_by_seed(tmp_path):

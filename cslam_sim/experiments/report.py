@@ -34,6 +34,8 @@ BOOTSTRAP_SEED = 0
 
 SERVER_TIME = "derived.server_wall_s_per_submap"
 """Derived column: server SLAM seconds per submap it fused (see :func:`add_derived`)."""
+SERVER_CPU = "derived.server_cpu_s_per_submap"
+"""Derived column: server CPU seconds per submap it fused (see :func:`add_derived`)."""
 
 
 @dataclass(frozen=True)
@@ -44,8 +46,12 @@ class ReportMetric:
 
 
 REPORT_METRICS = (
-    ReportMetric("consistency_error_m", "consistency error (m)",
-                 "Roman & Singh plane-fit consistency of the estimate's map (Fig. 13a)."),
+    ReportMetric("consistency_cbee_m", "consistency error, CBEE (m)",
+                 "Consistency-based error of the estimate's map (Roman & Singh 2006): the "
+                 "paper's consistency error (Fig. 13a); docs/metrics.md."),
+    ReportMetric("consistency_error_m", "plane-fit consistency (m)",
+                 "Roman & Singh (2005) surface variance of the estimate's map: the project's "
+                 "earlier consistency score, not the paper's (docs/metrics.md)."),
     ReportMetric("server_map.map_error_m", "server map error (m)",
                  "Mean |depth error| of the server's map vs the true seabed (Fig. 17a)."),
     ReportMetric("map_error_m", "fused map error (m)",
@@ -54,6 +60,11 @@ REPORT_METRICS = (
                  "Accepted loop closures that are true (Fig. 17b)."),
     ReportMetric("loop_closures.inlier_rate", "inlier rate",
                  "Inliers / accepted loop closures (Fig. 18a)."),
+    ReportMetric(SERVER_CPU, "server CPU per fused submap (s)",
+                 "Server process CPU seconds receiving submaps (decode, front-end, back-end, "
+                 "store; `timing.server_cpu_s`) per submap it fused (its own and those "
+                 "delivered, `packets.submaps_fused`): the compute cost, not inflated by "
+                 "other processes on the machine (Figs. 13b, 18b)."),
     ReportMetric(SERVER_TIME, "server time per fused submap (s)",
                  "Server SLAM wall seconds (decode + front-end + back-end, `timing.stages_s.server`) "
                  "per submap it fused (its own and those delivered, `packets.submaps_fused`); "
@@ -89,8 +100,11 @@ def read_runs(path: Path) -> tuple[pd.DataFrame, list[str]]:
 
 
 def add_derived(df: pd.DataFrame) -> pd.DataFrame:
-    """Add :data:`SERVER_TIME` where its inputs exist."""
+    """Add :data:`SERVER_TIME` and :data:`SERVER_CPU` where their inputs exist."""
     out = df.copy()
+    if "timing.server_cpu_s" in out.columns and "packets.submaps_fused" in out.columns:
+        fused = pd.to_numeric(out["packets.submaps_fused"], errors="coerce")
+        out[SERVER_CPU] = pd.to_numeric(out["timing.server_cpu_s"], errors="coerce") / fused.where(fused > 0)
     stage = "timing.stages_s.server"
     parts = ["timing.stages_s.server_decode", "timing.stages_s.server_frontend",
              "timing.stages_s.server_backend"]

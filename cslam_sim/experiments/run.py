@@ -141,6 +141,7 @@ def _run_and_score(scenario: Scenario, mission: Mission, pipeline, hooks: dict, 
             "realtime_factor": mission.end_time_s / wall_sim if wall_sim > 0 else None,
             "realtime_ratio": ok / total if total else None,
             "stages_s": stages,
+            "server_cpu_s": pipeline.server.cpu_s,
         },
     }
     metrics["loop_closures"]["inlier_rate_at"] = inlier_rates_at(lc_rows, scenario.submaps.resolution_m)

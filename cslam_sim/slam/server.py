@@ -17,9 +17,10 @@ false-closure robustness runs use it).
 from __future__ import annotations
 
 import bisect
+import contextlib
 import time
 from collections import OrderedDict
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -100,6 +101,10 @@ class Server:
         self.decode_failures = 0
         self.optimizations = 0
         self.wall: dict[str, float] = {"decode": 0.0, "frontend": 0.0, "backend": 0.0}
+        self.cpu_s = 0.0
+        """Process CPU seconds spent receiving submaps (decode, front-end, back-end, store):
+        the server's compute cost, unlike the wall times not inflated by other processes."""
+        self._receiving = False
         self.frontend_wall_per_submap: list[tuple[float, float]] = []
         self._estimate: dict[tuple[str, int], np.ndarray] = {}
         self._estimated_indices: dict[str, list[int]] = {}
@@ -142,6 +147,24 @@ class Server:
     # -- receiving ---------------------------------------------------------------------
     def receive_message(self, message: bytes, t_s: float) -> float:
         """Process one submap message; returns the wall time it took (s)."""
+        with self._cpu_timer():
+            return self._receive_message(message, t_s)
+
+    @contextlib.contextmanager
+    def _cpu_timer(self) -> Iterator[None]:
+        """Add the block's process CPU time to ``cpu_s`` (outermost call only)."""
+        if self._receiving:
+            yield
+            return
+        self._receiving = True
+        c0 = time.process_time()
+        try:
+            yield
+        finally:
+            self.cpu_s += time.process_time() - c0
+            self._receiving = False
+
+    def _receive_message(self, message: bytes, t_s: float) -> float:
         w0 = time.perf_counter()
         try:
             nav, payload, grid = decode_message(message, self.codec, self.ctx)
@@ -160,6 +183,11 @@ class Server:
                      anchor_cov: np.ndarray, grid, t_s: float, payload: bytes | None = None) -> float:
         """Fuse one submap grid (a decoded message, or the owner's own uncompressed
         submap); returns the wall time it took (s)."""
+        with self._cpu_timer():
+            return self._receive_grid(vehicle, index, t_anchor_s, anchor_dr, anchor_cov, grid, t_s, payload)
+
+    def _receive_grid(self, vehicle: str, index: int, t_anchor_s: float, anchor_dr: np.ndarray,
+                      anchor_cov: np.ndarray, grid, t_s: float, payload: bytes | None) -> float:  # noqa: ANN001
         w0 = time.perf_counter()
         key = (vehicle, index)
         if key in self.entries:  # a duplicate (e.g. broadcast echo): ignore
