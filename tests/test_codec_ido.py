@@ -217,14 +217,18 @@ def test_out_of_range_index_and_bad_lengths_raise(ctx) -> None:
 
 
 def test_params_labels_and_registry() -> None:
-    """CONTRACT §5 labels, the `id` alias and validation."""
+    """The labels of docs/scenario.md, the `id` alias (a registry preset: orientations 0)
+    and validation."""
+    from cslam_sim.codecs.config import parse_codec_config
+
     assert IdoParams().label == "ido" and IdoParams(orientations=0).label == "id"
     assert IdoParams(orientations=20).label == "ido-20"
-    assert IdoParams(kind="id").orientations == 0 and IdoParams(kind="id").label == "id"
+    as_id = parse_codec_config("id")
+    assert isinstance(as_id, IdoParams) and as_id.kind == "id" and as_id.orientations == 0 and as_id.label == "id"
     assert len(IdoParams().scales) == 13 and IdoParams().scales[0] == 0.25 and IdoParams().scales[-1] == 16.0
-    assert CODECS.canonical("id") == "ido"
-    assert CODECS.get("id")(IdoParams(kind="id")).label == "id"
-    for bad in ({"kind": "id", "orientations": 3}, {"words": 8192}, {"block": 8},
+    assert CODECS.canonical("id") == "ido" and CODECS.preset("id") == {"orientations": 0}
+    assert CODECS.get("id")(as_id).label == "id"
+    for bad in ({"kind": "id"}, {"kind": "id", "orientations": 3}, {"words": 8192}, {"block": 8},
                 {"scales": [1.0, -1.0]}, {"orientations": -1}, {"unknown": 1}):
         with pytest.raises(ValidationError):
             IdoParams(**bad)

@@ -1,15 +1,14 @@
-"""The ``codec:`` section (CONTRACT §3, §5): kinds, aliases, labels, defaults, errors."""
+"""The ``codec:`` section (docs/scenario.md#codec-kinds-and-labels): kinds, aliases, labels,
+defaults, errors."""
 
 from __future__ import annotations
 
 import pytest
-from pydantic import TypeAdapter
 
 from cslam_sim.codecs.base import CODECS
 from cslam_sim.codecs.config import (
     CODEC_ALIASES,
     CODEC_KINDS,
-    CodecConfig,
     build_codec,
     codec_label,
     codec_method,
@@ -18,6 +17,7 @@ from cslam_sim.codecs.config import (
     parse_codec_config,
 )
 from cslam_sim.errors import ConfigError
+from cslam_sim.scenario import scenario_schema
 
 LABELS = [
     ({"kind": "png"}, "png", "png", ""),
@@ -42,7 +42,7 @@ LABELS = [
 
 @pytest.mark.parametrize("cfg,label,method,param", LABELS, ids=[x[1] + "/" + x[0]["kind"] for x in LABELS])
 def test_labels_methods_params(cfg: dict, label: str, method: str, param: str) -> None:
-    """CONTRACT §5 labels and the codecs.csv method/param columns; the built codec carries
+    """The labels of docs/scenario.md and the codecs.csv method/param columns; the built codec carries
     the same label."""
     assert codec_label(cfg) == label
     assert codec_method(cfg) == method
@@ -84,7 +84,9 @@ def test_codec_ids_are_unique() -> None:
     ({"kind": "quadtree", "threshold_m": -1}, "codec.threshold_m"),
     ({"kind": "pca", "variant": "fancy"}, "codec.variant"),
     ({"kind": "pca", "third": -3}, "codec"),
-    ({"kind": "pca-s", "third": 5}, "codec"),
+    ({"kind": "pca-s", "third": 5}, "codec.third"),
+    ({"kind": "pca-f", "third": 0}, "codec.third"),
+    ({"kind": "id", "orientations": 3}, "codec.orientations"),
 ])
 def test_bad_input_names_the_field(data: dict, where: str) -> None:
     with pytest.raises(ConfigError) as err:
@@ -92,10 +94,26 @@ def test_bad_input_names_the_field(data: dict, where: str) -> None:
     assert err.value.where == where
 
 
+def test_preset_conflict_message_names_the_alias() -> None:
+    """An alias preset fixes its parameter: the same value is accepted, another is an error
+    saying what the alias means."""
+    assert parse_codec_config({"kind": "pca-s", "third": 0}).third == 0
+    assert parse_codec_config({"kind": "id", "orientations": 0}).label == "id"
+    with pytest.raises(ConfigError) as err:
+        parse_codec_config({"kind": "pca-s", "third": 1})
+    assert (err.value.where, err.value.message) == ("codec.third", "kind `pca-s` means third 0")
+
+
 def test_json_schema_has_a_description_for_every_field() -> None:
-    schema = TypeAdapter(CodecConfig).json_schema()
-    defs = schema["$defs"]
-    for name in ("PngParams", "JpegParams", "Jpeg2000Params", "SgpParams", "QuadtreeParams", "PcaParams"):
-        props = defs[name]["properties"]
-        assert props and all("description" in p for p in props.values()), name
-        assert defs[name].get("additionalProperties") is False
+    """The scenario schema's ``codec`` is one of every registered codec's models, each field
+    described and no extra keys."""
+    schema = scenario_schema()
+    variants = [schema["$defs"][v["$ref"].rsplit("/", 1)[-1]] if "$ref" in v else v
+                for v in schema["properties"]["codec"]["oneOf"]]
+    titles = set()
+    for model in variants:
+        props = model["properties"]
+        assert props and all("description" in p for p in props.values()), model["title"]
+        assert model.get("additionalProperties") is False
+        titles.add(model["title"])
+    assert titles == {type(default_codec_config(k)).__name__ for k in CODECS.kinds()}

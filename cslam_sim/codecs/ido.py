@@ -148,10 +148,8 @@ class IdoParams(BaseModel):
 
     @model_validator(mode="after")
     def _check(self) -> IdoParams:
-        if self.kind == "id":
-            if "orientations" in self.model_fields_set and self.orientations != 0:
-                raise ValueError("kind `id` means orientations 0")
-            self.orientations = 0
+        if self.kind == "id" and self.orientations != 0:
+            raise ValueError("kind `id` means orientations 0")
         if isinstance(self.orientations, int) and self.orientations < 0:
             raise ValueError("orientations must be >= 0 or 'all'")
         if self.block % 2 == 0:
@@ -695,7 +693,7 @@ class _Reader:
         return out
 
 
-@CODECS.register("ido", "id")
+@CODECS.register("ido", config=IdoParams, presets={"id": {"orientations": 0}})
 def make_ido(params: IdoParams | dict[str, Any] | None = None) -> IdoCodec:
     """Factory registered in ``CODECS`` (kinds ``ido``, alias ``id``)."""
     if params is None:

@@ -79,7 +79,7 @@ def check_jpeg_size(stream: bytes, shape: tuple[int, int]) -> None:
     raise DecodeError("JPEG stream has no frame header")
 
 
-@CODECS.register("jpeg")
+@CODECS.register("jpeg", config=JpegParams)
 class JpegCodec:
     """Scale the depth range to 8 bits, store as JPEG at ``quality``."""
 

@@ -80,7 +80,7 @@ def check_j2k_size(stream: bytes, shape: tuple[int, int]) -> None:
         raise DecodeError("J2K component deeper than 16 bits")
 
 
-@CODECS.register("jpeg2000")
+@CODECS.register("jpeg2000", config=Jpeg2000Params)
 class Jpeg2000Codec:
     """Scale the depth range to 16 bits, store as a JPEG 2000 codestream at ``ratio``."""
 

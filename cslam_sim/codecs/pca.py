@@ -96,7 +96,7 @@ class PcaParams(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    kind: Literal["pca", "pca-s", "pca-f"] = Field(
+    kind: Literal["pca"] = Field(
         "pca", description="Codec kind; aliases `pca-s` (third 0) and `pca-f` (third all).")
     third: int | Literal["all"] = Field(
         "all", description="Number of transmitted third coefficients: 0 (PCA-S), N, or `all` "
@@ -108,16 +108,6 @@ class PcaParams(BaseModel):
     smooth_sigma_cells: float = Field(
         default_factory=_ido_sigma_default, gt=0.0, le=12.75,
         description="Gaussian smoothing σ in cells for variant `smooth` (default: ID(O)'s).")
-
-    @model_validator(mode="before")
-    @classmethod
-    def _aliases(cls, data: Any) -> Any:
-        if isinstance(data, dict) and data.get("kind") in ("pca-s", "pca-f"):
-            implied: int | str = 0 if data["kind"] == "pca-s" else "all"
-            if "third" in data and data["third"] != implied:
-                raise ValueError(f"kind `{data['kind']}` means third {implied}")
-            data = {**data, "kind": "pca", "third": implied}
-        return data
 
     @model_validator(mode="after")
     def _check(self) -> PcaParams:
@@ -281,7 +271,7 @@ def _mode(third: int | str, n_active: int) -> tuple[int, int]:
 
 # -- the codec -----------------------------------------------------------------------------
 
-@CODECS.register("pca")
+@CODECS.register("pca", config=PcaParams, presets={"pca-s": {"third": 0}, "pca-f": {"third": "all"}})
 class PcaCodec:
     """Block mean + eigen-surface coefficients (see module docstring)."""
 

@@ -63,7 +63,7 @@ def check_png_size(stream: bytes, shape: tuple[int, int]) -> None:
         raise DecodeError(f"PNG is {height}x{width}, header says {shape[0]}x{shape[1]}")
 
 
-@CODECS.register("png")
+@CODECS.register("png", config=PngParams)
 class PngCodec:
     """Quantise at ``step_m``, store as a 16-bit PNG."""
 

@@ -144,7 +144,7 @@ def _paint(shape: tuple[int, int], n_levels: int, leaves: list[tuple], values: n
     return canvas[: shape[0], : shape[1]]
 
 
-@CODECS.register("quadtree")
+@CODECS.register("quadtree", config=QuadtreeParams)
 class QuadtreeCodec:
     """Min–max quad-tree, leaf means."""
 

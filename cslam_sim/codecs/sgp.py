@@ -176,7 +176,7 @@ def _cells(shape: tuple[int, int]) -> np.ndarray:
     return np.column_stack([ii.ravel(), jj.ravel()]).astype(float)
 
 
-@CODECS.register("sgp")
+@CODECS.register("sgp", config=SgpParams)
 class SgpCodec:
     """Sparse GP regression: M inducing cells + values + length scale."""
 

@@ -6,6 +6,11 @@
   the reception at its end from the overlapping frames.
 - ``MacProtocol`` (registry ``MACS``, keyed by ``comms.mac.kind``): a SimPy sub-process
   the modem runs before each transmission (carrier sense, slot wait, nothing).
+- sound speed (registry ``SOUND_SPEEDS``, keyed by ``comms.channel.sound_speed.kind``): a
+  function of its parameters giving the speed (m/s).
+
+Each kind registers with its parameter model (``config=``, in ``config.py``), which the
+scenario's ``comms:`` section validates through the registry.
 
 See ``network.py`` for how the medium uses them.
 """
@@ -77,3 +82,4 @@ class MediumPort(Protocol):
 
 CHANNELS: Registry[Callable[..., ChannelModel]] = Registry("channel")
 MACS: Registry[Callable[..., MacProtocol]] = Registry("mac")
+SOUND_SPEEDS: Registry[Callable[..., float]] = Registry("sound speed")

@@ -17,11 +17,12 @@ All draws come from named streams (``comms/channel``, ``comms/channel/ge/<src>->
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
 from cslam_sim.comms.acoustics import mackenzie_sound_speed_mps
-from cslam_sim.comms.base import CHANNELS, Link, RngFactory
+from cslam_sim.comms.base import CHANNELS, SOUND_SPEEDS, Link, RngFactory
 from cslam_sim.comms.config import (
     FixedSoundSpeed,
     GilbertElliottChannelConfig,
@@ -40,11 +41,19 @@ _LOST_DETECTED = Link("loss", True, True, 0.0)
 _LOST_UNDETECTED = Link("loss", False, True, 0.0)
 
 
-def sound_speed_mps(cfg: FixedSoundSpeed | MackenzieSoundSpeed) -> float:
-    """The configured sound speed (m/s)."""
-    if isinstance(cfg, FixedSoundSpeed):
-        return cfg.speed_mps
+@SOUND_SPEEDS.register("fixed", config=FixedSoundSpeed)
+def fixed_sound_speed_mps(cfg: FixedSoundSpeed) -> float:
+    return cfg.speed_mps
+
+
+@SOUND_SPEEDS.register("mackenzie", config=MackenzieSoundSpeed)
+def mackenzie_config_sound_speed_mps(cfg: MackenzieSoundSpeed) -> float:
     return mackenzie_sound_speed_mps(cfg.temperature_c, cfg.salinity_ppt, cfg.depth_m)
+
+
+def sound_speed_mps(cfg: Any) -> float:
+    """The configured sound speed (m/s) of a ``SOUND_SPEEDS`` kind's parameters."""
+    return SOUND_SPEEDS.get(cfg.kind)(cfg)
 
 
 class UniformBuffer:
@@ -65,7 +74,7 @@ class UniformBuffer:
         return u
 
 
-@CHANNELS.register("ideal")
+@CHANNELS.register("ideal", config=IdealChannelConfig)
 class IdealChannel:
     """Marker model: the network bypasses the medium for ``ideal``."""
 
@@ -114,7 +123,7 @@ class _RangeChannel:
         raise NotImplementedError("collision-flag channel")
 
 
-@CHANNELS.register("protocol")
+@CHANNELS.register("protocol", config=ProtocolChannelConfig)
 class ProtocolChannel(_RangeChannel):
     kind = "protocol"
 
@@ -126,7 +135,7 @@ class ProtocolChannel(_RangeChannel):
         return self._p
 
 
-@CHANNELS.register("link_matrix")
+@CHANNELS.register("link_matrix", config=LinkMatrixChannelConfig)
 class LinkMatrixChannel(_RangeChannel):
     kind = "link_matrix"
 
@@ -159,7 +168,7 @@ class _GeState:
         self.t_next = float(rng.exponential(mean_bad_s if self.bad else mean_good_s))
 
 
-@CHANNELS.register("gilbert_elliott", "gilbert-elliott", "ge")
+@CHANNELS.register("gilbert_elliott", "gilbert-elliott", "ge", config=GilbertElliottChannelConfig)
 class GilbertElliottChannel:
     kind = "gilbert_elliott"
     uses_sinr = False

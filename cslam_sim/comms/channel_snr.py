@@ -33,7 +33,7 @@ _IGNORE_BELOW_DB = -20.0
 """Frames weaker than the noise by more than this do not count as interference."""
 
 
-@CHANNELS.register("snr")
+@CHANNELS.register("snr", config=SnrChannelConfig)
 class SnrChannel:
     kind = "snr"
     uses_sinr = True

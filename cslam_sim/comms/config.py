@@ -1,7 +1,12 @@
 """Parameters of the acoustic network: the scenario's ``comms:`` section (docs/comms.md).
 
-One pydantic v2 model per plug-in, discriminated on ``kind`` (channel, MAC, sound speed),
-every field with a description so the JSON Schema documents itself. Defaults reproduce
+One pydantic v2 model per plug-in kind (channel, MAC, sound speed), each registered with
+its kind in ``CHANNELS`` / ``MACS`` / ``SOUND_SPEEDS`` (``base.py``; the registrations are in
+``channel.py``, ``channel_snr.py`` and ``mac.py``) and validated through that registry
+(``cslam_sim.core.plugins.plugin_field``), every field with a description so the JSON
+Schema documents itself. Kinds default to ``protocol`` (channel), ``csma`` (MAC), ``fixed``
+(sound speed; a bare number is a fixed speed) and ``protocol`` (a ``gilbert_elliott``
+channel's ``base``, protocol or link_matrix). Defaults reproduce
 the ID(O) paper's UnetStack case study (Section VIII-C): 200 bps, p_detection =
 p_decoding = 0.8, c = 1500 m/s, a ~7 km link inside the communication range.
 
@@ -14,17 +19,19 @@ in the scenario wins over the preset.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Annotated, Any, Literal
+from typing import Any, Literal
 
 from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
     SerializerFunctionWrapHandler,
-    field_validator,
     model_serializer,
     model_validator,
 )
+
+from cslam_sim.comms.base import CHANNELS, MACS, SOUND_SPEEDS
+from cslam_sim.core.plugins import plugin_field
 
 
 class _Model(BaseModel):
@@ -44,34 +51,17 @@ class MackenzieSoundSpeed(_Model):
     depth_m: float = Field(100.0, ge=0.0, le=8000.0, description="Depth used in Mackenzie (m).")
 
 
-SoundSpeedConfig = Annotated[FixedSoundSpeed | MackenzieSoundSpeed, Field(discriminator="kind")]
-
-
-def _with_kind(value: Any, default: str) -> Any:
-    """A mapping without ``kind`` takes the family's default kind."""
-    if isinstance(value, dict) and "kind" not in value:
-        return {"kind": default, **value}
-    return value
-
-
-def _coerce_sound_speed(value: Any) -> Any:
-    """Accept a bare number (``--set comms.channel.sound_speed=1480``) as a fixed speed."""
-    if isinstance(value, (int, float)) and not isinstance(value, bool):
-        return {"kind": "fixed", "speed_mps": float(value)}
-    return _with_kind(value, "fixed")
+SoundSpeedConfig = plugin_field(SOUND_SPEEDS, default_kind="fixed", scalar="speed_mps")
+"""``comms.channel.sound_speed``: a ``SOUND_SPEEDS`` kind; a bare number
+(``--set comms.channel.sound_speed=1480``) is a fixed speed."""
 
 
 # --------------------------------------------------------------------------- channels
 class _ChannelBase(_Model):
-    sound_speed: SoundSpeedConfig = Field(
+    sound_speed: SoundSpeedConfig = Field(  # type: ignore[valid-type]
         default_factory=FixedSoundSpeed,
         description="Sound speed: fixed, or Mackenzie (1981) from temperature, salinity, depth.",
     )
-
-    @field_validator("sound_speed", mode="before")
-    @classmethod
-    def _number_is_fixed(cls, value: Any) -> Any:
-        return _coerce_sound_speed(value)
 
 
 class IdealChannelConfig(_ChannelBase):
@@ -125,9 +115,8 @@ class LinkMatrixChannelConfig(_RangeFields):
     default_p_decoding: float = Field(0.8, ge=0.0, le=1.0, description="p_decoding of unlisted links.")
 
 
-BaseLossChannelConfig = Annotated[
-    ProtocolChannelConfig | LinkMatrixChannelConfig, Field(discriminator="kind")
-]
+BaseLossChannelConfig = plugin_field(CHANNELS, default_kind="protocol", kinds=("protocol", "link_matrix"))
+"""A ``gilbert_elliott`` channel's ``base``: a protocol or link_matrix channel."""
 
 
 class GilbertElliottChannelConfig(_ChannelBase):
@@ -135,18 +124,13 @@ class GilbertElliottChannelConfig(_ChannelBase):
     applied on top of a protocol or link_matrix channel."""
 
     kind: Literal["gilbert_elliott"] = "gilbert_elliott"
-    base: BaseLossChannelConfig = Field(
+    base: BaseLossChannelConfig = Field(  # type: ignore[valid-type]
         default_factory=ProtocolChannelConfig, description="Underlying channel (protocol or link_matrix)."
     )
     mean_good_s: float = Field(120.0, gt=0.0, description="Mean sojourn in the good state (s).")
     mean_bad_s: float = Field(30.0, gt=0.0, description="Mean sojourn in the bad state (s).")
     p_loss_good: float = Field(0.0, ge=0.0, le=1.0, description="Extra frame loss probability when good.")
     p_loss_bad: float = Field(0.9, ge=0.0, le=1.0, description="Extra frame loss probability when bad.")
-
-    @field_validator("base", mode="before")
-    @classmethod
-    def _default_base_kind(cls, value: Any) -> Any:
-        return _with_kind(value, "protocol")
 
 
 class SnrChannelConfig(_ChannelBase):
@@ -174,14 +158,8 @@ class SnrChannelConfig(_ChannelBase):
     )
 
 
-ChannelConfig = Annotated[
-    IdealChannelConfig
-    | ProtocolChannelConfig
-    | LinkMatrixChannelConfig
-    | GilbertElliottChannelConfig
-    | SnrChannelConfig,
-    Field(discriminator="kind"),
-]
+ChannelConfig = plugin_field(CHANNELS, default_kind="protocol")
+"""``comms.channel``: a ``CHANNELS`` kind (default ``protocol``)."""
 
 
 # --------------------------------------------------------------------------- modem presets
@@ -362,7 +340,8 @@ class TdmaConfig(_Model):
     max_range_m: float = Field(10000.0, gt=0.0, description="Largest node distance the guard covers (m).")
 
 
-MacConfig = Annotated[CsmaConfig | AlohaConfig | TdmaConfig, Field(discriminator="kind")]
+MacConfig = plugin_field(MACS, default_kind="csma")
+"""``comms.mac``: a ``MACS`` kind (default ``csma``)."""
 
 
 # --------------------------------------------------------------------------- link
@@ -384,9 +363,9 @@ class LinkConfig(_Model):
 class CommsConfig(_Model):
     """The scenario's ``comms:`` section (docs/comms.md)."""
 
-    channel: ChannelConfig = Field(default_factory=ProtocolChannelConfig, description="Channel model.")
+    channel: ChannelConfig = Field(default_factory=ProtocolChannelConfig, description="Channel model.")  # type: ignore[valid-type]
     modem: ModemConfig = Field(default_factory=ModemConfig, description="Half-duplex modem.")
-    mac: MacConfig = Field(default_factory=CsmaConfig, description="Medium access control.")
+    mac: MacConfig = Field(default_factory=CsmaConfig, description="Medium access control.")  # type: ignore[valid-type]
     link: LinkConfig = Field(default_factory=LinkConfig, description="Fragmentation and reliability.")
     map_loss: float = Field(
         0.0, ge=0.0, le=1.0, description="Probability a droppable submap is dropped before the link layer."
@@ -404,13 +383,3 @@ class CommsConfig(_Model):
         if preset is None or not isinstance(channel, dict) or channel.get("kind") != "snr":
             return data
         return {**data, "channel": {**preset.snr_channel_keys(), **channel}}
-
-    @field_validator("channel", mode="before")
-    @classmethod
-    def _default_channel_kind(cls, value: Any) -> Any:
-        return _with_kind(value, "protocol")
-
-    @field_validator("mac", mode="before")
-    @classmethod
-    def _default_mac_kind(cls, value: Any) -> Any:
-        return _with_kind(value, "csma")

@@ -34,7 +34,7 @@ def _longest_frame_s(modem_cfg: ModemConfig) -> float:
     )
 
 
-@MACS.register("aloha")
+@MACS.register("aloha", config=AlohaConfig)
 class AlohaMac:
     kind = "aloha"
 
@@ -50,7 +50,7 @@ class AlohaMac:
         return 0.0
 
 
-@MACS.register("csma")
+@MACS.register("csma", config=CsmaConfig)
 class CsmaMac:
     kind = "csma"
 
@@ -79,7 +79,7 @@ class CsmaMac:
         return self._longest_frame_s + self.cfg.backoff_max_s
 
 
-@MACS.register("tdma")
+@MACS.register("tdma", config=TdmaConfig)
 class TdmaMac:
     kind = "tdma"
 

@@ -6,6 +6,10 @@ Each plug-in family (terrain, sensor, product, codec, channel, mac, frontend, ..
 with its validated parameter model (:meth:`Registry.config`), so a scenario section can be
 validated through the registry (``cslam_sim.core.plugins.plugin_field``) and aliases are
 resolved in one place (:meth:`Registry.canonical`).
+
+An alias is either a plain second name of a kind, or a *preset*: a name that also fixes some
+of the kind's parameters (``@CODECS.register("pca", config=PcaParams, presets={"pca-s":
+{"third": 0}})``: ``kind: pca-s`` is ``{kind: pca, third: 0}``; :meth:`Registry.preset`).
 """
 
 from __future__ import annotations
@@ -24,17 +28,24 @@ class Registry(Generic[T]):
         self._items: dict[str, T] = {}
         self._aliases: dict[str, str] = {}
         self._configs: dict[str, type] = {}
+        self._presets: dict[str, dict[str, Any]] = {}
 
-    def register(self, kind: str, *aliases: str, config: type | None = None) -> Callable[[T], T]:
+    def register(self, kind: str, *aliases: str, config: type | None = None,
+                 presets: dict[str, dict[str, Any]] | None = None) -> Callable[[T], T]:
         """Decorator: register ``obj`` under ``kind`` and optional aliases; ``config`` is
-        the kind's pydantic parameter model (its ``kind`` field a ``Literal[kind]``)."""
+        the kind's pydantic parameter model (its ``kind`` field a ``Literal[kind]``);
+        ``presets`` maps further alias names to the parameter values each one fixes."""
+        presets = presets or {}
 
         def deco(obj: T) -> T:
-            if kind in self._items or kind in self._aliases:
-                raise ValueError(f"{self.family}: kind {kind!r} registered twice")
+            for name in (kind, *aliases, *presets):
+                if name in self._items or name in self._aliases:
+                    raise ValueError(f"{self.family}: kind {name!r} registered twice")
             self._items[kind] = obj
-            for alias in aliases:
+            for alias in (*aliases, *presets):
                 self._aliases[alias] = kind
+            for name, fixed in presets.items():
+                self._presets[name] = dict(fixed)
             if config is not None:
                 self._configs[kind] = config
             return obj
@@ -49,6 +60,7 @@ class Registry(Generic[T]):
         self._configs.pop(canonical, None)
         for alias in [a for a, k in self._aliases.items() if k == canonical]:
             del self._aliases[alias]
+            self._presets.pop(alias, None)
 
     def canonical(self, kind: str) -> str:
         """The canonical kind for ``kind`` or an alias of it (KeyError if unknown)."""
@@ -68,10 +80,17 @@ class Registry(Generic[T]):
             raise KeyError(f"{self.family} kind {canonical!r} has no parameter model")
         return self._configs[canonical]
 
+    def preset(self, name: str) -> dict[str, Any]:
+        """The parameter values the alias ``name`` fixes (empty for a kind or a plain alias;
+        KeyError if unknown)."""
+        self.canonical(name)
+        return dict(self._presets.get(name, {}))
+
     def kinds(self) -> list[str]:
         return sorted(self._items)
 
     def aliases(self) -> dict[str, str]:
+        """Every alias (plain or preset) with the kind it names."""
         return dict(self._aliases)
 
     def __contains__(self, kind: object) -> bool:
