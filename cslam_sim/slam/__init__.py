@@ -1,3 +1,8 @@
 """SLAM stages of the server vehicle: loop closure, registration and the robust pose-graph
 back-end (ID(O) paper section VII, TTT CSLAM: terrain gradient features, TEASER++-style
-registration, GNC-TLS back-end)."""
+registration, GNC-TLS back-end).
+
+Importing this package registers the built-in front-end kinds (``slam/loop_closure.py``).
+"""
+
+from cslam_sim.slam import loop_closure  # noqa: F401  (registers the front-end kinds)

@@ -1,14 +1,24 @@
 """``server:`` section of a scenario: which vehicle fuses, the loop-closure front-end
 (``ttt`` | ``ga`` | ``icp`` | ``none``; ``dr`` is an alias of ``none``) and the robust
-back-end."""
+back-end.
+
+``FRONTENDS`` is the front-end registry: each kind registers its factory with its parameter
+model (``slam/loop_closure.py``; the built-in kinds share ``FrontendConfig``), and
+``server.frontend`` validates through it (default kind ``ttt``).
+"""
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field
 
+from cslam_sim.core.plugins import plugin_field
+from cslam_sim.core.registry import Registry
 from cslam_sim.slam.backend import BackendConfig
+
+FRONTENDS: Registry = Registry("frontend")
+"""Front-end factories keyed by ``server.frontend.kind``: ``FRONTENDS.get(kind)(cfg)``."""
 
 
 class FrontendConfig(BaseModel):
@@ -54,13 +64,6 @@ class FrontendConfig(BaseModel):
     ellipse_sigma: float = Field(3.0, gt=0, description="ga/icp: candidate search radius in DR standard deviations.")
     min_candidate_gap: int = Field(2, ge=1, description="Skip intra-vehicle candidates fewer than this many submaps apart.")
 
-    @model_validator(mode="before")
-    @classmethod
-    def _alias(cls, data: Any) -> Any:
-        if isinstance(data, dict) and data.get("kind") == "dr":
-            data = {**data, "kind": "none"}
-        return data
-
 
 class ServerConfig(BaseModel):
     """``server``: the fusing vehicle and its SLAM pipeline."""
@@ -68,7 +71,8 @@ class ServerConfig(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     vehicle: str | None = Field(None, description="Name of the server vehicle (default: the first vehicle).")
-    frontend: FrontendConfig = Field(default_factory=FrontendConfig, description="Loop-closure front-end.")
+    frontend: plugin_field(FRONTENDS, default_kind="ttt") = Field(  # type: ignore[valid-type]
+        default_factory=FrontendConfig, description="Loop-closure front-end.")
     backend: BackendConfig = Field(default_factory=BackendConfig, description="Robust pose-graph back-end.")
     broadcast: bool = Field(False, description="Clients broadcast submaps instead of unicasting to the server.")
     cache_submaps: int | None = Field(

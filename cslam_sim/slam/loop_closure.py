@@ -25,7 +25,6 @@ import numpy as np
 
 from cslam_sim.core import se2
 from cslam_sim.core.grid import Grid
-from cslam_sim.core.registry import Registry
 from cslam_sim.mapping.bow import ShapeBowIndex
 from cslam_sim.mapping.postings import Postings, SqlitePostings
 from scipy.ndimage import gaussian_filter
@@ -36,14 +35,12 @@ from cslam_sim.mapping.features import (
     extract_features,
     knn_correspondences,
 )
-from cslam_sim.slam.config import FrontendConfig
+from cslam_sim.slam.config import FRONTENDS, FrontendConfig
 from cslam_sim.slam.ga import GaConfig, register_ga
 from cslam_sim.slam.hypotheses import oriented_poses, rank_hypotheses
 from cslam_sim.slam.icp import register_icp
 from cslam_sim.slam.registration import RegistrationConfig, register_correspondences
 from cslam_sim.slam.verify import VerifyConfig, verify_alignment
-
-FRONTENDS: Registry = Registry("frontend")
 
 MIN_HYPOTHESES_FOR_GATE = 10
 """Fewest ranked hypotheses of a pair for their median MSE to judge whether the best stands
@@ -187,7 +184,7 @@ def smooth_grid(grid: Grid, sigma_cells: float) -> Grid:
     return grid.with_z(np.where(ok, num / np.maximum(den, 1e-9), np.nan))
 
 
-@FRONTENDS.register("ttt")
+@FRONTENDS.register("ttt", config=FrontendConfig)
 class TttFrontend:
     """Features + Shape BoW + TEASER-style registration + verification."""
 
@@ -314,7 +311,7 @@ class _EllipseFrontend:
         return se2.compose(se2.inverse(c_dst), c_src)
 
 
-@FRONTENDS.register("ga")
+@FRONTENDS.register("ga", config=FrontendConfig)
 class GaFrontend(_EllipseFrontend):
     def register(self, entry: MapEntry, other: MapEntry, view: FrontendView) -> Attempt:
         t_pred = self.predicted(entry, other, view)
@@ -335,7 +332,7 @@ class GaFrontend(_EllipseFrontend):
         return _verify(entry, other, res.pose, res.dz, 0.0, self.vcfg)
 
 
-@FRONTENDS.register("icp")
+@FRONTENDS.register("icp", config=FrontendConfig)
 class IcpFrontend(_EllipseFrontend):
     def register(self, entry: MapEntry, other: MapEntry, view: FrontendView) -> Attempt:
         t_pred = self.predicted(entry, other, view)
@@ -346,7 +343,7 @@ class IcpFrontend(_EllipseFrontend):
         return _verify(entry, other, res.pose, res.dz, 0.0, self.vcfg)
 
 
-@FRONTENDS.register("none")
+@FRONTENDS.register("none", "dr", config=FrontendConfig)
 class NoFrontend:
     """No loop closures: the server only chains odometry (the DR baseline)."""
 

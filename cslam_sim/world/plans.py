@@ -1,16 +1,19 @@
 """Survey plans: ``lawnmower``, ``waypoints`` and ``circle``.
 
 A plan is turned into a polyline of waypoints in the local ENU frame; the vehicle model
-(``vehicles.py``) follows it at constant speed with a turn-rate limit.
+(``vehicles.py``) follows it at constant speed with a turn-rate limit. Each kind registers
+its waypoint function in ``PLANS`` together with its parameter model, and ``PlanConfig``
+(``vehicles[].plan``) validates through that registry.
 """
 
 from __future__ import annotations
 
-from typing import Annotated, Literal, Union
+from typing import Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from cslam_sim.core.plugins import plugin_field
 from cslam_sim.core.registry import Registry
 
 PLANS: Registry = Registry("plan")
@@ -49,10 +52,11 @@ class CirclePlan(_Plan):
     start_angle_deg: float = Field(-90.0, description="Polar angle of the start point on the circle.")
 
 
-PlanConfig = Annotated[Union[LawnmowerPlan, WaypointsPlan, CirclePlan], Field(discriminator="kind")]
+PlanConfig = plugin_field(PLANS)
+"""``vehicles[].plan``: ``kind`` plus that plan kind's parameters."""
 
 
-@PLANS.register("lawnmower")
+@PLANS.register("lawnmower", config=LawnmowerPlan)
 def lawnmower_waypoints(plan: LawnmowerPlan) -> np.ndarray:
     h = np.deg2rad(plan.heading_deg)
     along = np.array([np.cos(h), np.sin(h)])
@@ -68,13 +72,13 @@ def lawnmower_waypoints(plan: LawnmowerPlan) -> np.ndarray:
     return np.array(pts)
 
 
-@PLANS.register("waypoints")
+@PLANS.register("waypoints", config=WaypointsPlan)
 def waypoints_waypoints(plan: WaypointsPlan) -> np.ndarray:
     pts = np.asarray(plan.points, dtype=float)
     return np.vstack([pts, pts[:1]]) if plan.loop else pts
 
 
-@PLANS.register("circle")
+@PLANS.register("circle", config=CirclePlan)
 def circle_waypoints(plan: CirclePlan) -> np.ndarray:
     n = max(int(np.ceil(72 * plan.laps)), 8)
     sign = -1.0 if plan.clockwise else 1.0
@@ -83,6 +87,6 @@ def circle_waypoints(plan: CirclePlan) -> np.ndarray:
     return c + plan.radius_m * np.c_[np.cos(ang), np.sin(ang)]
 
 
-def plan_waypoints(plan: LawnmowerPlan | WaypointsPlan | CirclePlan) -> np.ndarray:
+def plan_waypoints(plan: BaseModel) -> np.ndarray:
     """(K, 2) waypoints of a plan."""
-    return PLANS.get(plan.kind)(plan)
+    return PLANS.get(plan.kind)(plan)  # type: ignore[attr-defined]

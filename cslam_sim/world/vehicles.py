@@ -34,7 +34,7 @@ class VehicleConfig(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     name: str = Field(description="Unique vehicle name (used in outputs).")
-    plan: PlanConfig = Field(description="Survey plan (kind: lawnmower | waypoints | circle).")
+    plan: PlanConfig = Field(description="Survey plan (kind: lawnmower | waypoints | circle).")  # type: ignore[valid-type]
     speed_mps: float = Field(1.5, gt=0, description="Constant speed through water (m/s).")
     altitude_m: float | None = Field(
         None, gt=0, description="Constant altitude over the seabed (m). Exclusive with depth_m."

@@ -1,7 +1,8 @@
 """Ground-truth seabeds: synthetic generators and real gridded bathymetry.
 
 ``build_terrain(cfg, rng) -> Terrain`` builds the scenario's ``terrain:`` section
-(``TerrainConfig``, discriminated on ``kind``); ``TERRAINS`` is the registry of kinds.
+(``TerrainConfig``, validated through ``TERRAINS``, the registry of kinds and their
+parameter models).
 Importing this package registers every kind.
 """
 

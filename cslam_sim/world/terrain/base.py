@@ -10,7 +10,9 @@ holes) with the objects' and walls' tops where they are shallower. The shared ra
 of the imaging sonars is ``cslam_sim.world.raycast.cast_rays(terrain, ...)``.
 
 Each generator module registers a builder ``(cfg, rng, base_dir) -> Terrain`` in
-``TERRAINS`` under its ``kind``; ``build_terrain`` dispatches on ``cfg.kind``.
+``TERRAINS`` under its ``kind`` together with the kind's parameter model (``config.py``);
+``parse_terrain_config`` validates a section through the registry and ``build_terrain``
+dispatches on ``cfg.kind``.
 """
 
 from __future__ import annotations
@@ -22,20 +24,16 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import TypeAdapter, ValidationError
-
 from cslam_sim.core.grid import Grid
+from cslam_sim.core.plugins import plugin_error, validate_plugin
 from cslam_sim.core.registry import Registry
 from cslam_sim.errors import ConfigError
 
 from ..objects import Scene, build_scene
-from .config import TerrainConfig
 
 TerrainBuilder = Callable[[Any, np.random.Generator, Path | None], "Terrain"]
 TERRAINS: Registry[TerrainBuilder] = Registry("terrain")
 """Terrain builders keyed by ``kind`` (``fractal``, ``ripples``, ``grid``, ...)."""
-
-_CONFIG_ADAPTER: TypeAdapter[Any] = TypeAdapter(TerrainConfig)
 
 
 @dataclass(frozen=True, eq=False)  # identity equality: fields hold arrays
@@ -243,29 +241,14 @@ def _sample_bicubic(
 
 
 def parse_terrain_config(data: Mapping[str, Any] | Any, where: str = "terrain") -> Any:
-    """Validate a ``terrain:`` mapping into a ``TerrainConfig``; ``ConfigError`` on bad input."""
-    if not isinstance(data, Mapping):
+    """Validate a ``terrain:`` mapping (or kind string) with its kind's registered model;
+    ``ConfigError`` naming the field on bad input. A validated model passes through."""
+    if not isinstance(data, (Mapping, str)):
         return data
-    if "kind" not in data:
-        raise ConfigError(f"{where}.kind", "missing; one of " + ", ".join(TERRAINS.kinds()))
     try:
-        return _CONFIG_ADAPTER.validate_python(dict(data))
-    except ValidationError as err:
-        first = err.errors()[0]
-        loc = _field_path(first["loc"]) or ("kind" if first["type"] == "union_tag_invalid" else "")
-        raise ConfigError(f"{where}.{loc}" if loc else where, first["msg"]) from None
-
-
-def _field_path(loc: tuple[Any, ...]) -> str:
-    """Dotted field path of a pydantic error location without the union's tag entries
-    (pydantic puts the ``kind`` value at the start and after list indices)."""
-    parts: list[str] = []
-    for n, part in enumerate(loc):
-        is_tag = isinstance(part, str) and part in TERRAINS
-        if is_tag and (n == 0 or isinstance(loc[n - 1], int)):
-            continue
-        parts.append(str(part))
-    return ".".join(parts)
+        return validate_plugin(TERRAINS, dict(data) if isinstance(data, Mapping) else data)
+    except ValueError as exc:
+        raise plugin_error(where, exc) from None
 
 
 def build_terrain(cfg: Any, rng: np.random.Generator, base_dir: Path | None = None) -> Terrain:

@@ -1,6 +1,9 @@
 """Parameter models of the terrain kinds (the scenario's ``terrain:`` section).
 
-``TerrainConfig`` is a pydantic v2 discriminated union on ``kind``. Synthetic kinds share
+Each terrain kind registers with its model in ``TERRAINS`` (``synthetic.py``, ``mosaic.py``)
+and ``TerrainConfig`` validates the section through that registry
+(``cslam_sim.core.plugins.plugin_field``); a mix's ``components`` accept the synthetic
+kinds (``SYNTHETIC_KINDS``) the same way. Synthetic kinds share
 ``SyntheticBase`` (extent, resolution, mean depth, an fBm background with ``relief_m`` and
 ``roughness``, ``seed``, ``origin``); ``grid`` loads real gridded bathymetry. Every kind
 also takes the scene fields of ``SceneFields``: ``objects`` (boulders, boxes, cylinders
@@ -18,6 +21,9 @@ from typing import Annotated, Literal
 
 from pydantic import ConfigDict, Field, model_validator
 
+from cslam_sim.core.plugins import plugin_field
+
+from .base import TERRAINS
 from .scene_config import ObjectConfig, SceneFields, WallConfig  # noqa: F401  (re-exported)
 
 Origin = tuple[float, float] | None
@@ -218,16 +224,11 @@ class CanyonConfig(SyntheticBase):
     )
 
 
-SyntheticConfig = Annotated[
-    PlaneConfig
-    | SineConfig
-    | FractalConfig
-    | RipplesConfig
-    | ReefConfig
-    | SeamountConfig
-    | CanyonConfig,
-    Field(discriminator="kind"),
-]
+SYNTHETIC_KINDS: tuple[str, ...] = ("plane", "sine", "fractal", "ripples", "reef", "seamount", "canyon")
+"""The kinds a mix may hold as components."""
+
+SyntheticConfig = plugin_field(TERRAINS, kinds=SYNTHETIC_KINDS)
+"""One ``components[]`` entry of a mix: a synthetic kind with its parameters."""
 
 _MIX_SHARED = ("extent_m", "resolution_m", "mean_depth_m", "origin", "objects", "walls",
                "seabed_backscatter")
@@ -238,7 +239,7 @@ class MixConfig(SyntheticBase):
 
     kind: Literal["mix"] = Field("mix", description="Terrain kind.")
     relief_m: float = Field(0.0, ge=0, le=5000, description="Extra fBm background range.")
-    components: list[SyntheticConfig] = Field(
+    components: list[SyntheticConfig] = Field(  # type: ignore[valid-type]
         ...,
         min_length=1,
         description="Synthetic components; their height anomalies (depth minus their own mean "
@@ -295,16 +296,5 @@ class GridConfig(SceneFields):
     origin: Origin = Field(None, description=_ORIGIN_DOC)
 
 
-TerrainConfig = Annotated[
-    PlaneConfig
-    | SineConfig
-    | FractalConfig
-    | RipplesConfig
-    | ReefConfig
-    | SeamountConfig
-    | CanyonConfig
-    | MixConfig
-    | GridConfig,
-    Field(discriminator="kind"),
-]
-"""The ``terrain:`` section: one of the kind models, chosen by ``kind``."""
+TerrainConfig = plugin_field(TERRAINS)
+"""The ``terrain:`` section: ``kind`` plus that terrain kind's parameters."""

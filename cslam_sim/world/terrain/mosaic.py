@@ -324,4 +324,4 @@ def _geo(
     return geo
 
 
-TERRAINS.register("grid")(build_grid)
+TERRAINS.register("grid", config=GridConfig)(build_grid)

@@ -249,5 +249,7 @@ def build_synthetic(
     return Terrain(grid=grid, name=cfg.kind, geo=geo)
 
 
-for _kind in (*_FEATURES, "mix"):
-    TERRAINS.register(_kind)(build_synthetic)
+for _kind, _model in (("plane", PlaneConfig), ("sine", SineConfig), ("fractal", FractalConfig),
+                      ("ripples", RipplesConfig), ("reef", ReefConfig), ("seamount", SeamountConfig),
+                      ("canyon", CanyonConfig), ("mix", MixConfig)):
+    TERRAINS.register(_kind, config=_model)(build_synthetic)
