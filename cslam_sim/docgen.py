@@ -3,8 +3,9 @@
 Every key of a scenario file — its dotted path, type, default and description — comes from
 the models themselves (``cslam_sim.scenario.Scenario`` and the sections it nests), so the
 reference cannot drift from what ``validate`` accepts. Plug-in sections (terrain, plans,
-sensors, codec, channel, MAC, ...) are discriminated on ``kind``; each kind gets its own
-table.
+sensors, codec, channel, sound speed, MAC, front-end) are validated through their registry
+(``cslam_sim.core.plugins.plugin_field``); every kind registered when the document is made
+gets its own table (kinds sharing one model, like the front-ends, share one table).
 
     python -m cslam_sim.docgen            # rewrite the generated part of docs/scenario.md
     python -m cslam_sim.docgen --check    # exit 1 if it is out of date
@@ -49,6 +50,22 @@ def _models_in(annotation: Any) -> list[type[BaseModel]]:
     return []
 
 
+def _field_models(field: Any) -> list[type[BaseModel]]:
+    """The models a field may hold: a plug-in field's registered models (pydantic keeps a
+    top-level ``Annotated``'s markers in ``field.metadata``), else those of its annotation."""
+    family = next((m for m in field.metadata if isinstance(m, PluginFamily)), None)
+    if family is not None:
+        return family.models()
+    return _models_in(field.annotation)
+
+
+def _field_type_name(field: Any) -> str:
+    models = _field_models(field)
+    if any(isinstance(m, PluginFamily) for m in field.metadata):
+        return "section (by `kind`)" if len(models) > 1 else "section"
+    return _type_name(field.annotation)
+
+
 def _is_list(annotation: Any) -> bool:
     origin = typing.get_origin(annotation)
     if origin is typing.Annotated:
@@ -62,6 +79,8 @@ def _type_name(annotation: Any) -> str:
     origin = typing.get_origin(annotation)
     args = typing.get_args(annotation)
     if origin is typing.Annotated:
+        if any(isinstance(m, PluginFamily) for m in annotation.__metadata__):
+            return "section (by `kind`)" if len(_models_in(annotation)) > 1 else "section"
         return _type_name(args[0])
     if origin is typing.Literal:
         return " \\| ".join(f"`{a}`" if isinstance(a, str) else str(a) for a in args)
@@ -112,7 +131,41 @@ def _kind_of(model: type[BaseModel]) -> str | None:
     return str(f.default) if f.default not in (None, PydanticUndefined, "") else None
 
 
-def _sections(model: type[BaseModel], path: str, out: list[tuple[str, type[BaseModel]]]) -> None:
+def _family_of(annotation: Any, metadata: list[Any]) -> PluginFamily | None:
+    """The plug-in family marker of a field (top level or inside ``list[...]``)."""
+    found = next((m for m in metadata if isinstance(m, PluginFamily)), None)
+    if found is not None:
+        return found
+    for a in (annotation, *typing.get_args(annotation)):
+        if typing.get_origin(a) is typing.Annotated:
+            found = next((m for m in a.__metadata__ if isinstance(m, PluginFamily)), None)
+            if found is not None:
+                return found
+    return None
+
+
+def _kind_note(family: PluginFamily, model: type[BaseModel]) -> str:
+    """One line on the kinds served by ``model``: shared kinds, aliases (with the values a
+    preset alias fixes) and whether it is the default kind."""
+    reg = family.registry
+    kinds = [k for k in reg.registered() if k in family.allowed() and reg.config(k) is model]
+    parts: list[str] = []
+    if len(kinds) > 1:
+        parts.append("Kinds: " + ", ".join(f"`{k}`" for k in kinds) + " (same keys).")
+    aliases = []
+    for alias, kind in sorted(reg.aliases().items()):
+        if kind in kinds:
+            fixed = ", ".join(f"`{k}: {v}`" for k, v in reg.preset(alias).items())
+            aliases.append(f"`{alias}` = `{kind}`" + (f" with {fixed}" if fixed else ""))
+    if aliases:
+        parts.append("Aliases: " + "; ".join(aliases) + ".")
+    if family.default_kind in kinds:
+        parts.append(f"A section without `kind` is a `{family.default_kind}`.")
+    return " ".join(parts)
+
+
+def _sections(model: type[BaseModel], path: str, out: list[tuple[str, type[BaseModel]]],
+              notes: dict[str, str]) -> None:
     out.append((path, model))
     if any(m is model for _, m in out[:-1]):
         return  # documented already: the table says "same keys as ..."
@@ -120,18 +173,28 @@ def _sections(model: type[BaseModel], path: str, out: list[tuple[str, type[BaseM
         sub = f"{path}.{name}" if path else name
         if _is_list(field.annotation):
             sub += "[]"
-        for m in _models_in(field.annotation):
-            kind = _kind_of(m) if len(_models_in(field.annotation)) > 1 else None
-            _sections(m, f"{sub} (kind: {kind})" if kind else sub, out)
+        models = _field_models(field)
+        family = _family_of(field.annotation, field.metadata)
+        for m in models:
+            kind = _kind_of(m) if len(models) > 1 else None
+            at = f"{sub} (kind: {kind})" if kind else sub
+            if family is not None:
+                notes[at] = _kind_note(family, m)
+            _sections(m, at, out, notes)
+
+
+def _walk() -> tuple[list[tuple[str, type[BaseModel]]], dict[str, str]]:
+    from cslam_sim.scenario import Scenario
+
+    out: list[tuple[str, type[BaseModel]]] = []
+    notes: dict[str, str] = {}
+    _sections(Scenario, "", out, notes)
+    return out, notes
 
 
 def scenario_sections() -> list[tuple[str, type[BaseModel]]]:
     """``(path, model)`` for the scenario and every section it nests, in document order."""
-    from cslam_sim.scenario import Scenario
-
-    out: list[tuple[str, type[BaseModel]]] = []
-    _sections(Scenario, "", out)
-    return out
+    return _walk()[0]
 
 
 def documented_keys() -> list[str]:
@@ -144,7 +207,8 @@ def render_scenario_keys() -> str:
     """The markdown tables of every key."""
     lines: list[str] = []
     first: dict[type[BaseModel], str] = {}
-    for path, model in scenario_sections():
+    sections, notes = _walk()
+    for path, model in sections:
         title = f"`{path}`" if path else "Top level"
         lines += [f"### {title}", ""]
         if model in first:
@@ -154,10 +218,12 @@ def render_scenario_keys() -> str:
         doc = (model.__doc__ or "").strip().split("\n\n")[0].replace("``", "`")
         if doc:
             lines += [" ".join(doc.split()), ""]
+        if notes.get(path):
+            lines += [notes[path], ""]
         lines += ["| key | type | default | meaning |", "|---|---|---|---|"]
         for name, field in model.model_fields.items():
             desc = (field.description or "").replace("``", "`").replace("|", "\\|").replace("\n", " ")
-            lines.append(f"| `{name}` | {_type_name(field.annotation)} | {_default(field)} | {desc} |")
+            lines.append(f"| `{name}` | {_field_type_name(field)} | {_default(field)} | {desc} |")
         lines.append("")
     return "\n".join(lines)
 

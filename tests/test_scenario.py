@@ -57,7 +57,8 @@ def test_unknown_key_top_level_and_nested():
 def test_wrong_type_and_unknown_kind():
     assert err_of(small(duration_s="long")).startswith("duration_s: ")
     msg = err_of(small(terrain={"kind": "moon"}))
-    assert msg.startswith("terrain: unknown kind 'moon'")
+    assert msg.startswith("terrain.kind: unknown terrain kind 'moon'; known: ")
+    assert "fractal" in msg and "grid" in msg
 
 
 def test_duplicate_vehicle_and_bad_server():

@@ -127,7 +127,7 @@ def test_cli_set_applies_last_and_can_collapse_runs(tmp_path):
     ({"grid": {"x": {"set": "comms.map_loss", "values": [0.1]}}}, "grid.x.set", "list of key paths"),
     ({"grid": {"x": {"paths": ["a"], "values": [0.1]}}}, "grid.x", "long form"),
     ({"grid": {"comms.map_loss": [0.5, 1.5]}}, "run (base, comms.map_loss=1.5, seed 1): comms.map_loss", "<= 1"),
-    ({"variants": {"bad": ["codec.kind=nope"]}}, "run (bad, seed 1): codec", "unknown kind 'nope'"),
+    ({"variants": {"bad": ["codec.kind=nope"]}}, "run (bad, seed 1): codec.kind", "unknown codec kind 'nope'"),
     ({"variants": {"bad": ["vehicles.*.speed_mps=0"]}}, "run (bad, seed 1): vehicles.0.speed_mps", "> 0"),
     ({"set": ["terrain.*.x=1"]}, "set: terrain.*", "non-empty list"),
     ({"variants": {"a": [], "b": ["codec.kind=ido"]}}, "run (b, seed 1)", "same scenario as run (a, seed 1)"),

@@ -19,7 +19,8 @@ from typing import Any
 
 from pydantic import BaseModel
 
-from cslam_sim.codecs import ido, jpeg, jpeg2000, pca, png, quadtree, sgp  # noqa: F401  (register the codecs)
+# register the codecs, in the paper's Table I order (the order docs/scenario.md lists them in)
+from cslam_sim.codecs import png, jpeg, jpeg2000, sgp, quadtree, pca, ido  # noqa: F401, I001
 from cslam_sim.codecs.base import CODECS, Codec
 from cslam_sim.codecs.ido import IdoParams
 from cslam_sim.codecs.pca import PcaParams

@@ -53,13 +53,15 @@ class PluginFamily:
     """The kind of a section written without ``kind``."""
 
     def allowed(self) -> list[str]:
-        """The canonical kinds this field accepts, in kind order."""
+        """The canonical kinds this field accepts, sorted."""
         return [k for k in self.registry.kinds() if self.kinds is None or k in self.kinds]
 
     def models(self) -> list[type]:
-        """The parameter models of the accepted kinds, in kind order."""
+        """The parameter models of the accepted kinds, in registration order."""
         out: list[type] = []
-        for kind in self.allowed():
+        for kind in self.registry.registered():
+            if self.kinds is not None and kind not in self.kinds:
+                continue
             try:
                 model = self.registry.config(kind)
             except KeyError:

@@ -87,7 +87,12 @@ class Registry(Generic[T]):
         return dict(self._presets.get(name, {}))
 
     def kinds(self) -> list[str]:
+        """The kinds, sorted."""
         return sorted(self._items)
+
+    def registered(self) -> list[str]:
+        """The kinds in registration order (the order plug-in modules list them in)."""
+        return list(self._items)
 
     def aliases(self) -> dict[str, str]:
         """Every alias (plain or preset) with the kind it names."""
