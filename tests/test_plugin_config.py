@@ -119,7 +119,7 @@ def test_codec_presets_resolve() -> None:
 
 def test_cli_exit_2_on_a_preset_conflict() -> None:
     res = subprocess.run([sys.executable, "-m", "cslam_sim", "validate", str(DEFAULT), "--set", "codec.kind=pca-f",
-                          "--set", "codec.third=3"], capture_output=True, text=True, cwd=ROOT, timeout=300)
+                          "--set", "codec.third=3"], check=False, capture_output=True, text=True, cwd=ROOT, timeout=300)
     assert res.returncode == 2 and "Traceback" not in res.stderr
     assert res.stderr.strip() == "error: codec.third: kind `pca-f` means third all"
 
@@ -218,3 +218,11 @@ def test_every_shipped_kind_has_a_parameter_model() -> None:
             model = registry.config(kind)
             assert issubclass(model, BaseModel), (registry.family, kind)
             assert kind in typing.get_args(model.model_fields["kind"].annotation), (registry.family, kind)
+
+
+def test_a_bare_kind_string_is_that_kinds_defaults() -> None:
+    sc = load_scenario(DEFAULT, overrides=["codec=png", "comms.mac=tdma", "comms.modem.preset=janus",
+                                           "comms.channel=snr"])
+    assert sc.codec.kind == "png" and sc.comms.mac == TdmaConfig()
+    # the modem preset still sets the snr channel's band when the channel is a bare kind
+    assert sc.comms.channel.kind == "snr" and sc.comms.channel.frequency_khz == 11.52

@@ -20,7 +20,7 @@ from typing import Any
 from pydantic import BaseModel
 
 # register the codecs, in the paper's Table I order (the order docs/scenario.md lists them in)
-from cslam_sim.codecs import png, jpeg, jpeg2000, sgp, quadtree, pca, ido  # noqa: F401, I001
+from cslam_sim.codecs import png, jpeg, jpeg2000, sgp, quadtree, pca, ido  # noqa: F401  # isort: skip
 from cslam_sim.codecs.base import CODECS, Codec
 from cslam_sim.codecs.ido import IdoParams
 from cslam_sim.codecs.pca import PcaParams

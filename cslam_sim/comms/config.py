@@ -378,6 +378,8 @@ class CommsConfig(_Model):
         if not isinstance(data, dict):
             return data
         modem, channel = data.get("modem"), data.get("channel")
+        if isinstance(channel, str):
+            channel = {"kind": channel}  # a bare kind (``channel: snr``)
         name = modem.get("preset") if isinstance(modem, dict) else None
         preset = MODEM_PRESETS.get(name) if isinstance(name, str) else None
         if preset is None or not isinstance(channel, dict) or channel.get("kind") != "snr":

@@ -6,7 +6,7 @@ parameter models).
 Importing this package registers every kind.
 """
 
-from . import synthetic, mosaic  # noqa: F401, I001  (registers the kinds; synthetic ones first)
+from . import synthetic, mosaic  # noqa: F401  # isort: skip  (registers the kinds; synthetic ones first)
 from .base import TERRAINS, Terrain, build_terrain, parse_terrain_config
 from .config import GridConfig, MixConfig, SyntheticBase, TerrainConfig
 

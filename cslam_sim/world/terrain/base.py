@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
+
 from cslam_sim.core.grid import Grid
 from cslam_sim.core.plugins import plugin_error, validate_plugin
 from cslam_sim.core.registry import Registry
