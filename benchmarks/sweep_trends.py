@@ -10,9 +10,13 @@ only: its seabeds, vehicles and MATLAB timings are not ours, so the *direction* 
 trend is what is compared, not the value. Which of our metrics stands for the paper's is
 in docs/metrics.md and docs/sweeps.md.
 
-packet_loss (Section VIII-D, Fig. 13; consistency error = ``consistency_cbee_m``):
-IDO at 40 % loss <= 1.15x its 0 % value; IDO within 10 % of PNG at 20 % and 60 %; PCA-S
-and SGP worse than IDO at every loss <= 60 %; ID the highest server CPU per fused submap.
+packet_loss (Section VIII-D, Fig. 13): IDO at 40 % loss <= 1.15x its 0 % value; IDO within
+10 % of PNG at 20 % and 60 %; PCA-S and SGP worse than IDO at every loss <= 60 %; ID the
+highest server CPU per fused submap. The consistency error is the consistency-based error
+(CBEE) of the maps the server holds, ``server_map.consistency_cbee_m`` (the paper's
+population: its consistency error carries each codec's restoration error, so it is
+computed on the restored maps); the same checks on the re-navigated map of every raw
+sounding, ``consistency_cbee_m``, follow.
 dr_noise (Section VIII-E, Figs. 17-18): the loop-closure inlier rate falls from DR noise
 0.01 to 0.05 for every codec.
 """
@@ -31,7 +35,8 @@ sys.path.insert(0, str(ROOT))
 
 from cslam_sim.experiments.report import SERVER_CPU, add_derived, read_runs  # noqa: E402
 
-CONSISTENCY = "consistency_cbee_m"
+CONSISTENCY = "server_map.consistency_cbee_m"
+RENAVIGATED = "consistency_cbee_m"
 INLIER_RATE = "loop_closures.inlier_rate"
 LOSS = "comms.map_loss"
 NOISE = "dr_noise"
@@ -62,27 +67,27 @@ def fmt(x: float) -> str:
     return "nan" if not np.isfinite(x) else f"{x:.3f}"
 
 
-def packet_loss(df: pd.DataFrame) -> list[str]:
-    out = ["## Packet loss (Fig. 13): consistency error `consistency_cbee_m`, m", ""]
+def packet_loss(df: pd.DataFrame, metric: str = CONSISTENCY, timing: bool = True) -> list[str]:
+    out = [f"## Packet loss (Fig. 13): consistency error `{metric}`, m", ""]
     variants = [v for v in ("png", "ido", "id", "pca-f", "pca-s", "sgp") if v in set(df["variant"])]
     losses = sorted(pd.to_numeric(df[LOSS]).unique())
     out += ["| loss | " + " | ".join(variants) + " |", "|---|" + "---|" * len(variants)]
     for loss in losses:
         vals = []
         for v in variants:
-            c = cell(df, v, **{LOSS: loss})[CONSISTENCY]
+            c = cell(df, v, **{LOSS: loss})[metric]
             vals.append(f"{c.mean():.3f} ± {c.std():.3f} ({len(c)})")
         out.append(f"| {loss:g} | " + " | ".join(vals) + " |")
     out += ["", "Paper (Antarctica, DR noise 0.05; MATLAB): at 20 % loss SGP 12.45, PCA-S 13.00, "
             "PCA-F 7.14, ID 6.90, IDO 6.89, PNG 6.63 m; at 60 % PCA-F 8.01, ID 7.53, IDO 7.33, PNG 7.26 m.", ""]
     checks = []
-    ido0, ido40 = cell(df, "ido", **{LOSS: 0.0})[CONSISTENCY], cell(df, "ido", **{LOSS: 0.4})[CONSISTENCY]
+    ido0, ido40 = cell(df, "ido", **{LOSS: 0.0})[metric], cell(df, "ido", **{LOSS: 0.4})[metric]
     r, n, per = paired_ratio(ido40, ido0)
     m = ido40.mean() / ido0.mean()
-    checks.append((f"IDO at 40 % loss ≤ 1.15× its 0 % value", m <= 1.15,
+    checks.append(("IDO at 40 % loss ≤ 1.15× its 0 % value", m <= 1.15,
                    f"means {ido40.mean():.3f} / {ido0.mean():.3f} = {m:.3f}; paired mean {fmt(r)} over {n} seeds {per}"))
     for loss in (0.2, 0.6):
-        ido, png = cell(df, "ido", **{LOSS: loss})[CONSISTENCY], cell(df, "png", **{LOSS: loss})[CONSISTENCY]
+        ido, png = cell(df, "ido", **{LOSS: loss})[metric], cell(df, "png", **{LOSS: loss})[metric]
         m = ido.mean() / png.mean()
         r, n, per = paired_ratio(ido, png)
         paper = PAPER_FIG13[loss]["ido"] / PAPER_FIG13[loss]["png"]
@@ -94,12 +99,12 @@ def packet_loss(df: pd.DataFrame) -> list[str]:
             continue
         worse, parts = True, []
         for loss in [x for x in losses if x <= 0.6 + 1e-9]:
-            o, i = cell(df, other, **{LOSS: loss})[CONSISTENCY], cell(df, "ido", **{LOSS: loss})[CONSISTENCY]
+            o, i = cell(df, other, **{LOSS: loss})[metric], cell(df, "ido", **{LOSS: loss})[metric]
             worse &= bool(o.mean() > i.mean())
             r, n, _ = paired_ratio(o, i)
             parts.append(f"{loss:g}: {o.mean():.3f} vs {i.mean():.3f} (paired {fmt(r)}, {n})")
         checks.append((f"{other.upper()} worse than IDO at every loss ≤ 60 %", worse, "; ".join(parts)))
-    if SERVER_CPU in df.columns:
+    if timing and SERVER_CPU in df.columns:
         highest, parts = True, []
         for loss in losses:
             means = {v: cell(df, v, **{LOSS: loss})[SERVER_CPU].mean() for v in variants}
@@ -156,7 +161,8 @@ def main(argv: list[str] | None = None) -> int:
     if NOISE in axes:
         lines += dr_noise(df)
     elif LOSS in axes:
-        lines += packet_loss(df)
+        lines += packet_loss(df) + ["", "The same checks on the re-navigated map:", ""]
+        lines += packet_loss(df, RENAVIGATED, timing=False)
     else:
         print("no comms.map_loss or dr_noise axis: nothing to check", file=sys.stderr)
         return 2

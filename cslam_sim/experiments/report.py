@@ -46,9 +46,13 @@ class ReportMetric:
 
 
 REPORT_METRICS = (
-    ReportMetric("consistency_cbee_m", "consistency error, CBEE (m)",
-                 "Consistency-based error of the estimate's map (Roman & Singh 2006): the "
-                 "paper's consistency error (Fig. 13a); docs/metrics.md."),
+    ReportMetric("server_map.consistency_cbee_m", "server map consistency error, CBEE (m)",
+                 "Consistency-based error (Roman & Singh 2006, the paper's consistency error) "
+                 "of the maps the server holds (its own and the codec-restored ones, at its "
+                 "optimised anchors): the paper's population (Fig. 13a); docs/sweeps.md."),
+    ReportMetric("consistency_cbee_m", "re-navigated consistency error, CBEE (m)",
+                 "The same error over every vehicle's raw soundings placed with the estimate "
+                 "(lost submaps included, no codec error)."),
     ReportMetric("consistency_error_m", "plane-fit consistency (m)",
                  "Roman & Singh (2005) surface variance of the estimate's map: the project's "
                  "earlier consistency score, not the paper's (docs/metrics.md)."),
