@@ -62,6 +62,10 @@ def test_killed_writer_store_opens_at_last_commit_and_exports(tmp_path, capsys):
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     assert proc.returncode == -signal.SIGKILL
+    # the writer went on while we read: its last complete report is still in the pipe
+    for line in proc.stdout:
+        if line.endswith("\n"):
+            committed = int(line)
     assert side_files(path)  # killed mid-run: the write-ahead log is still there
     with open_store(path) as store:
         n = len(store)
