@@ -1,6 +1,6 @@
 """Back-end benchmark on GTSAM's shipped ``w10000.graph`` with random outlier closures.
 
-Issue 5 target: with 10 % random outlier loop closures added, the GNC-TLS back-end's
+Target: with 10 % random outlier loop closures added, the GNC-TLS back-end's
 position RMSE against the outlier-free optimum is ≤ 0.05 graph units and ≥ 95 % of the
 outliers get weight < 0.5.
 

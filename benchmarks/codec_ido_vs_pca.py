@@ -1,4 +1,4 @@
-"""ID(O) vs the PCA baselines at equal numbers of third elements (Table III style, issue 3
+"""ID(O) vs the PCA baselines at equal numbers of third elements (Table III style
 targets): MSE ratio of ID(O) to PCA (paper protocol), PCA-smooth and PCA-plus1 (byte
 matched), and packet sizes, on mission submaps (``codec_ido_timing.mission_grids``).
 

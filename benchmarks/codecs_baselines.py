@@ -4,7 +4,7 @@ Run:  /work/venv/bin/python benchmarks/codecs_baselines.py [--submaps N] [--out 
 
 Submaps come from the default scenario's mission (``experiments.codec_bench.submap_grids``,
 first ``--submaps`` of a 2400 s run, 5 m cells). For each codec setting it reports the
-median payload bytes, the mean CR (cells × 4 B / payload, CONTRACT §7), the mean MSE over
+median payload bytes, the mean CR (cells × 4 B / payload, docs/codecs.md), the mean MSE over
 covered cells and the median encode / decode wall time. Writes
 ``results/codecs_baselines/baselines.csv`` and ``baselines.md``. The full compression
 benchmark (every metric, Table I sweeps, ≥ 100 submaps) is ``cslam-sim codecs``.

@@ -1,4 +1,4 @@
-"""Frame-event throughput of the acoustic network simulator (issue 4 target: >= 1e5/s).
+"""Frame-event throughput of the acoustic network simulator (target: >= 1e5/s).
 
 A busy 10-node network (nodes on a 3 km grid, protocol channel with the paper's
 p_detection = p_decoding = 0.8, CSMA, 200 bps, 0.2 s preamble): every node offers

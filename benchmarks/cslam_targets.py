@@ -76,7 +76,7 @@ def main() -> None:
     ideal.update(load("codecs"))
     if "ido" in ideal and "clean" not in outl:
         outl = {"clean": ideal["ido"], **outl}
-    lines = ["# CSLAM targets (issue 5)", "",
+    lines = ["# CSLAM targets", "",
              "Default scenario (3 AUVs, 80 min, DR noise 0.05), mean over seeds. Regenerate with the",
              "commands in `benchmarks/cslam_targets.py`.", ""]
     checks = []

@@ -1,5 +1,5 @@
 """Front-end time per submap along a 4-hour mission: Shape BoW (ttt) vs the GA
-baseline's brute-force ellipse search (issue 5 "Scaling" target).
+baseline's brute-force ellipse search.
 
     python benchmarks/frontend_scaling.py [--hours 4] [--frontends ttt ga]
 

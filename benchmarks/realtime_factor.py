@@ -1,4 +1,4 @@
-"""Realtime factor of the default scenario's DR + MBES + submapping (issue 2 benchmark).
+"""Realtime factor of the default scenario's DR + MBES + submapping.
 
 Runs the mission engine only (no network, no server) on one core and reports simulated
 seconds per wall second. Target: >= 200x.

@@ -1,6 +1,6 @@
 """Peer comparison: our TEASER-style solver vs Open3D's RANSAC on the same correspondences.
 
-Issue 5 target: "on the same correspondences, the TEASER-style solver is at least as
+Target: "on the same correspondences, the TEASER-style solver is at least as
 accurate as open3d's ``registration_ransac_based_on_correspondence`` and degrades less
 when the inlier share drops".
 

@@ -1,6 +1,6 @@
 # cslam_sim default scenario: three AUVs survey a 3 km x 3 km synthetic seabed with
 # crossing lawnmower patterns for 80 minutes; auv1 is the server. DR noise level 0.05
-# (ID(O) paper eq. 22, CONTRACT §2). Codec, channel and server use the contract defaults:
+# (ID(O) paper eq. 22, docs/scenario.md). Codec, channel and server use the documented defaults:
 # IDO over a 200 bps protocol channel with p_detection = p_decoding = 0.8, CSMA, link
 # mode none, TTT front-end with the GNC-TLS back-end.
 name: default

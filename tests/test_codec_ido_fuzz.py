@@ -1,4 +1,4 @@
-"""Honest bytes for ID(O) (issue 3 item 6): any byte string either raises DecodeError or
+"""Honest bytes for ID(O): any byte string either raises DecodeError or
 decodes to a grid of the declared shape — never another exception. Thousands of
 hypothesis cases (derandomized): random bytes, random bytes behind a valid header,
 truncations, bit flips anywhere in the header/sub-header and byte edits in the body."""

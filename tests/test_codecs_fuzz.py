@@ -1,4 +1,4 @@
-"""Honest bytes (issue 3 item 6): for every registered codec, any byte string either
+"""Honest bytes: for every registered codec, any byte string either
 raises ``DecodeError`` or decodes to a grid of the shape its header declares — never
 another exception. Every strict prefix of a valid payload raises ``DecodeError``.
 

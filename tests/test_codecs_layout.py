@@ -1,5 +1,5 @@
 """Packet layouts equal their documentation; PCA byte-matching with ID(O); PCA basis,
-selection and variants; SGP and quad-tree specifics (issue 3 items 4 and 6)."""
+selection and variants; SGP and quad-tree specifics."""
 
 from __future__ import annotations
 

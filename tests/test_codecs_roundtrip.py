@@ -1,4 +1,4 @@
-"""Round trips of every registered codec (issue 3 items 4–6, "Tests" paragraph).
+"""Round trips of every registered codec.
 
 One parametrized round trip runs over every codec kind in ``CODECS`` (plus the PCA and
 ID(O) modes): the payload decodes in a fresh context to a grid with the same shape,

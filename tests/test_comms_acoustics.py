@@ -1,4 +1,4 @@
-"""Oracle values of the acoustics formulas (issue 4): absorption, sound speed, noise, BER."""
+"""Oracle values of the acoustics formulas: absorption, sound speed, noise, BER."""
 
 import math
 

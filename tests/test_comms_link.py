@@ -1,4 +1,4 @@
-"""Link layer: Reed-Solomon erasure code, ARQ, reassembly, queue bound (issue 4)."""
+"""Link layer: Reed-Solomon erasure code, ARQ, reassembly, queue bound."""
 
 import itertools
 

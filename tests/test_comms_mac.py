@@ -1,4 +1,4 @@
-"""MAC oracles: pure ALOHA throughput, TDMA without collisions, CSMA, half-duplex (issue 4)."""
+"""MAC oracles: pure ALOHA throughput, TDMA without collisions, CSMA, half-duplex."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""Statistical oracles of the probabilistic channels (issue 4)."""
+"""Statistical oracles of the probabilistic channels."""
 
 
 import numpy as np

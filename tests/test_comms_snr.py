@@ -1,4 +1,4 @@
-"""The ``snr`` channel: sonar equation, CRC-caught bit errors, SINR interference (issue 4)."""
+"""The ``snr`` channel: sonar equation, CRC-caught bit errors, SINR interference."""
 
 import math
 

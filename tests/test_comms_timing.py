@@ -1,4 +1,4 @@
-"""Exact timing, propagation, the ideal channel and the packets.csv contract (issue 4)."""
+"""Exact timing, propagation, the ideal channel and the packets.csv contract."""
 
 import csv
 import math

@@ -1,4 +1,4 @@
-"""End-to-end CSLAM on a short two-vehicle mission (issue 5 tests)."""
+"""End-to-end CSLAM on a short two-vehicle mission."""
 
 from __future__ import annotations
 

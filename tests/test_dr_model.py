@@ -1,4 +1,4 @@
-"""Dead reckoning matches its model (CONTRACT §2, ID(O) eq. 22)."""
+"""Dead reckoning matches its model (docs/scenario.md, ID(O) eq. 22)."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""IDW gridding (issue 2 tests)."""
+"""IDW gridding."""
 
 import numpy as np
 

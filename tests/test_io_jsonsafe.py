@@ -1,4 +1,4 @@
-"""Strict JSON for metrics.json (CONTRACT.md §6): no NaN, numpy converted, order kept."""
+"""Strict JSON for metrics.json (docs/outputs.md): no NaN, numpy converted, order kept."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""map.tif GeoTIFF (CONTRACT.md §4): round trip, north-up rows in the file, georeferencing."""
+"""map.tif GeoTIFF (docs/outputs.md): round trip, north-up rows in the file, georeferencing."""
 
 from __future__ import annotations
 

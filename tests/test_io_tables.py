@@ -1,4 +1,4 @@
-"""CSV tables (CONTRACT.md §4): exact headers, cell formatting, determinism."""
+"""CSV tables (docs/outputs.md): exact headers, cell formatting, determinism."""
 
 from __future__ import annotations
 
@@ -20,11 +20,11 @@ from cslam_sim.io.tables import (
     write_trajectories_csv,
 )
 
-CONTRACT_TRAJ = ("vehicle, t_s, x_true_m, y_true_m, yaw_true_rad, x_dr_m, y_dr_m, "
+EXPECTED_TRAJ = ("vehicle, t_s, x_true_m, y_true_m, yaw_true_rad, x_dr_m, y_dr_m, "
                  "yaw_dr_rad, x_est_m, y_est_m, yaw_est_rad")
-CONTRACT_PACKETS = ("t_tx_s, t_rx_s, src, dst, msg_id, frame_idx, kind, bytes, range_m, "
+EXPECTED_PACKETS = ("t_tx_s, t_rx_s, src, dst, msg_id, frame_idx, kind, bytes, range_m, "
                     "delivered, cause")
-CONTRACT_LC = ("t_s, vehicle_a, submap_a, vehicle_b, submap_b, kind, score, accepted, dx_m, "
+EXPECTED_LC = ("t_s, vehicle_a, submap_a, vehicle_b, submap_b, kind, score, accepted, dx_m, "
                "dy_m, dyaw_rad, true_dx_m, true_dy_m, true_dyaw_rad, true_inlier, gnc_weight")
 
 
@@ -33,9 +33,9 @@ def _header(path: Path) -> str:
 
 
 @pytest.mark.parametrize("columns, contract", [
-    (TRAJECTORY_COLUMNS, CONTRACT_TRAJ),
-    (PACKET_COLUMNS, CONTRACT_PACKETS),
-    (LOOP_CLOSURE_COLUMNS, CONTRACT_LC),
+    (TRAJECTORY_COLUMNS, EXPECTED_TRAJ),
+    (PACKET_COLUMNS, EXPECTED_PACKETS),
+    (LOOP_CLOSURE_COLUMNS, EXPECTED_LC),
 ], ids=["trajectories", "packets", "loop_closures"])
 def test_column_lists_match_contract(columns, contract) -> None:
     assert list(columns) == contract.split(", ")
@@ -45,9 +45,9 @@ def test_empty_tables_have_exact_headers(tmp_path: Path) -> None:
     write_packets_csv(tmp_path / "packets.csv", [])
     write_loop_closures_csv(tmp_path / "loop_closures.csv", [])
     write_trajectories_csv(tmp_path / "trajectories.csv", [])
-    assert _header(tmp_path / "packets.csv") == CONTRACT_PACKETS.replace(", ", ",")
-    assert _header(tmp_path / "loop_closures.csv") == CONTRACT_LC.replace(", ", ",")
-    assert _header(tmp_path / "trajectories.csv") == CONTRACT_TRAJ.replace(", ", ",")
+    assert _header(tmp_path / "packets.csv") == EXPECTED_PACKETS.replace(", ", ",")
+    assert _header(tmp_path / "loop_closures.csv") == EXPECTED_LC.replace(", ", ",")
+    assert _header(tmp_path / "trajectories.csv") == EXPECTED_TRAJ.replace(", ", ",")
     assert (tmp_path / "packets.csv").read_text().count("\n") == 1
 
 

@@ -1,4 +1,4 @@
-"""TUM trajectory files (CONTRACT.md §4): round trip, yaw ↔ quaternion, format errors."""
+"""TUM trajectory files (docs/outputs.md): round trip, yaw ↔ quaternion, format errors."""
 
 from __future__ import annotations
 
@@ -61,7 +61,7 @@ def test_quaternion_yaw_helpers_agree_across_the_circle() -> None:
 
 def test_evo_ape_rmse_equals_position_rmse(tmp_path: Path) -> None:
     """Cross-check with evo itself: evo_ape (translation, no alignment) on our TUM files
-    equals ``position_rmse`` with the no-estimate rows left out (CONTRACT.md §6)."""
+    equals ``position_rmse`` with the no-estimate rows left out (docs/outputs.md)."""
     file_interface = pytest.importorskip("evo.tools.file_interface")
     from evo.core import metrics, sync
 

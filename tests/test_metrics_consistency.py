@@ -1,4 +1,4 @@
-"""Roman & Singh consistency error (CONTRACT.md §8): zero for a consistent map, growing
+"""Roman & Singh consistency error (docs/metrics.md): zero for a consistent map, growing
 with misregistration, only multi-submap bins counted, equal to a direct per-bin fit."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Fused DEM scores (CONTRACT.md §6): map error vs truth, signed error grid, coverage."""
+"""Fused DEM scores (docs/outputs.md): map error vs truth, signed error grid, coverage."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""ATE (CONTRACT.md §6): position RMSE without alignment, averaged over vehicles."""
+"""ATE (docs/outputs.md): position RMSE without alignment, averaged over vehicles."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Submap-pair registration end to end (issue 5 "Tests"): terrain gradient features →
+"""Submap-pair registration end to end: terrain gradient features →
 mutual-nearest-neighbour matches → TEASER-style solver (no initial guess) → overlap-MSE
 verification, on noisy 50-70 % overlapping submap grids cropped, rotated (±30°) and
 resampled at 5 m from a true terrain."""

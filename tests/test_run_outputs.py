@@ -1,4 +1,4 @@
-"""End-to-end run: the files and keys of CONTRACT §4/§6, exit codes, determinism."""
+"""End-to-end run: the files and keys of docs/outputs.md, exit codes, determinism."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Scenario validation: every bad input names its field (issue 2 item 2)."""
+"""Scenario validation: every bad input names its field."""
 
 import json
 import subprocess

@@ -1,4 +1,4 @@
-"""Submap building: anchors, frames, break criteria (issue 2 item 6; Roman & Singh §IV-B)."""
+"""Submap building: anchors, frames, break criteria (Roman & Singh §IV-B)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-# Issue 5: the weaker codecs in the CSLAM loop (channel ideal), five seeds.
+# The weaker codecs in the CSLAM loop (channel ideal), five seeds.
 #   cslam-sim sweep benchmarks/cslam/codecs.sweep.yaml --out results/cslam/codecs --workers 2
 scenario: ../../scenarios/default.yaml
 seeds: [1, 2, 3, 4, 5]

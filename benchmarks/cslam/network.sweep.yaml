@@ -1,4 +1,4 @@
-# Issue 5 targets over the default 200 bps protocol channel (the paper's VIII-C setting).
+# Targets over the default 200 bps protocol channel (the paper's VIII-C setting).
 #   cslam-sim sweep benchmarks/cslam/network.sweep.yaml --out results/cslam/network --workers 2
 scenario: ../../scenarios/default.yaml
 seeds: [1, 2, 3, 4, 5]
