@@ -1,15 +1,15 @@
 # DR noise study, the part behind the paper's inlier-rate trend (Fig. 18a: no packet
-# loss): dr_noise.yaml's loss-0 runs of seeds 1-3. They are the same runs (same resolved
+# loss): dr_noise.yaml's loss-0 runs of seeds 1-5. They are the same runs (same resolved
 # scenario and seed, so the same run_id), so running dr_noise.yaml into the same folder
-# afterwards reuses them and adds 40 % loss and seeds 4-10.
+# afterwards reuses them and adds 40 % loss and seeds 6-10.
 #
 #   cslam-sim sweep scenarios/sweeps/dr_noise_quick.yaml --out results/sweeps/dr_noise --workers 2
 #   cslam-sim sweep scenarios/sweeps/dr_noise.yaml --out results/sweeps/dr_noise --workers 2  # the rest
 #   cslam-sim report results/sweeps/dr_noise
 #
-# 6 codecs x 5 noise levels x 3 seeds = 90 runs of the default mission.
+# 6 codecs x 5 noise levels x 5 seeds = 150 runs of the default mission.
 scenario: ../default.yaml
-seeds: {start: 1, count: 3}
+seeds: {start: 1, count: 5}
 set: [terrain.seed=1, comms.channel.kind=ideal]
 variants:
   png: [codec.kind=png]
