@@ -113,6 +113,18 @@ def packet_loss(df: pd.DataFrame, metric: str = CONSISTENCY, timing: bool = True
             parts.append(f"{loss:g}: " + ", ".join(f"{v} {means[v]:.3f}" for v in variants))
         checks.append(("ID has the highest server CPU per fused submap (every loss)", highest,
                        "; ".join(parts) + " s"))
+    decode = "timing.stages_s.server_decode"
+    if timing and decode in df.columns and "packets.delivered" in df.columns:
+        per = pd.to_numeric(df[decode]) / pd.to_numeric(df["packets.delivered"]).where(lambda d: d > 0)
+        dfd = df.assign(**{"derived.decode_s_per_delivered": per})
+        slowest, parts = True, []
+        for loss in [x for x in losses if x < 1.0]:
+            means = {v: cell(dfd, v, **{LOSS: loss})["derived.decode_s_per_delivered"].mean() for v in variants}
+            slowest &= max(means, key=lambda k: means[k]) == "id"
+            parts.append(f"{loss:g}: " + ", ".join(f"{v} {1000 * means[v]:.1f}" for v in variants))
+        checks.append(("ID has the slowest decoding per delivered submap (every loss)", slowest,
+                       "; ".join(parts) + " ms (wall seconds of `server_decode` in a one-thread worker "
+                       "/ `packets.delivered`)"))
     out += ["| trend | holds | numbers |", "|---|---|---|"]
     out += [f"| {name} | {'yes' if ok else '**no**'} | {text} |" for name, ok, text in checks]
     return out
