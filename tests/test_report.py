@@ -124,3 +124,15 @@ def test_report_cli_and_bad_input(tmp_path, capsys):
     (tmp_path / "bad").mkdir()
     (tmp_path / "bad" / "runs.csv").write_text("a,b\n1,2\n")
     assert main(["report", str(tmp_path / "bad")]) == 2
+
+
+def test_an_axis_with_one_value_draws_no_curve(tmp_path):
+    """A grid axis held at one value (loss 0 in a DR-noise study) titles the panels of the
+    other axis' figures and gets no one-point figures of its own."""
+    d = small_runs(tmp_path, axes=("dr_noise", "comms.map_loss"))
+    df = pd.read_csv(d / "runs.csv")
+    df[df["comms.map_loss"] == 0.0].to_csv(d / "runs.csv", index=False)
+    assert main(["report", str(d)]) == 0
+    names = {p.name for p in (d / "figures").iterdir()}
+    assert "consistency_error_m_vs_dr_noise.png" in names
+    assert not any(n.endswith("_vs_comms_map_loss.png") for n in names)

@@ -102,7 +102,8 @@ def save_sweep_figures(out_dir: Path, ok: pd.DataFrame, axes: Sequence[str], met
             fig.savefig(path)
             written.append(path)
             continue
-        for axis in axes:
+        # an axis with one value is a setting, not a curve: it only titles the panels
+        for axis in [a for a in axes if ok[a].nunique() > 1] or list(axes[:1]):
             others = [a for a in axes if a != axis]
             combos = list(itertools.product(*[sorted(pd.unique(ok[a]), key=str) for a in others])) or [()]
             cols = min(len(combos), 3)
