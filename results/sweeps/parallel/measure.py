@@ -136,12 +136,18 @@ def write_markdown(res: list[dict], kill: dict, work: Path) -> None:
         elif r["name"] == "2 workers":
             ratios.append(r["wall_s"] / base)
     best = min(ratios)
+    two = [r for r in res if r["name"] == "2 workers"]
+    best_run = min(two, key=lambda r: r["wall_s"])
+    cores = best_run["cpu_s"] / best_run["wall_s"]
+    cpu_growth = best_run["run_cpu_s"] / min(r["run_cpu_s"] for r in res if r["name"] == "1 worker")
     lines += ["", "Target: 2 workers <= 0.55x the 1-worker wall time; identical runs.csv on every executor.",
               "", f"Verdict on this machine: best 2-worker ratio {best:.2f}, target "
               + ("met." if best <= 0.55 else
-                 "**not demonstrated**: the sweep obtained about as many cores with two workers as with "
-                 "one (column *cores obtained*), so the wall time could not halve; the executor kept "
-                 "about two runs in flight throughout. Repeat on an idle machine."), "",
+                 f"**not met**: in that sweep the processes obtained {cores:.2f} of the 2 cores (column "
+                 f"*cores obtained*; the load average shows what else ran) and the runs' own CPU was "
+                 f"{cpu_growth:.2f}x the 1-worker sweep's (two runs at once share the machine's caches "
+                 "and memory bandwidth); worker start-up and the last round's single run (16 runs of "
+                 "unequal length on 2 workers) keep fewer than two runs in flight at the ends."), "",
               ("*Runs in flight* is the runs' own wall seconds summed over the sweep's wall: how busy the "
               "executor kept its workers (2.0 = both always running a run), independent of how much CPU "
               "the machine gave them. *Run CPU* is each run's process CPU (a Dask worker's includes its "
