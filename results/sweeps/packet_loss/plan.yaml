@@ -23,6 +23,31 @@
   seed: 5
   grid:
     comms.map_loss: 0.0
+- run_id: a37816d5a23eb2b4
+  variant: png
+  seed: 6
+  grid:
+    comms.map_loss: 0.0
+- run_id: 43fb42bddc55e5ed
+  variant: png
+  seed: 7
+  grid:
+    comms.map_loss: 0.0
+- run_id: dd42ff7f28609dd4
+  variant: png
+  seed: 8
+  grid:
+    comms.map_loss: 0.0
+- run_id: 8107eb84f1aa8bc1
+  variant: png
+  seed: 9
+  grid:
+    comms.map_loss: 0.0
+- run_id: d6c83bbe1713c231
+  variant: png
+  seed: 10
+  grid:
+    comms.map_loss: 0.0
 - run_id: a30fdc6c8f52883d
   variant: png
   seed: 1
@@ -46,6 +71,31 @@
 - run_id: 185c9435e73914ce
   variant: png
   seed: 5
+  grid:
+    comms.map_loss: 0.2
+- run_id: e3b4c71c07cc416e
+  variant: png
+  seed: 6
+  grid:
+    comms.map_loss: 0.2
+- run_id: 4725a6c0e3363777
+  variant: png
+  seed: 7
+  grid:
+    comms.map_loss: 0.2
+- run_id: aebc99b647b04ba6
+  variant: png
+  seed: 8
+  grid:
+    comms.map_loss: 0.2
+- run_id: 7a81f98fb32b2923
+  variant: png
+  seed: 9
+  grid:
+    comms.map_loss: 0.2
+- run_id: 0bcfe78bcdc22319
+  variant: png
+  seed: 10
   grid:
     comms.map_loss: 0.2
 - run_id: 2e22ccd1c41e66cd
@@ -73,6 +123,31 @@
   seed: 5
   grid:
     comms.map_loss: 0.4
+- run_id: 58665c32d4544afd
+  variant: png
+  seed: 6
+  grid:
+    comms.map_loss: 0.4
+- run_id: 5dfb2164804e646d
+  variant: png
+  seed: 7
+  grid:
+    comms.map_loss: 0.4
+- run_id: 664ca4e82055e629
+  variant: png
+  seed: 8
+  grid:
+    comms.map_loss: 0.4
+- run_id: d03e44f657f13497
+  variant: png
+  seed: 9
+  grid:
+    comms.map_loss: 0.4
+- run_id: fe8383bc8a061682
+  variant: png
+  seed: 10
+  grid:
+    comms.map_loss: 0.4
 - run_id: 99c68da4ce75ae9b
   variant: png
   seed: 1
@@ -96,6 +171,31 @@
 - run_id: 207c9d45d93dc601
   variant: png
   seed: 5
+  grid:
+    comms.map_loss: 0.6
+- run_id: 42541c0ab52cdad7
+  variant: png
+  seed: 6
+  grid:
+    comms.map_loss: 0.6
+- run_id: 467f08aad073e18e
+  variant: png
+  seed: 7
+  grid:
+    comms.map_loss: 0.6
+- run_id: 032d0f3952b3728f
+  variant: png
+  seed: 8
+  grid:
+    comms.map_loss: 0.6
+- run_id: 956c7e489346d342
+  variant: png
+  seed: 9
+  grid:
+    comms.map_loss: 0.6
+- run_id: fb0db028bdd97958
+  variant: png
+  seed: 10
   grid:
     comms.map_loss: 0.6
 - run_id: aa3af0eeda7aec78
@@ -123,6 +223,31 @@
   seed: 5
   grid:
     comms.map_loss: 0.8
+- run_id: 2607e74fa5f9fef5
+  variant: png
+  seed: 6
+  grid:
+    comms.map_loss: 0.8
+- run_id: 742fa98a74f4dd0b
+  variant: png
+  seed: 7
+  grid:
+    comms.map_loss: 0.8
+- run_id: 854e213c474a8764
+  variant: png
+  seed: 8
+  grid:
+    comms.map_loss: 0.8
+- run_id: b1e07cef71847d7c
+  variant: png
+  seed: 9
+  grid:
+    comms.map_loss: 0.8
+- run_id: 313eaa81ab6d7e7d
+  variant: png
+  seed: 10
+  grid:
+    comms.map_loss: 0.8
 - run_id: 898a9370cfb9b4cf
   variant: ido
   seed: 1
@@ -146,6 +271,31 @@
 - run_id: e5f9d3edd8649ecc
   variant: ido
   seed: 5
+  grid:
+    comms.map_loss: 0.0
+- run_id: 60997d34bb915f58
+  variant: ido
+  seed: 6
+  grid:
+    comms.map_loss: 0.0
+- run_id: 910efa7187df2a20
+  variant: ido
+  seed: 7
+  grid:
+    comms.map_loss: 0.0
+- run_id: 313ca1162db7948d
+  variant: ido
+  seed: 8
+  grid:
+    comms.map_loss: 0.0
+- run_id: 80164d5ea4060e9d
+  variant: ido
+  seed: 9
+  grid:
+    comms.map_loss: 0.0
+- run_id: d12becab848143fa
+  variant: ido
+  seed: 10
   grid:
     comms.map_loss: 0.0
 - run_id: 03d74a509826863d
@@ -173,6 +323,31 @@
   seed: 5
   grid:
     comms.map_loss: 0.2
+- run_id: a166c69914ef7c2f
+  variant: ido
+  seed: 6
+  grid:
+    comms.map_loss: 0.2
+- run_id: dad5ca183ee7a1cd
+  variant: ido
+  seed: 7
+  grid:
+    comms.map_loss: 0.2
+- run_id: 384daeb55f3ec9a9
+  variant: ido
+  seed: 8
+  grid:
+    comms.map_loss: 0.2
+- run_id: 11c8a64f7aa9cacf
+  variant: ido
+  seed: 9
+  grid:
+    comms.map_loss: 0.2
+- run_id: 3a3e309a5204b254
+  variant: ido
+  seed: 10
+  grid:
+    comms.map_loss: 0.2
 - run_id: b1c0c3217ebfa317
   variant: ido
   seed: 1
@@ -196,6 +371,31 @@
 - run_id: a7fd45f8ffe284f6
   variant: ido
   seed: 5
+  grid:
+    comms.map_loss: 0.4
+- run_id: 715a18f81534a504
+  variant: ido
+  seed: 6
+  grid:
+    comms.map_loss: 0.4
+- run_id: 5652b6502adb6700
+  variant: ido
+  seed: 7
+  grid:
+    comms.map_loss: 0.4
+- run_id: 4154187daf501a74
+  variant: ido
+  seed: 8
+  grid:
+    comms.map_loss: 0.4
+- run_id: 87206dfaa11f6c36
+  variant: ido
+  seed: 9
+  grid:
+    comms.map_loss: 0.4
+- run_id: 44b5bb545981ca8c
+  variant: ido
+  seed: 10
   grid:
     comms.map_loss: 0.4
 - run_id: 6ea7fff59e7fadcc
@@ -223,6 +423,31 @@
   seed: 5
   grid:
     comms.map_loss: 0.6
+- run_id: 8da2dba8bee41138
+  variant: ido
+  seed: 6
+  grid:
+    comms.map_loss: 0.6
+- run_id: e1ea3fb5cd198fbb
+  variant: ido
+  seed: 7
+  grid:
+    comms.map_loss: 0.6
+- run_id: 02bc2a4bd98c9758
+  variant: ido
+  seed: 8
+  grid:
+    comms.map_loss: 0.6
+- run_id: be578c3a04e125b3
+  variant: ido
+  seed: 9
+  grid:
+    comms.map_loss: 0.6
+- run_id: 19e326471597c8d3
+  variant: ido
+  seed: 10
+  grid:
+    comms.map_loss: 0.6
 - run_id: dc2490872a81a1db
   variant: ido
   seed: 1
@@ -246,6 +471,31 @@
 - run_id: 7c4a3fe642b262c6
   variant: ido
   seed: 5
+  grid:
+    comms.map_loss: 0.8
+- run_id: 059fb68e96f9c729
+  variant: ido
+  seed: 6
+  grid:
+    comms.map_loss: 0.8
+- run_id: 90d8928d6910a96b
+  variant: ido
+  seed: 7
+  grid:
+    comms.map_loss: 0.8
+- run_id: eae0763e04ebfae5
+  variant: ido
+  seed: 8
+  grid:
+    comms.map_loss: 0.8
+- run_id: 7a888db804575424
+  variant: ido
+  seed: 9
+  grid:
+    comms.map_loss: 0.8
+- run_id: 961eeca31034cb14
+  variant: ido
+  seed: 10
   grid:
     comms.map_loss: 0.8
 - run_id: 543a50a712a7cd5f
@@ -273,6 +523,31 @@
   seed: 5
   grid:
     comms.map_loss: 0.0
+- run_id: 074676a1ab287a87
+  variant: id
+  seed: 6
+  grid:
+    comms.map_loss: 0.0
+- run_id: f1a02ac8ad3b30bb
+  variant: id
+  seed: 7
+  grid:
+    comms.map_loss: 0.0
+- run_id: 47973656c74b1c9e
+  variant: id
+  seed: 8
+  grid:
+    comms.map_loss: 0.0
+- run_id: ad0fc536345e4ec4
+  variant: id
+  seed: 9
+  grid:
+    comms.map_loss: 0.0
+- run_id: 5028cf93a7e18ede
+  variant: id
+  seed: 10
+  grid:
+    comms.map_loss: 0.0
 - run_id: 65d4323fbd32853c
   variant: id
   seed: 1
@@ -296,6 +571,31 @@
 - run_id: 1ce158614d24a065
   variant: id
   seed: 5
+  grid:
+    comms.map_loss: 0.2
+- run_id: ea8bde9f37b0066f
+  variant: id
+  seed: 6
+  grid:
+    comms.map_loss: 0.2
+- run_id: bd7d0d6540df00ce
+  variant: id
+  seed: 7
+  grid:
+    comms.map_loss: 0.2
+- run_id: bc80761ead97b3f7
+  variant: id
+  seed: 8
+  grid:
+    comms.map_loss: 0.2
+- run_id: ae259e8268ec4e76
+  variant: id
+  seed: 9
+  grid:
+    comms.map_loss: 0.2
+- run_id: 1981f9708807183f
+  variant: id
+  seed: 10
   grid:
     comms.map_loss: 0.2
 - run_id: de49aab7b45b19b4
@@ -323,6 +623,31 @@
   seed: 5
   grid:
     comms.map_loss: 0.4
+- run_id: 3ba7fe44a9fb8050
+  variant: id
+  seed: 6
+  grid:
+    comms.map_loss: 0.4
+- run_id: a132e2974a522858
+  variant: id
+  seed: 7
+  grid:
+    comms.map_loss: 0.4
+- run_id: 04dd8badd3bc926e
+  variant: id
+  seed: 8
+  grid:
+    comms.map_loss: 0.4
+- run_id: 35fb4eb12f31df7e
+  variant: id
+  seed: 9
+  grid:
+    comms.map_loss: 0.4
+- run_id: 2b3e4b905fd4fb43
+  variant: id
+  seed: 10
+  grid:
+    comms.map_loss: 0.4
 - run_id: ffcb5baa7c27c3cd
   variant: id
   seed: 1
@@ -346,6 +671,31 @@
 - run_id: ffb31f9f0a54b3e9
   variant: id
   seed: 5
+  grid:
+    comms.map_loss: 0.6
+- run_id: 03cdc59f67a53eea
+  variant: id
+  seed: 6
+  grid:
+    comms.map_loss: 0.6
+- run_id: f2dee6aa831ba948
+  variant: id
+  seed: 7
+  grid:
+    comms.map_loss: 0.6
+- run_id: f9f45285079ea57c
+  variant: id
+  seed: 8
+  grid:
+    comms.map_loss: 0.6
+- run_id: 3104c54c4880eafc
+  variant: id
+  seed: 9
+  grid:
+    comms.map_loss: 0.6
+- run_id: 8e975bd7697d7b47
+  variant: id
+  seed: 10
   grid:
     comms.map_loss: 0.6
 - run_id: a6951e4776a63736
@@ -373,6 +723,31 @@
   seed: 5
   grid:
     comms.map_loss: 0.8
+- run_id: 1d2bfbef6ad4d662
+  variant: id
+  seed: 6
+  grid:
+    comms.map_loss: 0.8
+- run_id: 044fd723183cd83f
+  variant: id
+  seed: 7
+  grid:
+    comms.map_loss: 0.8
+- run_id: 986d898fa20526e9
+  variant: id
+  seed: 8
+  grid:
+    comms.map_loss: 0.8
+- run_id: 4306a53868da3599
+  variant: id
+  seed: 9
+  grid:
+    comms.map_loss: 0.8
+- run_id: 360f793d2cda2259
+  variant: id
+  seed: 10
+  grid:
+    comms.map_loss: 0.8
 - run_id: 51954e80a7c49727
   variant: pca-f
   seed: 1
@@ -396,6 +771,31 @@
 - run_id: c14e77653a99159e
   variant: pca-f
   seed: 5
+  grid:
+    comms.map_loss: 0.0
+- run_id: aeae4c6a667672d2
+  variant: pca-f
+  seed: 6
+  grid:
+    comms.map_loss: 0.0
+- run_id: dd456781a607410f
+  variant: pca-f
+  seed: 7
+  grid:
+    comms.map_loss: 0.0
+- run_id: 562489c31cb1b2a6
+  variant: pca-f
+  seed: 8
+  grid:
+    comms.map_loss: 0.0
+- run_id: 71063d48d1fe4fea
+  variant: pca-f
+  seed: 9
+  grid:
+    comms.map_loss: 0.0
+- run_id: 378e2f325ef6ed12
+  variant: pca-f
+  seed: 10
   grid:
     comms.map_loss: 0.0
 - run_id: 30d880c37034c117
@@ -423,6 +823,31 @@
   seed: 5
   grid:
     comms.map_loss: 0.2
+- run_id: c51de671823fc9e2
+  variant: pca-f
+  seed: 6
+  grid:
+    comms.map_loss: 0.2
+- run_id: 1c1d4b762885e6ce
+  variant: pca-f
+  seed: 7
+  grid:
+    comms.map_loss: 0.2
+- run_id: 0293a998f8f209a3
+  variant: pca-f
+  seed: 8
+  grid:
+    comms.map_loss: 0.2
+- run_id: 483cb9e2d2ff650d
+  variant: pca-f
+  seed: 9
+  grid:
+    comms.map_loss: 0.2
+- run_id: 407aa544fd35fb1c
+  variant: pca-f
+  seed: 10
+  grid:
+    comms.map_loss: 0.2
 - run_id: 8c9dd8c1727730ba
   variant: pca-f
   seed: 1
@@ -446,6 +871,31 @@
 - run_id: f798201a4491e32d
   variant: pca-f
   seed: 5
+  grid:
+    comms.map_loss: 0.4
+- run_id: 0105a53b16b4f5b8
+  variant: pca-f
+  seed: 6
+  grid:
+    comms.map_loss: 0.4
+- run_id: 8b00e24ca043407d
+  variant: pca-f
+  seed: 7
+  grid:
+    comms.map_loss: 0.4
+- run_id: ca9ec1e0246d48da
+  variant: pca-f
+  seed: 8
+  grid:
+    comms.map_loss: 0.4
+- run_id: 82b3c76f65eb2ea5
+  variant: pca-f
+  seed: 9
+  grid:
+    comms.map_loss: 0.4
+- run_id: 0fc4cb80ab59405b
+  variant: pca-f
+  seed: 10
   grid:
     comms.map_loss: 0.4
 - run_id: 8229f491564cac31
@@ -473,6 +923,31 @@
   seed: 5
   grid:
     comms.map_loss: 0.6
+- run_id: 81ba52609ae162fa
+  variant: pca-f
+  seed: 6
+  grid:
+    comms.map_loss: 0.6
+- run_id: 5ad314d068f2d5db
+  variant: pca-f
+  seed: 7
+  grid:
+    comms.map_loss: 0.6
+- run_id: 73e2e6d2aa207739
+  variant: pca-f
+  seed: 8
+  grid:
+    comms.map_loss: 0.6
+- run_id: 8db7acf1725488bf
+  variant: pca-f
+  seed: 9
+  grid:
+    comms.map_loss: 0.6
+- run_id: 9bc6563c694d4d55
+  variant: pca-f
+  seed: 10
+  grid:
+    comms.map_loss: 0.6
 - run_id: 52b8bed3de37d248
   variant: pca-f
   seed: 1
@@ -496,6 +971,31 @@
 - run_id: ec8e0763b39434a8
   variant: pca-f
   seed: 5
+  grid:
+    comms.map_loss: 0.8
+- run_id: b7b1842d59e9dbc4
+  variant: pca-f
+  seed: 6
+  grid:
+    comms.map_loss: 0.8
+- run_id: 561158256b72f5bc
+  variant: pca-f
+  seed: 7
+  grid:
+    comms.map_loss: 0.8
+- run_id: afb36fc3be929224
+  variant: pca-f
+  seed: 8
+  grid:
+    comms.map_loss: 0.8
+- run_id: f9254a267474f2b3
+  variant: pca-f
+  seed: 9
+  grid:
+    comms.map_loss: 0.8
+- run_id: 5d1a2fb3e21a48bf
+  variant: pca-f
+  seed: 10
   grid:
     comms.map_loss: 0.8
 - run_id: 0bbc58cc1cfead93
@@ -523,6 +1023,31 @@
   seed: 5
   grid:
     comms.map_loss: 0.0
+- run_id: 2507a64dea939d9a
+  variant: pca-s
+  seed: 6
+  grid:
+    comms.map_loss: 0.0
+- run_id: 3f44e923c5395bd6
+  variant: pca-s
+  seed: 7
+  grid:
+    comms.map_loss: 0.0
+- run_id: 30d0374e5f5c46cf
+  variant: pca-s
+  seed: 8
+  grid:
+    comms.map_loss: 0.0
+- run_id: 67b8f1a725ce3779
+  variant: pca-s
+  seed: 9
+  grid:
+    comms.map_loss: 0.0
+- run_id: 34c3ea8b096a717c
+  variant: pca-s
+  seed: 10
+  grid:
+    comms.map_loss: 0.0
 - run_id: 49a03c01ff0014b7
   variant: pca-s
   seed: 1
@@ -546,6 +1071,31 @@
 - run_id: 90067aef12984e33
   variant: pca-s
   seed: 5
+  grid:
+    comms.map_loss: 0.2
+- run_id: 8ff28e9de9d0b5dd
+  variant: pca-s
+  seed: 6
+  grid:
+    comms.map_loss: 0.2
+- run_id: e996bf68f422835a
+  variant: pca-s
+  seed: 7
+  grid:
+    comms.map_loss: 0.2
+- run_id: d12e1beb33e064a0
+  variant: pca-s
+  seed: 8
+  grid:
+    comms.map_loss: 0.2
+- run_id: 8bc8a7688592868f
+  variant: pca-s
+  seed: 9
+  grid:
+    comms.map_loss: 0.2
+- run_id: dad5fbea1b02420c
+  variant: pca-s
+  seed: 10
   grid:
     comms.map_loss: 0.2
 - run_id: 727b4a9f5d420f75
@@ -573,6 +1123,31 @@
   seed: 5
   grid:
     comms.map_loss: 0.4
+- run_id: b6324e1fae662503
+  variant: pca-s
+  seed: 6
+  grid:
+    comms.map_loss: 0.4
+- run_id: 7a530d43e614c50e
+  variant: pca-s
+  seed: 7
+  grid:
+    comms.map_loss: 0.4
+- run_id: 1326df62028de62d
+  variant: pca-s
+  seed: 8
+  grid:
+    comms.map_loss: 0.4
+- run_id: 900ac85b71b946e1
+  variant: pca-s
+  seed: 9
+  grid:
+    comms.map_loss: 0.4
+- run_id: c11119dc0efb1487
+  variant: pca-s
+  seed: 10
+  grid:
+    comms.map_loss: 0.4
 - run_id: ebb5b7dd3a580251
   variant: pca-s
   seed: 1
@@ -596,6 +1171,31 @@
 - run_id: 6c5ab8b098f9b807
   variant: pca-s
   seed: 5
+  grid:
+    comms.map_loss: 0.6
+- run_id: ba7918e4adc6441b
+  variant: pca-s
+  seed: 6
+  grid:
+    comms.map_loss: 0.6
+- run_id: 2cfea9bf62bf0187
+  variant: pca-s
+  seed: 7
+  grid:
+    comms.map_loss: 0.6
+- run_id: a8312eb52fd602b6
+  variant: pca-s
+  seed: 8
+  grid:
+    comms.map_loss: 0.6
+- run_id: 72154b5ef681bf3b
+  variant: pca-s
+  seed: 9
+  grid:
+    comms.map_loss: 0.6
+- run_id: c647dba210dd0aaf
+  variant: pca-s
+  seed: 10
   grid:
     comms.map_loss: 0.6
 - run_id: a8a827ff0ff9a87e
@@ -623,6 +1223,31 @@
   seed: 5
   grid:
     comms.map_loss: 0.8
+- run_id: 9a82c66908f647fa
+  variant: pca-s
+  seed: 6
+  grid:
+    comms.map_loss: 0.8
+- run_id: da2e3ad444a1a275
+  variant: pca-s
+  seed: 7
+  grid:
+    comms.map_loss: 0.8
+- run_id: 375af46d41112557
+  variant: pca-s
+  seed: 8
+  grid:
+    comms.map_loss: 0.8
+- run_id: 74f13b4b0830e776
+  variant: pca-s
+  seed: 9
+  grid:
+    comms.map_loss: 0.8
+- run_id: 056821ca509fecd8
+  variant: pca-s
+  seed: 10
+  grid:
+    comms.map_loss: 0.8
 - run_id: da18e0af8bbe5b92
   variant: sgp
   seed: 1
@@ -646,6 +1271,31 @@
 - run_id: fe768d5403fc99e2
   variant: sgp
   seed: 5
+  grid:
+    comms.map_loss: 0.0
+- run_id: 3d05e03437c90e50
+  variant: sgp
+  seed: 6
+  grid:
+    comms.map_loss: 0.0
+- run_id: 5bb1099f40332391
+  variant: sgp
+  seed: 7
+  grid:
+    comms.map_loss: 0.0
+- run_id: c3cce39839c46784
+  variant: sgp
+  seed: 8
+  grid:
+    comms.map_loss: 0.0
+- run_id: 385fb3441d6c38e1
+  variant: sgp
+  seed: 9
+  grid:
+    comms.map_loss: 0.0
+- run_id: dc557862d1710843
+  variant: sgp
+  seed: 10
   grid:
     comms.map_loss: 0.0
 - run_id: 5189c993bad12cf6
@@ -673,6 +1323,31 @@
   seed: 5
   grid:
     comms.map_loss: 0.2
+- run_id: 8ef92251cbd6792e
+  variant: sgp
+  seed: 6
+  grid:
+    comms.map_loss: 0.2
+- run_id: 8d8e776d75efd4e4
+  variant: sgp
+  seed: 7
+  grid:
+    comms.map_loss: 0.2
+- run_id: 245010b1165d075e
+  variant: sgp
+  seed: 8
+  grid:
+    comms.map_loss: 0.2
+- run_id: 145f72d4dff5ad1a
+  variant: sgp
+  seed: 9
+  grid:
+    comms.map_loss: 0.2
+- run_id: fcc38db7195c5935
+  variant: sgp
+  seed: 10
+  grid:
+    comms.map_loss: 0.2
 - run_id: 20a37461e86268fc
   variant: sgp
   seed: 1
@@ -696,6 +1371,31 @@
 - run_id: 1b1f087673458dbb
   variant: sgp
   seed: 5
+  grid:
+    comms.map_loss: 0.4
+- run_id: b6f117ac16e93e41
+  variant: sgp
+  seed: 6
+  grid:
+    comms.map_loss: 0.4
+- run_id: 266cafadd5743b4c
+  variant: sgp
+  seed: 7
+  grid:
+    comms.map_loss: 0.4
+- run_id: f7edafbf2634c46b
+  variant: sgp
+  seed: 8
+  grid:
+    comms.map_loss: 0.4
+- run_id: 4cf80108a646bb44
+  variant: sgp
+  seed: 9
+  grid:
+    comms.map_loss: 0.4
+- run_id: 1012481976dbc815
+  variant: sgp
+  seed: 10
   grid:
     comms.map_loss: 0.4
 - run_id: 5096beb34373764a
@@ -723,6 +1423,31 @@
   seed: 5
   grid:
     comms.map_loss: 0.6
+- run_id: 25a23b40d3b840ff
+  variant: sgp
+  seed: 6
+  grid:
+    comms.map_loss: 0.6
+- run_id: bb7d38878b6b73f6
+  variant: sgp
+  seed: 7
+  grid:
+    comms.map_loss: 0.6
+- run_id: 4e83eb46bdfc0c19
+  variant: sgp
+  seed: 8
+  grid:
+    comms.map_loss: 0.6
+- run_id: d59ee5f97c579b94
+  variant: sgp
+  seed: 9
+  grid:
+    comms.map_loss: 0.6
+- run_id: 93026a57db292ef6
+  variant: sgp
+  seed: 10
+  grid:
+    comms.map_loss: 0.6
 - run_id: 1ef67eea04d39b7e
   variant: sgp
   seed: 1
@@ -746,5 +1471,30 @@
 - run_id: eb4749dcf1811983
   variant: sgp
   seed: 5
+  grid:
+    comms.map_loss: 0.8
+- run_id: 638d95b3b04ba714
+  variant: sgp
+  seed: 6
+  grid:
+    comms.map_loss: 0.8
+- run_id: 08d6c1423d189a17
+  variant: sgp
+  seed: 7
+  grid:
+    comms.map_loss: 0.8
+- run_id: 853981ba3b4265b5
+  variant: sgp
+  seed: 8
+  grid:
+    comms.map_loss: 0.8
+- run_id: c09881a5c213ec57
+  variant: sgp
+  seed: 9
+  grid:
+    comms.map_loss: 0.8
+- run_id: eea021601010affd
+  variant: sgp
+  seed: 10
   grid:
     comms.map_loss: 0.8
