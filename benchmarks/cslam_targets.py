@@ -14,7 +14,6 @@ its measured value and verdict.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
@@ -24,14 +23,12 @@ RES = ROOT / "results" / "cslam"
 
 
 def load(name: str) -> dict[str, list[dict]]:
-    path = RES / name / "runs.jsonl"
+    """Run metrics of the sweep ``results/cslam/<name>`` by variant."""
+    from cslam_sim.experiments.sweep import load_journal
+
     out: dict[str, list[dict]] = {}
-    if not path.exists():
-        return out
-    for line in path.read_text().splitlines():
-        if line.strip():
-            rec = json.loads(line)
-            out.setdefault(rec["variant"], []).append(rec["metrics"])
+    for rec in load_journal(RES / name).values():
+        out.setdefault(rec["variant"], []).append(rec["metrics"])
     return out
 
 

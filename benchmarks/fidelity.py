@@ -167,13 +167,12 @@ def codec_rows(t: Table) -> list[str]:
 # -- CSLAM --------------------------------------------------------------------------------
 
 def load_runs() -> dict[str, list[dict]]:
+    """The CSLAM sweep's run metrics by variant, each with its seed as ``_seed``."""
+    from cslam_sim.experiments.sweep import load_journal
+
     out: dict[str, list[dict]] = {}
-    if not CSLAM.exists():
-        return out
-    for line in CSLAM.read_text().splitlines():
-        if line.strip():
-            rec = json.loads(line)
-            out.setdefault(rec["variant"], []).append(rec["metrics"] | {"_seed": rec["seed"]})
+    for rec in load_journal(CSLAM.parent).values():
+        out.setdefault(rec["variant"], []).append(rec["metrics"] | {"_seed": rec["seed"]})
     return out
 
 

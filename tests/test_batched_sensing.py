@@ -90,9 +90,11 @@ def test_one_vector_per_submap_ranks_as_feature_calls_do():
     assert a.query_grid(grids[1], top_n=6) == b.query_grid(grids[1], top_n=6)
 
 
-def test_keep_freed_memory_applies_once_on_linux():
+def test_keep_freed_memory_applies_once_under_glibc():
+    import platform
     import sys
 
-    first = keep_freed_memory()
-    assert first == sys.platform.startswith("linux") or not first
-    assert keep_freed_memory() == first
+    if not (sys.platform.startswith("linux") and platform.libc_ver()[0] == "glibc"):
+        pytest.skip("mallopt is glibc's")
+    assert keep_freed_memory() is True
+    assert keep_freed_memory() is True  # a second call is a no-op that still reports it applied

@@ -106,9 +106,11 @@ def read_runs(path: Path) -> tuple[pd.DataFrame, list[str]]:
 def add_derived(df: pd.DataFrame) -> pd.DataFrame:
     """Add :data:`SERVER_TIME` and :data:`SERVER_CPU` where their inputs exist."""
     out = df.copy()
-    if "timing.server_cpu_s" in out.columns and "packets.submaps_fused" in out.columns:
-        fused = pd.to_numeric(out["packets.submaps_fused"], errors="coerce")
-        out[SERVER_CPU] = pd.to_numeric(out["timing.server_cpu_s"], errors="coerce") / fused.where(fused > 0)
+    if "packets.submaps_fused" not in out.columns:
+        return out
+    fused = pd.to_numeric(out["packets.submaps_fused"], errors="coerce").where(lambda f: f > 0)
+    if "timing.server_cpu_s" in out.columns:
+        out[SERVER_CPU] = pd.to_numeric(out["timing.server_cpu_s"], errors="coerce") / fused
     stage = "timing.stages_s.server"
     parts = ["timing.stages_s.server_decode", "timing.stages_s.server_frontend",
              "timing.stages_s.server_backend"]
@@ -118,10 +120,7 @@ def add_derived(df: pd.DataFrame) -> pd.DataFrame:
         server = sum(pd.to_numeric(out[p], errors="coerce") for p in parts)
     else:
         return out
-    if "packets.submaps_fused" not in out.columns:
-        return out
-    fused = pd.to_numeric(out["packets.submaps_fused"], errors="coerce")
-    out[SERVER_TIME] = server / fused.where(fused > 0)
+    out[SERVER_TIME] = server / fused
     return out
 
 

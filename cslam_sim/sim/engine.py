@@ -138,8 +138,9 @@ class Mission:
                                                         np.array([b[4] for b in block]))
             else:
                 measurements = [slot.sensor.measure(block[0][1], block[0][4])]
-            sense_s = (time.perf_counter() - w0) / len(block)
-            self.stage_wall_s["sensing"] += sense_s * len(block)
+            block_s = time.perf_counter() - w0
+            self.stage_wall_s["sensing"] += block_s
+            sense_s = block_s / len(block)  # each measurement's share
             for (t, true, dr, cov, _), measurement in zip(block, measurements):
                 if t > self.env.now:
                     yield self.env.timeout(t - self.env.now)
