@@ -28,6 +28,9 @@ def register(subparsers) -> None:
                    help="override a scenario leaf in every run, after the sweep file's own "
                         "overrides (repeatable; '*' matches every list item)")
     p.add_argument("--retry-failed", action="store_true", help="run again the runs recorded as failed")
+    p.add_argument("--no-score-cache", dest="score_cache", action="store_false",
+                   help="score every run afresh instead of reusing the scores of clouds another "
+                        "run of the sweep already scored (OUT/score_cache/; same metrics either way)")
     p.add_argument("--dry-run", action="store_true", help="only validate and write plan.yaml")
     p.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     p.set_defaults(func=run)
@@ -53,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         runs, records = run_sweep(args.sweep, out, args.overrides, workers=args.workers,
                                   scheduler=args.scheduler, progress=not args.quiet,
-                                  retry_failed=args.retry_failed)
+                                  retry_failed=args.retry_failed, score_cache=args.score_cache)
     except SweepInterrupted as exc:
         print(f"interrupted by {exc}: finished runs are kept in {out / 'runs.jsonl'}; "
               "run the same command again to resume", file=sys.stderr)

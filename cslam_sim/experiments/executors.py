@@ -67,17 +67,20 @@ def one_thread() -> Iterator[None]:
             cv2.setNumThreads(before)
 
 
-def run_task(data: dict) -> dict:
+def run_task(data: dict, cache_dir: str | None = None) -> dict:
     """One run, never raising: ``{status: ok, metrics}`` or ``{status: failed, error,
-    traceback}``, plus the run's own ``cpu_s`` and ``wall_s`` (this process's time)."""
+    traceback}``, plus the run's own ``cpu_s`` and ``wall_s`` (this process's time).
+    ``cache_dir``: the sweep's score cache folder (reused scores; same metrics)."""
     cpu0, wall0 = time.process_time(), time.perf_counter()
     try:
         from cslam_sim.experiments.run import run_scenario
+        from cslam_sim.experiments.score_cache import ScoreCache
         from cslam_sim.io.jsonsafe import to_jsonable
         from cslam_sim.scenario import scenario_from_dict
 
+        cache = ScoreCache(cache_dir) if cache_dir else None
         with one_thread():
-            metrics = run_scenario(scenario_from_dict(data)).metrics
+            metrics = run_scenario(scenario_from_dict(data), score_cache=cache).metrics
         out: dict = {"status": "ok", "metrics": to_jsonable(metrics)}
     except Exception as exc:  # noqa: BLE001 - a failed run is recorded, not fatal
         out = {"status": "failed", "error": one_line_error(exc), "traceback": traceback.format_exc()}
@@ -121,10 +124,10 @@ def stop_on_signals() -> Iterator[None]:
 
 # -- in this process -------------------------------------------------------------------
 
-def run_inline(todo: list, on_result: OnResult) -> None:
+def run_inline(todo: list, on_result: OnResult, cache_dir: str | None = None) -> None:
     """Run one after another in this process."""
     for spec in todo:
-        on_result(spec, run_task(spec.data))
+        on_result(spec, run_task(spec.data, cache_dir))
 
 
 # -- local worker processes ------------------------------------------------------------
@@ -142,8 +145,8 @@ def _die_with_parent(parent_pid: int) -> None:
 
 
 def _worker_main(conn: Any, parent_pid: int) -> None:
-    """A local worker: receive ``(index, data)``, send back ``(index, outcome)``; stop on
-    ``None`` or when the sweep's end of the pipe closes."""
+    """A local worker: receive ``(index, data, cache_dir)``, send back ``(index, outcome)``;
+    stop on ``None`` or when the sweep's end of the pipe closes."""
     _die_with_parent(parent_pid)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
     while True:
@@ -153,8 +156,8 @@ def _worker_main(conn: Any, parent_pid: int) -> None:
             return
         if msg is None:
             return
-        index, data = msg
-        conn.send((index, run_task(data)))
+        index, data, cache_dir = msg
+        conn.send((index, run_task(data, cache_dir)))
 
 
 class _Worker:
@@ -191,7 +194,7 @@ def _pinned_env() -> Iterator[None]:
                 os.environ[k] = v
 
 
-def run_processes(todo: list, on_result: OnResult, workers: int) -> None:
+def run_processes(todo: list, on_result: OnResult, workers: int, cache_dir: str | None = None) -> None:
     """Run on ``workers`` spawned processes, one run at a time per worker."""
     import multiprocessing as mp
     from multiprocessing.connection import wait
@@ -209,7 +212,7 @@ def run_processes(todo: list, on_result: OnResult, workers: int) -> None:
     def assign(w: _Worker) -> None:
         if queue:
             w.task = queue.popleft()
-            w.conn.send((w.task, todo[w.task].data))
+            w.conn.send((w.task, todo[w.task].data, cache_dir))
         else:
             w.task = None
 
@@ -258,7 +261,8 @@ def check_scheduler(address: str) -> None:
         raise ConfigError("--scheduler", f"{address!r}: give 'local' or a scheduler address like tcp://host:8786")
 
 
-def run_dask(todo: list, on_result: OnResult, scheduler: str, workers: int) -> None:
+def run_dask(todo: list, on_result: OnResult, scheduler: str, workers: int,
+             cache_dir: str | None = None) -> None:
     """Run one Dask task per run: on a ``LocalCluster`` of ``workers`` single-threaded
     processes (``scheduler='local'``) or on the scheduler at that address."""
     check_scheduler(scheduler)
@@ -285,7 +289,7 @@ def run_dask(todo: list, on_result: OnResult, scheduler: str, workers: int) -> N
                 raise ConfigError("--scheduler", f"cannot reach {scheduler} ({exc})") from None
         by_key = {}
         for spec in todo:
-            fut = client.submit(run_task, spec.data, key=f"cslam-run-{spec.run_id}", pure=False)
+            fut = client.submit(run_task, spec.data, cache_dir, key=f"cslam-run-{spec.run_id}", pure=False)
             futures.append(fut)
             by_key[fut.key] = spec
         for fut in as_completed(futures):

@@ -23,6 +23,7 @@ from cslam_sim.experiments.reporting import (
 )
 from cslam_sim.experiments.result import RunResult, VehicleTrajectory
 from cslam_sim.experiments.robustness import false_closure_hook
+from cslam_sim.experiments.score_cache import ScoreCache
 from cslam_sim.experiments.scoring import (
     place_submaps,
     score_maps,
@@ -31,7 +32,7 @@ from cslam_sim.experiments.scoring import (
     trajectory_scores,
 )
 from cslam_sim.mapping.store import SqliteStore
-from cslam_sim.metrics.cbee import cbee_by_pose_set, consistency_cbee
+from cslam_sim.metrics.cbee import Memo, cbee_by_pose_set, cbee_memo_params, consistency_cbee
 from cslam_sim.metrics.loop_closures import inlier_rates_at
 from cslam_sim.metrics.trajectory import mean_errors_over_fleet, position_rmse
 from cslam_sim.scenario import Scenario
@@ -39,12 +40,15 @@ from cslam_sim.sim.engine import Mission
 from cslam_sim.sim.pipeline import attach_pipeline
 
 
-def run_scenario(scenario: Scenario, progress: bool = False, store_path: str | Path | None = None) -> RunResult:
+def run_scenario(scenario: Scenario, progress: bool = False, store_path: str | Path | None = None,
+                 score_cache: ScoreCache | None = None) -> RunResult:
     """Simulate the mission, run the CSLAM pipeline on it and score against truth.
 
     ``store_path``: write the server's submap store to this SQLite file as the mission
     runs (one transaction per submap; closed into a single file at the end); by default
-    the store lives in memory and is dropped with the run."""
+    the store lives in memory and is dropped with the run. ``score_cache``: reuse the
+    consistency-based errors of clouds already scored (a sweep's cache; the metrics are
+    the same with or without it)."""
     wall0 = time.perf_counter()
     keep_freed_memory()  # big freed arrays are reused, not faulted in afresh
     mission = Mission(scenario)
@@ -57,14 +61,14 @@ def run_scenario(scenario: Scenario, progress: bool = False, store_path: str | P
 
     pipeline = attach_pipeline(mission, closure_hook_for=hook_for, store=store)
     try:
-        return _run_and_score(scenario, mission, pipeline, hooks, progress, wall0)
+        return _run_and_score(scenario, mission, pipeline, hooks, progress, wall0, score_cache)
     finally:
         if store is not None:
             store.close()
 
 
 def _run_and_score(scenario: Scenario, mission: Mission, pipeline, hooks: dict, progress: bool,
-                   wall0: float) -> RunResult:
+                   wall0: float, score_cache: ScoreCache | None = None) -> RunResult:
     mission.run(progress=progress)
     pipeline.finalize()
     wall_sim = time.perf_counter() - wall0
@@ -93,7 +97,10 @@ def _run_and_score(scenario: Scenario, mission: Mission, pipeline, hooks: dict, 
                                       own_solution_ate_m=_own_solutions(mission, pipeline)
                                       if scenario.server.each_vehicle_slam else None)
     graph_g2o = _g2o_text(server) if server is not None else None
-    cbee = cbee_by_pose_set(clouds, scenario.seed)
+    memo = score_cache.memo if score_cache is not None else None
+    hits0 = score_cache.hits if score_cache is not None else 0
+    cbee = cbee_by_pose_set(clouds, scenario.seed, memo=memo)
+    server_cbee = _server_cbee(server_cloud, scenario.seed, memo)
     wall_score = time.perf_counter() - t_score
 
     # 3. timing: a ping meets real time when its sensing, submapping and whatever
@@ -132,8 +139,7 @@ def _run_and_score(scenario: Scenario, mission: Mission, pipeline, hooks: dict, 
             "map_error_m": server_map.map_error_m,
             "consistency_error_m": server_map.consistency_error_m,
             "map_coverage": server_map.map_coverage,
-            "consistency_cbee_m": consistency_cbee(
-                *server_cloud, RngStreams(scenario.seed).get("metrics/cbee/server")).error_m,
+            "consistency_cbee_m": server_cbee,
         },
         "sim_time_s": mission.end_time_s,
         "timing": {
@@ -142,6 +148,7 @@ def _run_and_score(scenario: Scenario, mission: Mission, pipeline, hooks: dict, 
             "realtime_ratio": ok / total if total else None,
             "stages_s": stages,
             "server_cpu_s": pipeline.server.cpu_s,
+            **({"score_cache_hits": score_cache.hits - hits0} if score_cache is not None else {}),
         },
     }
     metrics["loop_closures"]["inlier_rate_at"] = inlier_rates_at(lc_rows, scenario.submaps.resolution_m)
@@ -178,6 +185,16 @@ def _g2o_text(server) -> str:
     with tempfile.TemporaryDirectory() as tmp:
         path = write_g2o(server.graph, Path(tmp) / "graph.g2o", notes=G2O_NOTES)
         return Path(path).read_text()
+
+
+def _server_cbee(cloud: tuple[np.ndarray, np.ndarray], seed: int, memo: Memo | None) -> float:
+    """The server map's consistency-based error (its own stream ``metrics/cbee/server``)."""
+    stream = "metrics/cbee/server"
+
+    def compute() -> float:
+        return consistency_cbee(*cloud, RngStreams(seed).get(stream)).error_m
+
+    return compute() if memo is None else memo("cbee", cloud, cbee_memo_params(seed, stream), compute)
 
 
 def _own_solutions(mission: Mission, pipeline) -> dict[str, float]:

@@ -61,6 +61,10 @@ SUMMARY_METRICS = (
 """Metrics summarised in ``summary.csv`` / ``summary.md`` (those present in ``runs.csv``)."""
 
 
+SCORE_CACHE_DIR = "score_cache"
+"""Folder of the sweep's shared score cache, under its output folder."""
+
+
 # -- the journal -----------------------------------------------------------------------
 
 def load_journal(out: Path) -> dict[str, dict]:
@@ -107,16 +111,18 @@ def _append(path: Path, rec: dict) -> None:
 
 
 def execute(runs: list[RunSpec], out: Path, workers: int = 1, scheduler: str | None = None,
-            progress: bool = True, retry_failed: bool = False) -> list[dict]:
+            progress: bool = True, retry_failed: bool = False, score_cache: bool = True) -> list[dict]:
     """Run what ``runs.jsonl`` does not hold yet, recording each run as it lands.
 
     ``scheduler`` None runs in this process (``workers`` 1) or on local worker processes;
-    ``local`` or an address runs on Dask. Returns the records of ``runs`` that finished,
-    in plan order (all of them unless interrupted)."""
+    ``local`` or an address runs on Dask. ``score_cache``: the runs share scores of equal
+    inputs through ``out/score_cache/`` (the metrics are the same without it). Returns the
+    records of ``runs`` that finished, in plan order (all of them unless interrupted)."""
     if workers < 1:
         raise ConfigError("--workers", "must be >= 1")
     out.mkdir(parents=True, exist_ok=True)
     journal = out / "runs.jsonl"
+    cache_dir = str((out / SCORE_CACHE_DIR).resolve()) if score_cache else None
     done = load_journal(out)
     todo = [r for r in runs if r.run_id not in done
             or (retry_failed and done[r.run_id].get("status") != "ok")]
@@ -150,11 +156,11 @@ def execute(runs: list[RunSpec], out: Path, workers: int = 1, scheduler: str | N
             if not todo:
                 pass
             elif scheduler:
-                run_dask(todo, record, scheduler, workers)
+                run_dask(todo, record, scheduler, workers, cache_dir)
             elif workers > 1 and len(todo) > 1:
-                run_processes(todo, record, workers)
+                run_processes(todo, record, workers, cache_dir)
             else:
-                run_inline(todo, record)
+                run_inline(todo, record, cache_dir)
     finally:
         if bar is not None:
             bar.close()
@@ -245,7 +251,7 @@ def write_tables(runs: list[RunSpec], records: Iterable[dict], out: Path) -> lis
 
 def run_sweep(path: str | Path, out: str | Path, overrides: list[str] | tuple[str, ...] = (),
               workers: int = 1, scheduler: str | None = None, progress: bool = True,
-              retry_failed: bool = False) -> tuple[list[RunSpec], list[dict]]:
+              retry_failed: bool = False, score_cache: bool = True) -> tuple[list[RunSpec], list[dict]]:
     """Plan, execute and tabulate a sweep; returns the plan and the finished records.
     If interrupted, the tables of what finished are written before the interrupt goes on."""
     out = Path(out)
@@ -254,7 +260,7 @@ def run_sweep(path: str | Path, out: str | Path, overrides: list[str] | tuple[st
     records: list[dict] = []
     try:
         records = execute(runs, out, workers=workers, scheduler=scheduler, progress=progress,
-                          retry_failed=retry_failed)
+                          retry_failed=retry_failed, score_cache=score_cache)
     finally:
         if not records:
             done = load_journal(out) if (out / "runs.jsonl").exists() else {}

@@ -28,7 +28,11 @@ neighbourhood; the few queries where it does not are resolved by brute force ove
 
 from __future__ import annotations
 
+import hashlib
+import sys
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -285,17 +289,51 @@ POSE_SET_KEYS = {"est": "consistency_cbee_m", "dr": "dr_consistency_cbee_m",
 
 
 def cbee_by_pose_set(
-    clouds: dict[str, tuple[np.ndarray, np.ndarray]], seed: int, *, cells: int = DEFAULT_CELLS
+    clouds: dict[str, tuple[np.ndarray, np.ndarray]], seed: int, *, cells: int = DEFAULT_CELLS,
+    memo: Memo | None = None,
 ) -> dict[str, float]:
     """metrics.json keys ``consistency_cbee_m``, ``dr_consistency_cbee_m`` and
     ``truepose_consistency_cbee_m`` from the merged clouds ``{"est"|"dr"|"true": (points,
     submap ids)}``; each pose set draws from its own stream
     ``RngStreams(seed).get("metrics/cbee/<pose set>")``. Other pose sets are ignored.
     For any other cloud (e.g. the server map) call ``consistency_cbee`` directly with
-    its own stream name."""
-    streams = RngStreams(int(seed))
-    return {
-        key: consistency_cbee(*clouds[name], streams.get(f"metrics/cbee/{name}"),
-                              cells=cells).error_m
-        for name, key in POSE_SET_KEYS.items() if name in clouds
-    }
+    its own stream name (or :func:`cbee_memo_params` and ``memo`` for reuse).
+
+    ``memo(name, arrays, params, compute)``, when given, may return a stored value for
+    the same inputs instead of calling ``compute`` (a sweep's score cache)."""
+    out = {}
+    for name, key in POSE_SET_KEYS.items():
+        if name not in clouds:
+            continue
+        stream = f"metrics/cbee/{name}"
+
+        def compute(cloud=clouds[name], stream=stream) -> float:
+            return consistency_cbee(*cloud, RngStreams(int(seed)).get(stream), cells=cells).error_m
+
+        out[key] = (compute() if memo is None else
+                    memo("cbee", clouds[name], cbee_memo_params(seed, stream, cells=cells), compute))
+    return out
+
+
+Memo = Callable[[str, Sequence[np.ndarray], dict, Callable[[], float]], float]
+"""``memo(name, arrays, params, compute) -> value``: ``compute()`` or a stored equal value."""
+
+
+def cbee_memo_params(seed: int, stream: str, *, cells: int = DEFAULT_CELLS,
+                     per_cell: int = DEFAULT_PER_CELL, draws: int = DEFAULT_DRAWS) -> dict:
+    """Everything besides the cloud that a CBEE value depends on: the random stream, the
+    parameters, and the source of the code computing it."""
+    from cslam_sim.core import rng as rng_module
+    from cslam_sim.metrics import consistency as consistency_module
+
+    global _FINGERPRINT
+    if _FINGERPRINT is None:
+        h = hashlib.blake2b(digest_size=16)
+        for mod in (sys.modules[__name__], consistency_module, rng_module):
+            h.update(Path(mod.__file__).read_bytes())
+        _FINGERPRINT = h.hexdigest()
+    return {"seed": int(seed), "stream": stream, "cells": int(cells), "per_cell": int(per_cell),
+            "draws": int(draws), "code": _FINGERPRINT}
+
+
+_FINGERPRINT: str | None = None

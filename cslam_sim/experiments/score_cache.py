@@ -1,0 +1,83 @@
+"""A content-addressed cache of scores for the runs of one sweep (docs/sweeps.md).
+
+Many runs of a sweep score the same input: the dead-reckoned and true-pose clouds of a
+seed do not depend on the codec or the channel, so the 30 runs of one seed in the
+packet-loss study compute the same consistency-based error of those clouds 30 times, at
+about 3 s each. A :class:`ScoreCache` keys a score by a hash of everything it is computed
+from — the input arrays' bytes, dtypes and shapes, the random stream that drives it, its
+parameters and the source of the code that computes it — so a hit returns the value the
+computation would give, bit for bit, and any change to the input or to that code misses.
+
+The cache is a folder of small files, ``<key>.json``, written atomically (a temporary
+file renamed into place), so concurrent workers can share it; a folder that cannot be
+written (a remote Dask worker without the sweep's disk) only loses the reuse.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+from collections.abc import Callable, Iterable
+from pathlib import Path
+
+import numpy as np
+
+_FORMAT = 1
+"""Layout of the cache files; part of every key."""
+
+
+class ScoreCache:
+    """Float scores by content key, in the folder ``root`` (created on first write)."""
+
+    def __init__(self, root: str | Path) -> None:
+        self.root = Path(root)
+        self.hits = 0
+        self.misses = 0
+
+    @staticmethod
+    def key(name: str, arrays: Iterable[np.ndarray], params: dict) -> str:
+        """Key of score ``name`` of ``arrays`` (hashed with their dtype and shape) under
+        ``params`` (JSON-serialisable: the stream, parameters and code fingerprint)."""
+        h = hashlib.blake2b(digest_size=20)
+        head = {"format": _FORMAT, "name": name, "params": params}
+        h.update(json.dumps(head, sort_keys=True).encode())
+        for a in arrays:
+            a = np.ascontiguousarray(a)
+            h.update(f"|{a.dtype.str}{a.shape}|".encode())
+            h.update(memoryview(a).cast("B"))
+        return h.hexdigest()
+
+    def get(self, key: str) -> float | None:
+        """The stored value, or None (absent or unreadable)."""
+        try:
+            rec = json.loads((self.root / f"{key}.json").read_text())
+            return float.fromhex(rec["value"])
+        except (OSError, ValueError, KeyError, TypeError):
+            return None
+
+    def put(self, key: str, value: float, label: str = "") -> None:
+        """Store ``value`` (exactly, as a hex float); a failed write is ignored."""
+        try:
+            self.root.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=self.root, prefix=".tmp-", suffix=".json")
+            with os.fdopen(fd, "w") as f:
+                json.dump({"value": float(value).hex(), "label": label}, f)
+            os.replace(tmp, self.root / f"{key}.json")
+        except OSError:
+            return
+
+    def memo(self, name: str, arrays: Iterable[np.ndarray], params: dict,
+             compute: Callable[[], float]) -> float:
+        """``compute()``, or its stored value for the same key."""
+        arrays = list(arrays)
+        key = self.key(name, arrays, params)
+        value = self.get(key)
+        if value is not None:
+            self.hits += 1
+            return value
+        self.misses += 1
+        value = float(compute())
+        self.put(key, value, label=name)
+        return value
