@@ -27,9 +27,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from cslam_sim.core.grid import Grid
-from cslam_sim.core.se2 import wrap_angle
+from cslam_sim.core.se2 import rot2, wrap_angle
 from cslam_sim.mapping.features import Features
-from cslam_sim.slam.verify import source_cells, transform_xy
+from cslam_sim.slam.verify import source_cells
 
 
 @dataclass(frozen=True)
@@ -64,26 +64,44 @@ def rank_hypotheses(
 ) -> list[Hypothesis]:
     """Score each pose by the overlap depth MSE on ``cells`` source cells; the hypotheses
     whose overlap is at least ``min_overlap_fraction`` of them, best (lowest MSE) first.
-    Duplicates (same pose to a tenth of a cell and degree) are scored once."""
+    Duplicates (same pose to a tenth of a cell and degree) are scored once.
+
+    All distinct poses are scored at once: the cells are moved and sampled as one
+    (poses × cells) array, and each overlap's median offset is read from the sorted
+    residuals (the two middle values averaged for an even count, as ``np.median``)."""
     xy, z_src, _ = source_cells(src_grid, cells)
     if len(xy) == 0 or len(poses) == 0:
         return []
     r = src_grid.resolution_m
+    poses = np.asarray(poses, dtype=float)
     seen: set[tuple[int, int, int]] = set()
-    out: list[Hypothesis] = []
-    for pose in np.asarray(poses, dtype=float):
+    first: list[int] = []
+    for k, pose in enumerate(poses):
         key = (round(pose[0] / (0.1 * r)), round(pose[1] / (0.1 * r)), round(np.degrees(pose[2]) * 10))
-        if key in seen:
-            continue
-        seen.add(key)
-        moved = transform_xy(pose, xy)
-        z_dst = dst_grid.sample(moved[:, 0], moved[:, 1])
-        ok = np.isfinite(z_dst)
-        frac = float(ok.mean())
-        if frac < min_overlap_fraction or ok.sum() < 3:
-            continue
-        res = z_dst[ok] - z_src[ok]
-        dz = float(np.median(res))
-        out.append(Hypothesis(pose.copy(), dz, float(np.mean((res - dz) ** 2)), frac))
+        if key not in seen:
+            seen.add(key)
+            first.append(k)
+    uniq = poses[first]
+    # transform_xy of every pose: R(yaw)·xy + t, one (cells × 2) product per pose
+    moved = np.matmul(xy[None], np.stack([rot2(float(p[2])).T for p in uniq])) + uniq[:, None, :2]
+    z_dst = dst_grid.sample(moved[..., 0], moved[..., 1])  # (poses, cells)
+    ok = np.isfinite(z_dst)
+    n_ok = ok.sum(axis=1)
+    frac = ok.mean(axis=1)
+    keep = np.flatnonzero((frac >= min_overlap_fraction) & (n_ok >= 3))
+    if keep.size == 0:
+        return []
+    res_all = z_dst[keep] - z_src[None, :]
+    ok = ok[keep]
+    n = n_ok[keep]
+    srt = np.sort(np.where(ok, res_all, np.inf), axis=1)  # the overlap's residuals first
+    h, rows = n // 2, np.arange(len(keep))
+    median = np.where(n % 2 == 1, srt[rows, h], (srt[rows, h - 1] + srt[rows, h]) / 2)
+    out: list[Hypothesis] = []
+    for q, k in enumerate(keep):
+        res = res_all[q][ok[q]]
+        dz = float(median[q])
+        out.append(Hypothesis(uniq[k].copy(), dz, float(np.add.reduce((res - dz) ** 2) / n[q]),
+                              float(frac[k])))
     out.sort(key=lambda h: h.mse_m2)
     return out
