@@ -96,8 +96,11 @@ def columns_to_rows(data: Mapping[str, Any], columns: Sequence[str]) -> list[dic
     if len(lengths) > 1:
         raise ValueError(f"columns have different lengths {sorted(lengths)}")
     n = lengths.pop() if lengths else 0
-    cols = {k: (v if _is_column(v) else [v] * n) for k, v in data.items()}
-    return [{k: _py(cols[k][i]) for k in cols} for i in range(n)]
+    # arrays become lists of Python scalars in one call (what ``.item()`` gives per cell)
+    cols = {k: (v.tolist() if isinstance(v, np.ndarray) and v.ndim == 1
+                else v if _is_column(v) else [v] * n) for k, v in data.items()}
+    keys = list(cols)
+    return [dict(zip(keys, map(_py, vals))) for vals in zip(*(cols[k] for k in keys))] if keys else []
 
 
 def _is_column(v: Any) -> bool:

@@ -64,7 +64,7 @@ def write_tum(
     table = table[np.isfinite(table).all(axis=1)]
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    lines = [" ".join(repr(float(v)) for v in row) for row in table]
+    lines = [" ".join(map(repr, row)) for row in table.tolist()]  # Python floats: repr as float()
     path.write_text("".join(line + "\n" for line in lines))
     return len(lines)
 

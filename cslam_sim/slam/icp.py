@@ -31,7 +31,6 @@ from typing import Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
-from scipy.signal import fftconvolve
 from scipy.spatial import cKDTree
 
 from cslam_sim.core.se2 import compose, rot2, wrap_angle
@@ -102,6 +101,8 @@ def _mean_grid(xy: np.ndarray, z: np.ndarray, x0: float, y0: float, shape: tuple
 
 def _xcorr(f: np.ndarray, g: np.ndarray) -> np.ndarray:
     """``h[Δ] = Σ_x f(x)·g(x − Δ)`` for all shifts (full size, Δ = k − (n − 1))."""
+    from scipy.signal import fftconvolve  # here: scipy.signal pulls in scipy.stats (slow import)
+
     return fftconvolve(f, g[::-1, ::-1], mode="full")
 
 

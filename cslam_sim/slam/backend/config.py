@@ -18,7 +18,7 @@ from __future__ import annotations
 from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
-from scipy.stats import chi2
+from scipy.special import chdtrc, chdtri  # chi-square sf / isf (scipy.stats is slow to import)
 
 CHI2_3DOF_99 = 11.344866730144373
 """χ²₃ quantile at probability 0.99: GTSAM's default GNC inlier probability."""
@@ -111,7 +111,7 @@ class BackendConfig(BaseModel):
         """``1 − p``: the chi-square tail probability beyond every gate."""
         if self.inlier_probability is not None:
             return 1.0 - float(self.inlier_probability)
-        return float(chi2.sf(self.inlier_threshold, 3))
+        return float(chdtrc(3, self.inlier_threshold))
 
     def gate_probability(self) -> float:
         """``p``: the chi-square probability every gate is at."""
@@ -126,4 +126,4 @@ class BackendConfig(BaseModel):
         if self.inlier_probability is None and dof == 3:
             return float(self.inlier_threshold)  # exactly as configured
         # through the tail (isf), accurate however close p is to 1
-        return float(chi2.isf(self.gate_tail(), dof))
+        return float(chdtri(dof, self.gate_tail()))
