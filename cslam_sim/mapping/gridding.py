@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from cslam_sim.core.arrays import finite_rows
+
 from cslam_sim.core.grid import Grid
 
 
@@ -40,7 +42,7 @@ def idw_grid(
     Without ``x0/y0/shape`` the grid is the snapped bounding box of the points. A cell is
     filled when at least one point lies within ``radius_cells·r`` of its centre."""
     pts = np.asarray(points, dtype=float)
-    pts = pts[np.isfinite(pts).all(axis=1)]
+    pts = finite_rows(pts)
     r = float(resolution_m)
     if x0 is None or y0 is None or shape is None:
         if len(pts) == 0:

@@ -44,6 +44,8 @@ from cslam_sim.metrics.consistency import clean_point_inputs
 DEFAULT_CELLS = 500
 DEFAULT_PER_CELL = 20
 DEFAULT_DRAWS = 10
+_SEARCH_BOUND_CELLS = 2.0
+"""First-pass bound of the nearest-point search, in cells (a speed setting only)."""
 
 
 @dataclass(frozen=True)
@@ -81,6 +83,8 @@ class _Layout:
     g_count: np.ndarray  # (G,)
     g_cell: np.ndarray  # (G,) flat cell of each group (groups sorted by cell)
     shape: tuple[int, int]
+    cell_m: float = 1.0
+    """The larger side of a cell, metres."""
 
 
 def consistency_cbee(
@@ -176,7 +180,7 @@ def _layout(
     lay = _Layout(
         xyz=pts.take(keep, axis=0), sub=sub_k.astype(codes.dtype, copy=False), cell=cell_k,
         row=row_k, col=col_k, g_start=g_start, g_count=g_count, g_cell=cell_k[g_start],
-        shape=(cells, cells),
+        shape=(cells, cells), cell_m=max(dx, dy),
     )
     return lay, x0, y0, dx, dy
 
@@ -201,9 +205,13 @@ def nearest_other_submap(lay: _Layout, needed: np.ndarray | None = None) -> np.n
             continue
         r, c = lay.row[t_idx], lay.col[t_idx]
         r0, r1, c0, c1 = int(r.min()), int(r.max()) + 3, int(c.min()), int(c.max()) + 3
+        # t's points are in cell order: mark each occupied cell once, dilated by one cell
+        t_cell = lay.cell[t_idx]
+        first = np.r_[True, t_cell[1:] != t_cell[:-1]]
+        ur, uc = r[first], c[first]
         for a in (0, 1, 2):
             for b in (0, 1, 2):
-                mask[r + a, c + b] = True
+                mask[ur + a, uc + b] = True
         # candidate queries: other submaps' points inside t's dilated footprint
         # kept points are in row-major cell order: t's dilated rows are one slice
         lo, hi = np.searchsorted(lay.cell, [max(r0 - 1, 0) * nx, (r1 - 1) * nx])
@@ -217,7 +225,13 @@ def nearest_other_submap(lay: _Layout, needed: np.ndarray | None = None) -> np.n
         if q_idx.size == 0:
             continue
         tree = cKDTree(lay.xyz[t_idx], leafsize=32, balanced_tree=False, compact_nodes=False)
-        dist, nn = tree.query(lay.xyz[q_idx], k=1)
+        xq = lay.xyz[q_idx]
+        # a bounded search prunes more of the tree; a query with nothing within the bound
+        # is searched again without it (either way the tree's exact nearest)
+        dist, nn = tree.query(xq, k=1, distance_upper_bound=_SEARCH_BOUND_CELLS * lay.cell_m)
+        miss = np.flatnonzero(nn == len(t_idx))
+        if miss.size:
+            dist[miss], nn[miss] = tree.query(xq[miss], k=1)
         hit = t_idx[nn]
         near = ((np.abs(lay.row[hit] - lay.row[q_idx]) <= 1)
                 & (np.abs(lay.col[hit] - lay.col[q_idx]) <= 1))

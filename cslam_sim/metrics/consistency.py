@@ -148,8 +148,8 @@ def clean_point_inputs(points_xyz: np.ndarray, submap_ids: np.ndarray) -> tuple[
         raise ValueError(f"points_xyz must be (N, 3), got shape {pts.shape}")
     if ids.shape != (pts.shape[0],):
         raise ValueError(f"submap_ids must be ({pts.shape[0]},), got shape {ids.shape}")
-    ok = np.isfinite(pts).all(axis=1)
-    if not ok.all():
+    if not np.isfinite(pts).all():
+        ok = np.isfinite(pts).all(axis=1)
         pts, ids = pts[ok], ids[ok]
     if np.issubdtype(ids.dtype, np.integer) or ids.dtype == bool:
         codes = ids.astype(np.int64, copy=False)
