@@ -34,7 +34,7 @@ from typing import Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
-from scipy import linalg, optimize
+from scipy import linalg
 from threadpoolctl import threadpool_limits
 
 from cslam_sim.codecs.base import CODECS, CodecContext
@@ -134,6 +134,8 @@ def fit_hyper(points: np.ndarray, y: np.ndarray, xu: np.ndarray) -> tuple[float,
     bounds = [(lo, max(np.log(2.0 * extent), lo + 1.0)),
               (np.log(1e-6 * var), np.log(10.0 * var)),
               (np.log(1e-8 * var), np.log(var))]
+    from scipy import optimize  # here: importing the codec registry skips it
+
     best = None
     for factor in FIT_STARTS:
         x0 = np.array([np.log(factor * spacing), np.log(var), np.log(1e-2 * var)])

@@ -22,7 +22,7 @@ studentised residuals (three outer passes), so outliers do not pull the surface.
 from __future__ import annotations
 
 import numpy as np
-from scipy import fft, ndimage, optimize
+from scipy import fft, ndimage
 
 _RELAX = 1.75
 """Garcia's over-relaxation factor for weighted (gap-filling) iterations."""
@@ -63,6 +63,8 @@ def _gcv_score(log_s: float, dct_y: np.ndarray, lam: np.ndarray, y: np.ndarray,
 
 
 def _choose_s(dct_y: np.ndarray, lam: np.ndarray, y: np.ndarray, w: np.ndarray) -> float:
+    from scipy import optimize  # here: a run that needs no smoothing choice skips its import
+
     n_known = int(np.count_nonzero(w))
     res = optimize.minimize_scalar(
         _gcv_score, bounds=_LOG_S_BOUNDS, method="bounded",

@@ -115,7 +115,7 @@ def consistency_cbee(
     grid = np.full(ny * nx, np.nan)
     defined = np.isfinite(values)
     if lay.g_cell.size:
-        cells_present = np.unique(lay.g_cell)
+        cells_present = lay.g_cell[np.r_[True, lay.g_cell[1:] != lay.g_cell[:-1]]]  # sorted
         grid[cells_present[defined]] = values[defined]
     pos = values[defined & (values > 0)]
     if pos.size:
@@ -196,7 +196,8 @@ def nearest_other_submap(lay: _Layout, needed: np.ndarray | None = None) -> np.n
     ny, nx = lay.shape
     n_sub = int(lay.sub.max()) + 1
     # kept points are sorted by (cell, submap): each submap's points in cell order
-    by_sub = np.argsort(lay.sub, kind="stable")
+    # a stable sort of small integers (radix sort when they fit 16 bits)
+    by_sub = np.argsort(lay.sub.astype(np.int16) if n_sub < (1 << 15) else lay.sub, kind="stable")
     bounds = np.searchsorted(lay.sub[by_sub], np.arange(n_sub + 1))
     mask = np.zeros((ny + 2, nx + 2), dtype=bool)  # one-cell border: no edge cases
     for t in range(n_sub):
