@@ -137,3 +137,33 @@ def test_bad_arguments_are_refused() -> None:
         consistency_cbee(np.zeros((3, 2)), np.zeros(3), np.random.default_rng(0))
     with pytest.raises(ValueError):
         consistency_cbee(np.zeros((3, 3)), np.zeros(3), np.random.default_rng(0), cells=0)
+
+
+def test_both_k_d_trees_give_the_same_nearest_points_and_distances() -> None:
+    """pykdtree (when installed) and scipy's cKDTree: equal indices and distances, bit for
+    bit, with and without points beyond the first-pass bound."""
+    pytest.importorskip("pykdtree")
+    rng = np.random.default_rng(4)
+    pts = rng.normal(0, 1, (5000, 3)) * [300.0, 300.0, 20.0] + [1000.0, 1000.0, -80.0]
+    queries = pts[rng.integers(0, 5000, 20000)] + rng.normal(0, 2.0, (20000, 3))
+    queries[:50] += [0.0, 0.0, 500.0]  # nothing within the bound: searched again
+    a = cb.tree_nearest(pts, queries, 5.0, backend="pykdtree")
+    b = cb.tree_nearest(pts, queries, 5.0, backend="scipy")
+    assert np.array_equal(a[1], b[1])
+    assert np.array_equal(a[0], b[0])
+    assert np.all(np.isfinite(a[0][:50])) and a[0][:50].min() > 5.0
+
+
+def test_cbee_is_the_same_with_either_k_d_tree(monkeypatch) -> None:
+    pytest.importorskip("pykdtree")
+    rng = np.random.default_rng(8)
+    swaths = [_swath(rng, 3000, 0, 60), _swath(rng, 3000, 40, 100), _swath(rng, 3000, 80, 140)]
+    for k, sw in enumerate(swaths):
+        sw[:, 2] += 0.3 * k + rng.normal(0, 0.1, len(sw))
+    pts = np.concatenate(swaths)
+    sid = np.repeat(np.arange(3), 3000)
+    fast = consistency_cbee(pts, sid, np.random.default_rng(1), cells=30)
+    monkeypatch.setattr(cb, "_PyKDTree", None)
+    plain = consistency_cbee(pts, sid, np.random.default_rng(1), cells=30)
+    assert fast.error_m == plain.error_m
+    assert np.array_equal(fast.cell_values_m, plain.cell_values_m, equal_nan=True)

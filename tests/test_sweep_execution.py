@@ -233,3 +233,23 @@ def test_bad_scheduler_and_workers_are_config_errors(tmp_path, capsys):
     assert "--scheduler" in capsys.readouterr().err
     with pytest.raises(Exception, match="must be >= 1"):
         execute(plan_sweep(sweep), tmp_path / "o", workers=0, progress=False)
+
+
+def test_a_folder_with_only_runs_csv_resumes_from_it(tmp_path):
+    """A reference result ships runs.csv without its journal: running a larger sweep into
+    the folder keeps those rows (byte for byte) and runs only the new runs."""
+    out = tmp_path / "out"
+    small = tiny_sweep(tmp_path, [1, 2], {"ok": [], "broken": [OFF_MAP]})
+    run_sweep(small, out, progress=False)
+    before = (out / "runs.csv").read_text().splitlines()
+    (out / "runs.jsonl").unlink()
+    big = tiny_sweep(tmp_path, [1, 2, 3], {"ok": [], "broken": [OFF_MAP]})
+    runs, records = run_sweep(big, out, progress=False)
+    assert len(records) == 6
+    fresh = [r for r in records if not r.get("from_table")]
+    assert sorted((r["variant"], r["seed"]) for r in fresh) == [("broken", 3), ("ok", 3)]
+    after = (out / "runs.csv").read_text().splitlines()
+    assert after[0] == before[0]  # same columns
+    assert set(before[1:]) <= set(after[1:])  # the old rows, unchanged
+    failed = [r for r in records if r["status"] == "failed" and r.get("from_table")]
+    assert len(failed) == 2 and all(r["metrics"] is None for r in failed)

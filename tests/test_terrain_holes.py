@@ -162,3 +162,40 @@ def test_mission_over_a_half_no_data_grid_runs_and_scores(tmp_path):
     xx, yy = np.meshgrid(xs, ys)
     truth_here = terrain.depth(xx[covered], yy[covered])
     assert np.mean(np.isfinite(truth_here)) > 0.9  # the map is where the data is
+
+
+def test_chunked_march_equals_one_pass_over_every_sample() -> None:
+    """The march evaluates a few samples at a time and drops rays once they crossed; its
+    brackets equal those of one pass over every sample (holes, no crossing, a crossing at
+    the first sample and after the last above one all included)."""
+    from cslam_sim.world import raycast
+
+    rng = np.random.default_rng(3)
+    n, rays = 16, 4000
+    s_grid = np.cumsum(rng.uniform(0.5, 2.0, (n, rays)), axis=0)
+    table = rng.uniform(5.0, 30.0, rays)[None, :] - s_grid + 0.3 * np.sin(7.0 * s_grid)
+    table[rng.random((n, rays)) < 0.15] = np.nan  # holes
+    table[:, :50] = -1.0  # below at the first sample
+    table[:, 50:100] = 1.0  # never crossing
+    samples = {"n": 0}
+
+    def gap(s: np.ndarray, cols) -> np.ndarray:
+        """The table's value at each asked range (s holds rows of s_grid for rays cols)."""
+        idx = np.arange(rays)[cols]
+        out = np.empty(s.shape)
+        for j, c in enumerate(idx):
+            out[:, j] = table[np.searchsorted(s_grid[:, c], s[:, j]), c]
+        samples["n"] += s.size
+        return out
+
+    first, crossed, has, last_above = raycast._march(gap, s_grid)
+    below = table <= 0
+    ref_first = np.argmax(below, axis=0)
+    ref_crossed = below[ref_first, np.arange(rays)]
+    above_before = (table > 0) & (np.arange(n)[:, None] < ref_first[None, :])
+    ref_last = n - 1 - np.argmax(above_before[::-1], axis=0)
+    assert np.array_equal(first, ref_first)
+    assert np.array_equal(crossed, ref_crossed)
+    assert np.array_equal(has, above_before.any(axis=0))
+    assert np.array_equal(last_above, ref_last)
+    assert samples["n"] < n * rays  # samples past a crossing were skipped

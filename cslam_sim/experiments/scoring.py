@@ -58,7 +58,8 @@ def rerender(sm: Submap, ping_poses: np.ndarray) -> np.ndarray:
     (anchor frame) of ping ``k`` (``rel_k`` = the ping's DR pose relative to the anchor)."""
     per_ping = se2.compose(ping_poses, se2.inverse(sm.ping_poses_rel))
     t = per_ping[sm.point_ping]
-    c, s = np.cos(t[:, 2]), np.sin(t[:, 2])
+    # one cosine and sine per ping, gathered per point (the same values)
+    c, s = np.cos(per_ping[:, 2])[sm.point_ping], np.sin(per_ping[:, 2])[sm.point_ping]
     p = sm.points_anchor
     out = p.copy()
     out[:, 0] = t[:, 0] + c * p[:, 0] - s * p[:, 1]

@@ -46,6 +46,7 @@ __all__ = [
     "flatten",
     "load_journal",
     "plan_sweep",
+    "records_from_table",
     "write_plan",
     "write_tables",
 ]
@@ -99,6 +100,58 @@ def load_journal(out: Path) -> dict[str, dict]:
     return records
 
 
+def records_from_table(path: Path) -> dict[str, dict]:
+    """Run records rebuilt from a ``runs.csv`` (a reference result committed without its
+    journal): each row's dotted metric names nested again, empty cells as None, and
+    integers, floats and booleans as they were written. Lists, which ``runs.csv`` does
+    not hold, are absent; ``cpu_s`` / ``wall_s`` are None."""
+    import csv
+
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        try:
+            head = next(reader)
+        except StopIteration:
+            return {}
+        if "run_id" not in head or "status" not in head:
+            raise ConfigError(str(path), "not a sweep's runs.csv (no run_id / status column)")
+        lead = head[: head.index("status") + 1]
+        axes = lead[3:-1]
+        records: dict[str, dict] = {}
+        for row in reader:
+            cells = dict(zip(head, row))
+            metrics: dict[str, Any] = {}
+            for key in head[len(lead):]:
+                node = metrics
+                *parents, leaf = key.split(".")
+                for part in parents:
+                    node = node.setdefault(part, {})
+                node[leaf] = _cell_value(cells.get(key, ""))
+            rec = {
+                "run_id": cells["run_id"], "variant": cells["variant"], "seed": int(cells["seed"]),
+                "grid": {a: _cell_value(cells[a]) for a in axes}, "status": cells["status"],
+                "metrics": metrics, "cpu_s": None, "wall_s": None, "from_table": True,
+            }
+            if rec["status"] != "ok":
+                rec.update(metrics=None, error=f"recorded as failed in {path.name}")
+            records[cells["run_id"]] = rec
+    return records
+
+
+def _cell_value(text: str) -> Any:
+    """A ``runs.csv`` cell as the value that was written (pandas' own spelling)."""
+    if text == "":
+        return None
+    if text in ("True", "False"):
+        return text == "True"
+    for parse in (int, float):
+        try:
+            return parse(text)
+        except ValueError:
+            pass
+    return text
+
+
 def _append(path: Path, rec: dict) -> None:
     """Append one record as a single write, then fsync: a kill leaves at most a cut last line."""
     data = (json.dumps(rec, allow_nan=False) + "\n").encode("utf-8")
@@ -123,6 +176,10 @@ def execute(runs: list[RunSpec], out: Path, workers: int = 1, scheduler: str | N
     out.mkdir(parents=True, exist_ok=True)
     journal = out / "runs.jsonl"
     cache_dir = str((out / SCORE_CACHE_DIR).resolve()) if score_cache else None
+    if not journal.exists() and (out / "runs.csv").exists():
+        # a reference folder holds runs.csv only: its rows are finished runs, kept
+        for rec in records_from_table(out / "runs.csv").values():
+            _append(journal, rec)
     done = load_journal(out)
     todo = [r for r in runs if r.run_id not in done
             or (retry_failed and done[r.run_id].get("status") != "ok")]

@@ -41,6 +41,8 @@ Row = Mapping[str, Any] | Sequence[Any]
 
 def format_cell(value: Any) -> str:
     """One CSV cell per the module rules."""
+    if type(value) is float:  # the common case first (same text as the float branch below)
+        return "" if value != value else repr(value)
     if value is None:
         return ""
     if isinstance(value, (bool, np.bool_)):

@@ -115,14 +115,14 @@ def quantize(shapes: np.ndarray, words: np.ndarray, batch: int = 2048) -> np.nda
     if len(shapes) == 0:
         return np.zeros(0, dtype=np.int64)
     w2 = (words * words).sum(1)
+    minus_2w = words * np.float32(-2.0)  # exact: s·(−2w) is the float32 value −2 (s·w)
     out = np.empty(len(shapes), dtype=np.int64)
     buf = np.empty((min(batch, len(shapes)), len(words)), dtype=np.float32)
     for start in range(0, len(shapes), batch):
         s = shapes[start : start + batch]
         # ‖s‖² is constant per row, so argmin(‖w‖² − 2 s·w) is the nearest word; computed
         # in one buffer (‖w‖² + (−2 s·w) is the same float32 value as ‖w‖² − 2 s·w)
-        sw = np.matmul(s, words.T, out=buf[: len(s)])
-        sw *= -2.0
+        sw = np.matmul(s, minus_2w.T, out=buf[: len(s)])
         sw += w2[None, :]
         out[start : start + batch] = np.argmin(sw, axis=1)
     return out

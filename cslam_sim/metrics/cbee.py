@@ -38,6 +38,11 @@ import numpy as np
 
 from scipy.spatial import cKDTree
 
+try:  # a faster k-d tree with the same arithmetic (tree_nearest)
+    from pykdtree.kdtree import KDTree as _PyKDTree
+except ImportError:  # pragma: no cover - scipy's tree gives the same values
+    _PyKDTree = None
+
 from cslam_sim.core.rng import RngStreams
 from cslam_sim.metrics.consistency import clean_point_inputs
 
@@ -225,14 +230,7 @@ def nearest_other_submap(lay: _Layout, needed: np.ndarray | None = None) -> np.n
         mask[r0:r1, c0:c1] = False  # clear t's footprint for the next submap
         if q_idx.size == 0:
             continue
-        tree = cKDTree(lay.xyz[t_idx], leafsize=32, balanced_tree=False, compact_nodes=False)
-        xq = lay.xyz[q_idx]
-        # a bounded search prunes more of the tree; a query with nothing within the bound
-        # is searched again without it (either way the tree's exact nearest)
-        dist, nn = tree.query(xq, k=1, distance_upper_bound=_SEARCH_BOUND_CELLS * lay.cell_m)
-        miss = np.flatnonzero(nn == len(t_idx))
-        if miss.size:
-            dist[miss], nn[miss] = tree.query(xq[miss], k=1)
+        dist, nn = tree_nearest(lay.xyz[t_idx], lay.xyz[q_idx], _SEARCH_BOUND_CELLS * lay.cell_m)
         hit = t_idx[nn]
         near = ((np.abs(lay.row[hit] - lay.row[q_idx]) <= 1)
                 & (np.abs(lay.col[hit] - lay.col[q_idx]) <= 1))
@@ -241,6 +239,29 @@ def nearest_other_submap(lay: _Layout, needed: np.ndarray | None = None) -> np.n
             dist[~near] = _brute_nearest(lay, t_idx, far)
         d[q_idx] = np.minimum(d[q_idx], dist)
     return d
+
+
+def tree_nearest(points: np.ndarray, queries: np.ndarray, bound: float,
+                 backend: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """``(distance, index)`` of each query's nearest point, by a k-d tree of ``points``
+    searched first within ``bound`` (it prunes more of the tree) and, for the queries with
+    nothing that close, again without it: the exact nearest either way.
+
+    ``backend`` ``"pykdtree"`` (the default when installed: about twice as fast) or
+    ``"scipy"`` (``cKDTree``). Both sum the squared coordinate differences in axis order
+    and take the root, so they give the same distances bit for bit (tested)."""
+    backend = backend or ("pykdtree" if _PyKDTree is not None else "scipy")
+    if backend == "pykdtree":
+        tree = _PyKDTree(points, leafsize=16)
+        dist, nn = tree.query(queries, k=1, distance_upper_bound=bound)
+        nn = nn.astype(np.int64)
+    else:
+        tree = cKDTree(points, leafsize=32, balanced_tree=False, compact_nodes=False)
+        dist, nn = tree.query(queries, k=1, distance_upper_bound=bound)
+    miss = np.flatnonzero(nn == len(points))
+    if miss.size:
+        dist[miss], nn[miss] = tree.query(queries[miss], k=1)
+    return dist, nn
 
 
 def _brute_nearest(lay: _Layout, t_idx: np.ndarray, q_idx: np.ndarray) -> np.ndarray:

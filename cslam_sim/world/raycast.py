@@ -94,13 +94,8 @@ def first_crossing(gap: GapFn, s_grid: np.ndarray, refine_steps: int,
     group, so a batch of pings refines each ray exactly as a ping cast alone would."""
     n = s_grid.shape[0]
     cols = np.arange(s_grid.shape[1])
-    g = gap(s_grid, ALL)
-    below_mask = g <= 0
-    first = np.argmax(below_mask, axis=0)
-    crossed = below_mask[first, cols]
-    above_before = (g > 0) & (np.arange(n)[:, None] < first[None, :])
-    last_above = n - 1 - np.argmax(above_before[::-1], axis=0)
-    lo = np.where(above_before.any(axis=0), s_grid[last_above, cols], 0.0)
+    first, crossed, has, last_above = _march(gap, s_grid)
+    lo = np.where(has, s_grid[last_above, cols], 0.0)
     hi_first = s_grid[first, cols]
     lo, hi = _bisect(gap, lo, hi_first, refine_steps, False, ALL)
     # final linear interpolation between the bracket ends
@@ -113,8 +108,8 @@ def first_crossing(gap: GapFn, s_grid: np.ndarray, refine_steps: int,
     for redo in batches:
         if not redo.size:
             continue
-        has = above_before.any(axis=0)[redo]
-        span = first[redo] - np.where(has, last_above[redo], -1)
+        has_r = has[redo]
+        span = first[redo] - np.where(has_r, last_above[redo], -1)
         extra = int(np.ceil(np.log2(max(int(span.max()), 1)))) + 2
         lo1, hi1 = _bisect(gap, lo[redo], hi[redo], extra, False, redo)
         g1 = gap(np.stack([lo1, hi1]), redo)
@@ -133,6 +128,41 @@ def first_crossing(gap: GapFn, s_grid: np.ndarray, refine_steps: int,
     s = np.where(crossed & np.isfinite(glo) & np.isfinite(ghi), s, np.nan)
     stop = np.where(crossed, np.where(np.isfinite(s), s, lo), np.inf)
     return s, stop
+
+
+MARCH_CHUNK = 4
+"""Samples per ray evaluated at a time by the march (rays that crossed leave it)."""
+
+
+def _march(gap: GapFn, s_grid: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The march of :func:`first_crossing`, ``MARCH_CHUNK`` samples at a time: only rays
+    not yet below the seabed are sampled further, so the samples past a crossing (most of
+    them, the march reaching well beyond a flat seabed's range) are never evaluated.
+    Returns per ray: the first sample index with ``gap <= 0`` (0 if none), whether there
+    is one, whether a sample before it has ``gap > 0``, and the last such index (``n - 1``
+    where there is none) — what one pass over every sample gives, value for value."""
+    n, n_rays = s_grid.shape
+    first = np.zeros(n_rays, dtype=np.int64)
+    crossed = np.zeros(n_rays, dtype=bool)
+    last_above = np.full(n_rays, -1, dtype=np.int64)
+    active = np.arange(n_rays)
+    for start in range(0, n, MARCH_CHUNK):
+        g = gap(s_grid[start:start + MARCH_CHUNK, active], active)
+        m = g.shape[0]
+        below = g <= 0
+        hit = below.any(axis=0)
+        f = np.argmax(below, axis=0)
+        # samples above the seabed before this chunk's first below one (all, if none)
+        above = (g > 0) & (np.arange(m)[:, None] < np.where(hit, f, m)[None, :])
+        some = above.any(axis=0)
+        last_above[active[some]] = start + (m - 1 - np.argmax(above[::-1], axis=0))[some]
+        first[active[hit]] = start + f[hit]
+        crossed[active[hit]] = True
+        active = active[~hit]
+        if not active.size:
+            break
+    has = crossed & (last_above >= 0)
+    return first, crossed, has, np.where(has, last_above, n - 1)
 
 
 def _bisect(gap: GapFn, lo: np.ndarray, hi: np.ndarray, steps: int, nan_is_above: bool,
