@@ -141,8 +141,9 @@ def write_markdown(res: list[dict], kill: dict, work: Path) -> None:
     cores = best_run["cpu_s"] / best_run["wall_s"]
     cpu_growth = best_run["run_cpu_s"] / min(r["run_cpu_s"] for r in res if r["name"] == "1 worker")
     lines += ["", "Target: 2 workers <= 0.55x the 1-worker wall time; identical runs.csv on every executor.",
-              "", f"Verdict on this machine: best 2-worker ratio {best:.2f}, target "
-              + ("met." if best <= 0.55 else
+              "", f"Verdict on this machine: 2-worker ratios {', '.join(f'{x:.2f}' for x in ratios)} "
+              f"(met in {sum(x <= 0.55 for x in ratios)} of {len(ratios)} rounds); best {best:.2f}, target "
+              + ("met in the best round." if best <= 0.55 else
                  f"**not met**: in that sweep the processes obtained {cores:.2f} of the 2 cores (column "
                  f"*cores obtained*; the load average shows what else ran) and the runs' own CPU was "
                  f"{cpu_growth:.2f}x the 1-worker sweep's (two runs at once share the machine's caches "
