@@ -104,3 +104,13 @@ def test_a_sweep_reuses_shared_scores_and_gives_the_same_rows(tmp_path):
     on = timing_free(pd.read_csv(tmp_path / "on" / "runs.csv"))
     off = timing_free(pd.read_csv(tmp_path / "off" / "runs.csv"))
     pd.testing.assert_frame_equal(on, off)
+
+
+def test_the_cli_flag_turns_the_cache_off(tmp_path):
+    from cslam_sim.cli import main
+
+    sweep = tiny_sweep(tmp_path, [1])
+    assert main(["sweep", str(sweep), "--out", str(tmp_path / "off"), "--quiet", "--no-score-cache"]) == 0
+    assert not (tmp_path / "off" / SCORE_CACHE_DIR).exists()
+    assert main(["sweep", str(sweep), "--out", str(tmp_path / "on"), "--quiet"]) == 0
+    assert any((tmp_path / "on" / SCORE_CACHE_DIR).glob("*.json"))

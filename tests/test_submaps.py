@@ -71,6 +71,36 @@ def test_builder_relative_covariance_matches_batch_propagation():
     assert b.relative_std_m() > 1.5 * np.sqrt(2 * 0.05 * 399)
 
 
+def test_relative_covariance_read_late_equals_growing_it_ping_by_ping():
+    """The covariance grows when it is read: read once at the end or after every ping, it
+    equals, bit for bit, the recursion applied ping by ping as each arrives."""
+    from cslam_sim.world.dr import q_matrix
+
+    rng = np.random.default_rng(2)
+    poses = [np.array([10.0, -4.0, 0.7])]
+    for _ in range(299):
+        poses.append(se2.compose(poses[-1], np.array([1.5, rng.normal(0, 0.05), rng.normal(0, 0.01)])))
+    dts = rng.uniform(0.5, 1.5, 300)
+    late = SubmapBuilder("v", SubmapConfig(pings=10_000), noise_level=0.05)
+    each = SubmapBuilder("v", SubmapConfig(pings=10_000), noise_level=0.05)
+    ref, qd = np.zeros((3, 3)), q_matrix(0.05)
+    for k, p in enumerate(poses):
+        for b in (late, each):
+            b.add_ping(float(k), p, np.zeros(3), np.zeros((3, 3)), np.zeros((0, 3)), float(dts[k]))
+        each.relative_std_m()
+        if k:  # the per-ping recursion, as the builder once ran it
+            u = se2.between(poses[k - 1], p)
+            h = float(poses[k - 1][2] - poses[0][2])
+            c, s = np.cos(h), np.sin(h)
+            f = np.eye(3)
+            f[0, 2] = -(s * u[0] + c * u[1])
+            f[1, 2] = c * u[0] - s * u[1]
+            g = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+            ref = f @ ref @ f.T + g @ (qd * float(dts[k])) @ g.T
+    assert np.array_equal(late.p_rel, ref)
+    assert np.array_equal(each.p_rel, ref)
+
+
 def test_position_query_is_continuous():
     m = Mission(scenario({"kind": "fractal"}))
     p0 = m.position("a", 100.0)

@@ -95,7 +95,9 @@ class SubmapBuilder:
         self.true: list[np.ndarray] = []
         self.cov: list[np.ndarray] = []
         self.body: list[np.ndarray] = []
-        self.p_rel = np.zeros((3, 3))
+        self._p_rel = np.zeros((3, 3))
+        self._dt: list[float] = []  # time step before each ping after the first
+        self._grown = 0  # how many of those steps ``p_rel`` includes
         self._m1 = np.zeros(3)
         self._m2 = np.zeros((3, 3))
         self._n = 0
@@ -109,7 +111,7 @@ class SubmapBuilder:
                  dr_cov: np.ndarray, body_points: np.ndarray, dt_s: float) -> Submap | None:
         """Add one ping; returns a finished submap when a break criterion fires."""
         if self.dr:
-            self._grow_relative_cov(self.dr[-1], dr_pose, dt_s)
+            self._dt.append(dt_s)  # p_rel grows when it is read (relative_std_m)
         self.t.append(float(t_s))
         self.dr.append(np.asarray(dr_pose, dtype=float))
         self.true.append(np.asarray(true_pose, dtype=float))
@@ -124,16 +126,25 @@ class SubmapBuilder:
             return self.finish()
         return None
 
-    def _grow_relative_cov(self, prev: np.ndarray, cur: np.ndarray, dt_s: float) -> None:
-        u = se2.between(prev, cur)
-        org = self.dr[0]
-        h = float(prev[2] - org[2])
-        c, s = np.cos(h), np.sin(h)
-        f = np.eye(3)
-        f[0, 2] = -(s * u[0] + c * u[1])
-        f[1, 2] = c * u[0] - s * u[1]
-        g = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        self.p_rel = f @ self.p_rel @ f.T + g @ (self.qd * dt_s) @ g.T
+    def _grow_relative_cov(self) -> None:
+        """Bring ``_p_rel`` (the DR covariance relative to the submap's first ping) up to the
+        last ping: the pending steps' relative motions and headings are computed at once,
+        then the covariance grows step by step as before."""
+        k0, k1 = self._grown, len(self._dt)
+        if k1 == k0:
+            return
+        poses = np.array(self.dr[k0:k1 + 1])
+        u = se2.between(poses[:-1], poses[1:])
+        h = poses[:-1, 2] - self.dr[0][2]
+        cos_h, sin_h = np.cos(h), np.sin(h)
+        for j in range(k1 - k0):
+            c, s = cos_h[j], sin_h[j]
+            f = np.eye(3)
+            f[0, 2] = -(s * u[j, 0] + c * u[j, 1])
+            f[1, 2] = c * u[j, 0] - s * u[j, 1]
+            g = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+            self._p_rel = f @ self._p_rel @ f.T + g @ (self.qd * self._dt[k0 + j]) @ g.T
+        self._grown = k1
 
     def condition_number(self) -> float:
         if self._n < 4:
@@ -143,8 +154,15 @@ class SubmapBuilder:
         ev = np.linalg.eigvalsh(cov)
         return float(ev[-1] / max(ev[0], 1e-12))
 
+    @property
+    def p_rel(self) -> np.ndarray:
+        """(3, 3) DR covariance of the last ping relative to the submap's first ping."""
+        self._grow_relative_cov()
+        return self._p_rel
+
     def relative_std_m(self) -> float:
-        return float(np.sqrt(max(self.p_rel[0, 0] + self.p_rel[1, 1], 0.0)))
+        p = self.p_rel
+        return float(np.sqrt(max(p[0, 0] + p[1, 1], 0.0)))
 
     def _should_break(self) -> bool:
         n = len(self.t)
