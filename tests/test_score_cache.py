@@ -40,6 +40,14 @@ def test_key_changes_with_bytes_dtype_shape_and_params():
     assert ScoreCache.key("cbee", (pts, sid), cbee_memo_params(3, "metrics/cbee/true")) != base
     assert ScoreCache.key("cbee", (pts, sid), cbee_memo_params(3, "metrics/cbee/dr", cells=499)) != base
     assert ScoreCache.key("other", (pts, sid), params) != base
+    # integer ids are hashed by their runs: any change of one id still changes the key
+    changed = sid.copy()
+    changed[1234] += 1
+    assert ScoreCache.key("cbee", (pts, changed), params) != base
+    runs = np.repeat(np.arange(5), [3, 1, 4, 1, 5])
+    merged = runs.copy()
+    merged[3] = 0  # [0,0,0,1,2..] -> [0,0,0,0,2..]: other run starts
+    assert ScoreCache.key("x", (runs,), {}) != ScoreCache.key("x", (merged,), {})
 
 
 def test_code_fingerprint_follows_the_metric_source(monkeypatch, tmp_path):

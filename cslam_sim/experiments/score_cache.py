@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-_FORMAT = 1
+_FORMAT = 2
 """Layout of the cache files; part of every key."""
 
 
@@ -40,13 +40,21 @@ class ScoreCache:
     def key(name: str, arrays: Iterable[np.ndarray], params: dict) -> str:
         """Key of score ``name`` of ``arrays`` (hashed with their dtype and shape) under
         ``params`` (JSON-serialisable: the stream, parameters and code fingerprint)."""
-        h = hashlib.blake2b(digest_size=20)
+        h = hashlib.sha1()  # the fastest of hashlib's here; no adversary picks the inputs
         head = {"format": _FORMAT, "name": name, "params": params}
         h.update(json.dumps(head, sort_keys=True).encode())
         for a in arrays:
             a = np.ascontiguousarray(a)
             h.update(f"|{a.dtype.str}{a.shape}|".encode())
-            h.update(memoryview(a).cast("B"))
+            if a.ndim == 1 and a.dtype.kind in "iu" and a.size:
+                # submap ids come in long runs: the run starts and values determine the
+                # array and are a few hundred bytes instead of megabytes
+                starts = np.flatnonzero(np.r_[True, a[1:] != a[:-1]])
+                h.update(b"runs")
+                h.update(memoryview(starts.astype(np.int64)).cast("B"))
+                h.update(memoryview(np.ascontiguousarray(a[starts])).cast("B"))
+            else:
+                h.update(memoryview(a).cast("B"))
         return h.hexdigest()
 
     def get(self, key: str) -> float | None:
