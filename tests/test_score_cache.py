@@ -109,6 +109,7 @@ def test_a_sweep_reuses_shared_scores_and_gives_the_same_rows(tmp_path):
     assert hits[0] == 0 and hits[1] >= 2  # at least the DR and true-pose clouds
     assert "score_cache_hits" not in without[0]["metrics"]["timing"]
     assert not (tmp_path / "off" / SCORE_CACHE_DIR).exists()
+    assert "numpy" in (tmp_path / "on" / "environment.json").read_text()
     on = timing_free(pd.read_csv(tmp_path / "on" / "runs.csv"))
     off = timing_free(pd.read_csv(tmp_path / "off" / "runs.csv"))
     pd.testing.assert_frame_equal(on, off)
@@ -122,3 +123,17 @@ def test_the_cli_flag_turns_the_cache_off(tmp_path):
     assert not (tmp_path / "off" / SCORE_CACHE_DIR).exists()
     assert main(["sweep", str(sweep), "--out", str(tmp_path / "on"), "--quiet"]) == 0
     assert any((tmp_path / "on" / SCORE_CACHE_DIR).glob("*.json"))
+
+
+def test_environment_names_the_installed_versions(monkeypatch):
+    import json
+
+    import numpy
+
+    from cslam_sim.experiments import identity
+
+    env = identity.environment()
+    assert env["numpy"] == numpy.__version__ and env["python"].count(".") == 2
+    monkeypatch.setattr(identity, "NUMERIC_PACKAGES", ("numpy", "no-such-package-here"))
+    assert identity.environment()["no-such-package-here"] is None
+    json.dumps(env)  # JSON-ready, as run.json and environment.json hold it

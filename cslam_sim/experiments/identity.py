@@ -23,3 +23,26 @@ def scenario_hash(resolved: Any) -> str:
     data = resolved.model_dump(mode="json") if hasattr(resolved, "model_dump") else resolved
     text = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False)
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:HASH_HEX_CHARS]
+
+
+NUMERIC_PACKAGES = ("numpy", "scipy", "gtsam", "opencv-python-headless", "scikit-learn",
+                    "pandas", "simpy", "pykdtree", "pydantic")
+"""Installed packages whose versions can change a run's numbers in the last digits."""
+
+
+def environment() -> dict[str, Any]:
+    """Python and the numeric packages' versions of this process (None: not installed).
+
+    The same scenario and seed give the same numbers bit for bit *in one environment*; a
+    different numpy or scipy may change the last digits, so run folders and sweeps record
+    what made them."""
+    import platform
+    from importlib import metadata
+
+    versions: dict[str, Any] = {}
+    for name in NUMERIC_PACKAGES:
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = None
+    return {"python": platform.python_version(), "machine": platform.machine(), **versions}

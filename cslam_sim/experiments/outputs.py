@@ -33,7 +33,7 @@ import numpy as np
 
 from cslam_sim import __version__
 from cslam_sim.errors import ConfigError
-from cslam_sim.experiments.identity import scenario_hash
+from cslam_sim.experiments.identity import environment, scenario_hash
 from cslam_sim.experiments.result import RunResult
 from cslam_sim.io.jsonsafe import write_json
 from cslam_sim.io.raster import write_geotiff
@@ -213,6 +213,7 @@ def run_manifest(result: RunResult, files: list[str]) -> dict:
         "scenario_hash": scenario_hash(result.scenario),
         "seed": result.seed,
         "files": sorted(files),
+        "environment": environment(),
         "scenario": result.scenario,
     }
 

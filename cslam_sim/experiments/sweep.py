@@ -34,6 +34,7 @@ from cslam_sim.experiments.executors import (
     run_processes,
     stop_on_signals,
 )
+from cslam_sim.experiments.identity import environment
 from cslam_sim.experiments.sweep_plan import RunSpec, axis_names, plan_sweep, write_plan
 
 if TYPE_CHECKING:
@@ -314,6 +315,7 @@ def run_sweep(path: str | Path, out: str | Path, overrides: list[str] | tuple[st
     out = Path(out)
     runs = plan_sweep(path, overrides)
     write_plan(runs, out)
+    (out / "environment.json").write_text(json.dumps(environment(), indent=1) + "\n")
     records: list[dict] = []
     try:
         records = execute(runs, out, workers=workers, scheduler=scheduler, progress=progress,
