@@ -1,7 +1,7 @@
 """Roman & Singh (2005) submap registration baseline: 2-D correlation, then point-to-plane ICP.
 
 Section IV of "Improved vehicle based multibeam bathymetry using sub-maps and SLAM"
-(``shared/papers/roman-singh-2005-multibeam-submaps-slam.txt``) registers two submaps in
+(Roman & Singh, IROS 2005) registers two submaps in
 two steps, which this module follows with a 2-D pose plus depth offset (2.5-D maps):
 
 1. *Coarse alignment by 2-D correlation* (eq. 17). Both point clouds (the source moved by
