@@ -3,10 +3,11 @@
 Many runs of a sweep score the same input: the dead-reckoned and true-pose clouds of a
 seed do not depend on the codec or the channel, so the 30 runs of one seed in the
 packet-loss study compute the same consistency-based error of those clouds 30 times, at
-about 3 s each. A :class:`ScoreCache` keys a score by a hash of everything it is computed
+about 2 s each. A :class:`ScoreCache` keys a score by a hash of everything it is computed
 from — the input arrays' bytes, dtypes and shapes, the random stream that drives it, its
-parameters and the source of the code that computes it — so a hit returns the value the
-computation would give, bit for bit, and any change to the input or to that code misses.
+parameters, the source of the code that computes it and the installed numeric libraries'
+versions — so a hit returns the value the computation would give, bit for bit, and any
+change to the input, to that code or to the libraries misses.
 
 The cache is a folder of small files, ``<key>.json``, written atomically (a temporary
 file renamed into place), so concurrent workers can share it; a folder that cannot be
@@ -15,6 +16,7 @@ written (a remote Dask worker without the sweep's disk) only loses the reuse.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
@@ -26,6 +28,13 @@ import numpy as np
 
 _FORMAT = 2
 """Layout of the cache files; part of every key."""
+
+
+@functools.lru_cache(maxsize=1)
+def _environment() -> dict:
+    from cslam_sim.experiments.identity import environment
+
+    return environment()
 
 
 class ScoreCache:
@@ -41,7 +50,8 @@ class ScoreCache:
         """Key of score ``name`` of ``arrays`` (hashed with their dtype and shape) under
         ``params`` (JSON-serialisable: the stream, parameters and code fingerprint)."""
         h = hashlib.sha1()  # the fastest of hashlib's here; no adversary picks the inputs
-        head = {"format": _FORMAT, "name": name, "params": params}
+        # the installed numeric libraries too: another numpy may change the last digits
+        head = {"format": _FORMAT, "name": name, "params": params, "environment": _environment()}
         h.update(json.dumps(head, sort_keys=True).encode())
         for a in arrays:
             a = np.ascontiguousarray(a)
