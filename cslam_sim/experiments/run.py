@@ -15,7 +15,6 @@ import numpy as np
 
 from cslam_sim.codecs.config import codec_label
 from cslam_sim.core.allocator import keep_freed_memory
-from cslam_sim.core.rng import RngStreams
 from cslam_sim.experiments.reporting import (
     loop_closure_metrics,
     loop_closure_rows,
@@ -32,7 +31,7 @@ from cslam_sim.experiments.scoring import (
     trajectory_scores,
 )
 from cslam_sim.mapping.store import SqliteStore
-from cslam_sim.metrics.cbee import Memo, cbee_by_pose_set, cbee_memo_params, consistency_cbee
+from cslam_sim.metrics.cbee import cbee_by_pose_set, cbee_of_stream
 from cslam_sim.metrics.loop_closures import inlier_rates_at
 from cslam_sim.metrics.trajectory import mean_errors_over_fleet, position_rmse
 from cslam_sim.scenario import Scenario
@@ -100,7 +99,7 @@ def _run_and_score(scenario: Scenario, mission: Mission, pipeline, hooks: dict, 
     memo = score_cache.memo if score_cache is not None else None
     hits0 = score_cache.hits if score_cache is not None else 0
     cbee = cbee_by_pose_set(clouds, scenario.seed, memo=memo)
-    server_cbee = _server_cbee(server_cloud, scenario.seed, memo)
+    server_cbee = cbee_of_stream(server_cloud, scenario.seed, "metrics/cbee/server", memo=memo)
     wall_score = time.perf_counter() - t_score
 
     # 3. timing: a ping meets real time when its sensing, submapping and whatever
@@ -185,16 +184,6 @@ def _g2o_text(server) -> str:
     with tempfile.TemporaryDirectory() as tmp:
         path = write_g2o(server.graph, Path(tmp) / "graph.g2o", notes=G2O_NOTES)
         return Path(path).read_text()
-
-
-def _server_cbee(cloud: tuple[np.ndarray, np.ndarray], seed: int, memo: Memo | None) -> float:
-    """The server map's consistency-based error (its own stream ``metrics/cbee/server``)."""
-    stream = "metrics/cbee/server"
-
-    def compute() -> float:
-        return consistency_cbee(*cloud, RngStreams(seed).get(stream)).error_m
-
-    return compute() if memo is None else memo("cbee", cloud, cbee_memo_params(seed, stream), compute)
 
 
 def _own_solutions(mission: Mission, pipeline) -> dict[str, float]:

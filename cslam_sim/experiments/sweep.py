@@ -153,9 +153,9 @@ def _cell_value(text: str) -> Any:
     return text
 
 
-def _append(path: Path, rec: dict) -> None:
-    """Append one record as a single write, then fsync: a kill leaves at most a cut last line."""
-    data = (json.dumps(rec, allow_nan=False) + "\n").encode("utf-8")
+def _append(path: Path, *recs: dict) -> None:
+    """Append records as a single write, then fsync: a kill leaves at most a cut last line."""
+    data = "".join(json.dumps(rec, allow_nan=False) + "\n" for rec in recs).encode("utf-8")
     fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
     try:
         os.write(fd, data)
@@ -179,8 +179,7 @@ def execute(runs: list[RunSpec], out: Path, workers: int = 1, scheduler: str | N
     cache_dir = str((out / SCORE_CACHE_DIR).resolve()) if score_cache else None
     if not journal.exists() and (out / "runs.csv").exists():
         # a reference folder holds runs.csv only: its rows are finished runs, kept
-        for rec in records_from_table(out / "runs.csv").values():
-            _append(journal, rec)
+        _append(journal, *records_from_table(out / "runs.csv").values())
     done = load_journal(out)
     todo = [r for r in runs if r.run_id not in done
             or (retry_failed and done[r.run_id].get("status") != "ok")]

@@ -333,22 +333,25 @@ def cbee_by_pose_set(
     submap ids)}``; each pose set draws from its own stream
     ``RngStreams(seed).get("metrics/cbee/<pose set>")``. Other pose sets are ignored.
     For any other cloud (e.g. the server map) call ``consistency_cbee`` directly with
-    its own stream name (or :func:`cbee_memo_params` and ``memo`` for reuse).
+    its own stream name, or :func:`cbee_of_stream`.
 
     ``memo(name, arrays, params, compute)``, when given, may return a stored value for
     the same inputs instead of calling ``compute`` (a sweep's score cache)."""
-    out = {}
-    for name, key in POSE_SET_KEYS.items():
-        if name not in clouds:
-            continue
-        stream = f"metrics/cbee/{name}"
+    return {key: cbee_of_stream(clouds[name], seed, f"metrics/cbee/{name}", cells=cells, memo=memo)
+            for name, key in POSE_SET_KEYS.items() if name in clouds}
 
-        def compute(cloud=clouds[name], stream=stream) -> float:
-            return consistency_cbee(*cloud, RngStreams(int(seed)).get(stream), cells=cells).error_m
 
-        out[key] = (compute() if memo is None else
-                    memo("cbee", clouds[name], cbee_memo_params(seed, stream, cells=cells), compute))
-    return out
+def cbee_of_stream(cloud: tuple[np.ndarray, np.ndarray], seed: int, stream: str, *,
+                   cells: int = DEFAULT_CELLS, memo: Memo | None = None) -> float:
+    """``consistency_cbee(...).error_m`` of ``cloud`` (points, submap ids) drawing from
+    ``RngStreams(seed).get(stream)``; through ``memo`` when given (see
+    :func:`cbee_by_pose_set`)."""
+    def compute() -> float:
+        return consistency_cbee(*cloud, RngStreams(int(seed)).get(stream), cells=cells).error_m
+
+    if memo is None:
+        return compute()
+    return memo("cbee", cloud, cbee_memo_params(seed, stream, cells=cells), compute)
 
 
 Memo = Callable[[str, Sequence[np.ndarray], dict, Callable[[], float]], float]

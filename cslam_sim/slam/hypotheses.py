@@ -87,7 +87,7 @@ def rank_hypotheses(
     z_dst = dst_grid.sample(moved[..., 0], moved[..., 1])  # (poses, cells)
     ok = np.isfinite(z_dst)
     n_ok = ok.sum(axis=1)
-    frac = ok.mean(axis=1)
+    frac = n_ok / ok.shape[1]  # the share of cells in the overlap (ok.mean, exactly)
     keep = np.flatnonzero((frac >= min_overlap_fraction) & (n_ok >= 3))
     if keep.size == 0:
         return []
