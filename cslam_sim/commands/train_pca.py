@@ -8,32 +8,40 @@ import sys
 import time
 from pathlib import Path
 
-from cslam_sim.codecs.pca import BASIS_PATH
-from cslam_sim.codecs.train_pca import (
-    DEFAULT_BLOCK,
-    DEFAULT_COMPONENTS,
-    DEFAULT_TERRAIN_SEEDS,
-    build_basis,
-    save_basis,
-)
+# Registering this command imports nothing numerical (every ``cslam-sim`` call builds the
+# whole parser): the trainer and its defaults are imported when the command runs.
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "train-pca", help="train the PCA codec basis (eigen-surfaces) on ripples and reef terrains",
         description=__doc__)
-    p.add_argument("--out", type=Path, default=BASIS_PATH,
-                   help=f"output .npz (default: the shipped asset {BASIS_PATH.name})")
-    p.add_argument("--components", type=int, default=DEFAULT_COMPONENTS,
-                   help="number of eigen-surfaces kept (>= 3)")
-    p.add_argument("--block", type=int, default=DEFAULT_BLOCK, help="block size J in cells")
-    p.add_argument("--terrain-seeds", type=int, nargs="+", default=list(DEFAULT_TERRAIN_SEEDS),
-                   help="seeds of the training terrains")
+    p.add_argument("--out", type=Path, default=None,
+                   help="output .npz (default: the shipped asset, cslam_sim/data/pca_basis.npz)")
+    p.add_argument("--components", type=int, default=None,
+                   help="number of eigen-surfaces kept (>= 3; default: the shipped basis's)")
+    p.add_argument("--block", type=int, default=None,
+                   help="block size J in cells (default: the shipped basis's)")
+    p.add_argument("--terrain-seeds", type=int, nargs="+", default=None,
+                   help="seeds of the training terrains (default: the shipped basis's)")
     p.add_argument("--extent-m", type=float, default=3000.0, help="training terrain side, metres")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    from cslam_sim.codecs.pca import BASIS_PATH
+    from cslam_sim.codecs.train_pca import (
+        DEFAULT_BLOCK,
+        DEFAULT_COMPONENTS,
+        DEFAULT_TERRAIN_SEEDS,
+        build_basis,
+        save_basis,
+    )
+
+    args.out = BASIS_PATH if args.out is None else args.out
+    args.components = DEFAULT_COMPONENTS if args.components is None else args.components
+    args.block = DEFAULT_BLOCK if args.block is None else args.block
+    args.terrain_seeds = list(DEFAULT_TERRAIN_SEEDS) if args.terrain_seeds is None else args.terrain_seeds
     if args.components < 3 or args.components > args.block ** 2 - 1:
         print(f"--components: must be 3..{args.block ** 2 - 1}", file=sys.stderr)
         return 2
