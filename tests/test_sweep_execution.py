@@ -17,6 +17,7 @@ import pytest
 import yaml
 
 from cslam_sim.cli import main
+from cslam_sim.experiments.executors import WORKER_NAME, early_workers
 from cslam_sim.experiments.sweep import execute, load_journal, run_sweep
 from cslam_sim.experiments.sweep_plan import plan_sweep
 
@@ -61,6 +62,13 @@ def _children(pid: int) -> list[int]:
             if int(fields[1]) == pid:
                 out.append(int(entry.name))
     return out
+
+
+def _comm(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/comm").read_text().strip()
+    except OSError:
+        return ""
 
 
 def _alive(pid: int) -> bool:
@@ -180,11 +188,13 @@ def test_signal_stops_the_workers_with_the_sweep(tmp_path, signum):
     deadline = time.monotonic() + 120
     workers: list[int] = []
     while time.monotonic() < deadline and proc.poll() is None:
-        workers = [p for p in _children(proc.pid) if "spawn_main" in Path(f"/proc/{p}/cmdline").read_text()]
-        if len(workers) == 2:
+        workers = [p for p in _children(proc.pid) if _comm(p) == WORKER_NAME]
+        if len(workers) == 2 and (out / "plan.yaml").exists():
             break
         time.sleep(0.05)
     assert len(workers) == 2, "the workers never started"
+    # forked from the sweep's process (which had imported the simulator), not spawned anew
+    assert not [p for p in workers if "spawn_main" in Path(f"/proc/{p}/cmdline").read_text()]
     everything = _children(proc.pid)
     proc.send_signal(signum)
     _, err = proc.communicate(timeout=60)
@@ -195,6 +205,33 @@ def test_signal_stops_the_workers_with_the_sweep(tmp_path, signum):
         time.sleep(0.1)
     assert not [p for p in everything if _alive(p)]
     assert (out / "runs.csv").exists()
+
+
+def test_the_command_line_parser_loads_no_numerical_library():
+    """Every ``cslam-sim`` call builds the whole parser; it must stay light, and the sweep
+    command's process must still be single-threaded when it forks its workers."""
+    code = ("import sys; from cslam_sim.cli import build_parser; build_parser(); "
+            "print(sorted(m for m in ('numpy', 'scipy', 'cv2', 'gtsam') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], env=_env(), capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
+
+
+def test_workers_started_ahead_are_used_first_and_the_rest_stopped(tmp_path):
+    """Workers started before the sweep is planned run its runs (two of three taken, no
+    other spawned), the same rows as in-process; the one left over is stopped on exit."""
+    sweep = tiny_sweep(tmp_path, [1, 2])
+    run_sweep(sweep, tmp_path / "inline", progress=False)
+    with early_workers(3) as started:
+        procs = [w.proc for w in started]
+        assert all(p.is_alive() for p in procs)
+        _, records = run_sweep(sweep, tmp_path / "ahead", workers=2, progress=False, started=started)
+        assert [w.proc for w in started] == procs[2:]
+        assert not procs[0].is_alive() and not procs[1].is_alive()
+        assert procs[2].is_alive()
+    assert not procs[2].is_alive()
+    assert all(r["status"] == "ok" for r in records)
+    pd.testing.assert_frame_equal(timing_free(pd.read_csv(tmp_path / "inline" / "runs.csv")),
+                                  timing_free(pd.read_csv(tmp_path / "ahead" / "runs.csv")))
 
 
 def test_one_worker_two_workers_and_a_local_cluster_give_the_same_rows(tmp_path):

@@ -37,9 +37,7 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from cslam_sim.experiments.executors import SweepInterrupted, check_scheduler
-    from cslam_sim.experiments.sweep import run_sweep
-    from cslam_sim.experiments.sweep_plan import plan_sweep, write_plan
+    from cslam_sim.experiments.executors import SweepInterrupted, check_scheduler, early_workers, stop_on_signals
 
     out = Path(args.out)
     if args.scheduler:
@@ -48,15 +46,22 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError("--out", "empty path; give the sweep folder")
     if out.exists() and not out.is_dir():
         raise ConfigError(str(out), "exists and is not a folder")
-    if args.dry_run:
-        runs = plan_sweep(args.sweep, args.overrides)
-        path = write_plan(runs, out)
-        print(f"{len(runs)} runs planned -> {path}")
-        return 0
+    # local workers start first, forked (Linux) from this process while it is single-threaded
+    ahead = 0 if (args.dry_run or args.scheduler) else args.workers
     try:
-        runs, records = run_sweep(args.sweep, out, args.overrides, workers=args.workers,
-                                  scheduler=args.scheduler, progress=not args.quiet,
-                                  retry_failed=args.retry_failed, score_cache=args.score_cache)
+        with stop_on_signals(), early_workers(ahead) as started:
+            from cslam_sim.experiments.sweep import run_sweep
+            from cslam_sim.experiments.sweep_plan import plan_sweep, write_plan
+
+            if args.dry_run:
+                runs = plan_sweep(args.sweep, args.overrides)
+                path = write_plan(runs, out)
+                print(f"{len(runs)} runs planned -> {path}")
+                return 0
+            runs, records = run_sweep(args.sweep, out, args.overrides, workers=args.workers,
+                                      scheduler=args.scheduler, progress=not args.quiet,
+                                      retry_failed=args.retry_failed, score_cache=args.score_cache,
+                                      started=started)
     except SweepInterrupted as exc:
         print(f"interrupted by {exc}: finished runs are kept in {out / 'runs.jsonl'}; "
               "run the same command again to resume", file=sys.stderr)

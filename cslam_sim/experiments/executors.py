@@ -8,10 +8,14 @@ picklable outcome (the run's metrics, never its arrays). A run that raises comes
 others. The outcome is handed to ``on_result`` as soon as it lands, so the caller can write
 it to disk before the next run finishes.
 
-Local workers are ``spawn`` processes that die with the sweep: SIGTERM or SIGINT to the
-sweep terminates them before it exits (:class:`SweepInterrupted`), and on Linux a worker
-also receives SIGTERM from the kernel if the sweep is killed outright (``PR_SET_PDEATHSIG``).
-A worker that dies mid-run (killed, out of memory) fails that run and is replaced.
+Local workers are processes that die with the sweep: SIGTERM or SIGINT to the sweep
+terminates them before it exits (:class:`SweepInterrupted`), and on Linux a worker also
+receives SIGTERM from the kernel if the sweep is killed outright (``PR_SET_PDEATHSIG``).
+On Linux the command line forks them from its own process once that has imported the
+simulator single-threaded (:func:`early_workers`), so the import is paid once, not once
+per worker; elsewhere, and for a worker started later (a replacement, or a sweep started
+from Python), they are spawned. A worker that dies mid-run (killed, out of memory) fails
+that run and is replaced.
 """
 
 from __future__ import annotations
@@ -132,23 +136,32 @@ def run_inline(todo: list, on_result: OnResult, cache_dir: str | None = None) ->
 
 # -- local worker processes ------------------------------------------------------------
 
+WORKER_NAME = "cslam-worker"
+"""A local worker's process name (``ps``, ``top``, ``/proc/PID/comm`` on Linux)."""
+
+
 def _die_with_parent(parent_pid: int) -> None:
-    """Ask the kernel to SIGTERM this process when its parent dies (Linux only)."""
+    """Ask the kernel to SIGTERM this process when its parent dies, and name it (Linux)."""
     if sys.platform.startswith("linux"):
         with contextlib.suppress(Exception):
             import ctypes
 
             libc = ctypes.CDLL("libc.so.6", use_errno=True)
             libc.prctl(1, signal.SIGTERM, 0, 0, 0)  # 1 = PR_SET_PDEATHSIG
+            libc.prctl(15, WORKER_NAME.encode(), 0, 0, 0)  # 15 = PR_SET_NAME
     if os.getppid() != parent_pid:  # the parent died before prctl took effect
         os._exit(1)
 
 
 def _worker_main(conn: Any, parent_pid: int) -> None:
-    """A local worker: receive ``(index, data, cache_dir)``, send back ``(index, outcome)``;
-    stop on ``None`` or when the sweep's end of the pipe closes."""
+    """A local worker: import the simulator, then receive ``(index, data, cache_dir)`` and
+    send back ``(index, outcome)``; stop on ``None`` or when the sweep's end of the pipe
+    closes."""
     _die_with_parent(parent_pid)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    with contextlib.suppress(ImportError):  # ahead of the first run; a real error shows there
+        import cslam_sim.experiments.run  # noqa: F401
     while True:
         try:
             msg = conn.recv()
@@ -179,6 +192,43 @@ class _Worker:
         self.conn.close()
 
 
+def _fork_is_safe() -> bool:
+    """Forking copies this process, which is safe while it runs a single thread (no BLAS
+    or OpenMP pool, no helper thread holding a lock); Linux only."""
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        return len(os.listdir("/proc/self/task")) == 1
+    except OSError:
+        return False
+
+
+@contextlib.contextmanager
+def early_workers(n: int) -> Iterator[list[_Worker]]:
+    """Start ``n`` local workers now (none if ``n`` < 2), for :func:`run_processes`'s
+    ``started``; those not taken are stopped on exit.
+
+    On Linux this process first imports the simulator with the numerical libraries pinned
+    to one thread, so it stays single-threaded, and forks the workers: they share its
+    imports instead of each importing everything again (on two cores that is seconds of
+    CPU the runs would wait for). Elsewhere, or if this process already runs threads, the
+    workers are spawned."""
+    import multiprocessing as mp
+
+    started: list[_Worker] = []
+    try:
+        if n > 1:
+            with _pinned_env():
+                if sys.platform.startswith("linux"):
+                    import cslam_sim.experiments.run  # noqa: F401 - the forked workers inherit it
+                ctx = mp.get_context("fork" if _fork_is_safe() else "spawn")
+                started.extend(_Worker(ctx) for _ in range(n))
+        yield started
+    finally:
+        for w in started:
+            w.stop(2.0)
+
+
 @contextlib.contextmanager
 def _pinned_env() -> Iterator[None]:
     """Spawned children inherit this environment: one thread for every numeric library."""
@@ -194,8 +244,10 @@ def _pinned_env() -> Iterator[None]:
                 os.environ[k] = v
 
 
-def run_processes(todo: list, on_result: OnResult, workers: int, cache_dir: str | None = None) -> None:
-    """Run on ``workers`` spawned processes, one run at a time per worker."""
+def run_processes(todo: list, on_result: OnResult, workers: int, cache_dir: str | None = None,
+                  started: list[_Worker] | None = None) -> None:
+    """Run on ``workers`` local processes, one run at a time per worker: first the live ones
+    of ``started`` (taken from that list), then newly spawned ones."""
     import multiprocessing as mp
     from multiprocessing.connection import wait
 
@@ -204,6 +256,12 @@ def run_processes(todo: list, on_result: OnResult, workers: int, cache_dir: str 
     pool: list[_Worker] = []
 
     def start() -> _Worker:
+        while started:
+            w = started.pop(0)
+            if w.proc.is_alive():
+                pool.append(w)
+                return w
+            w.stop(1.0)
         with _pinned_env():
             w = _Worker(ctx)
         pool.append(w)

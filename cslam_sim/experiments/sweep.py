@@ -165,13 +165,16 @@ def _append(path: Path, *recs: dict) -> None:
 
 
 def execute(runs: list[RunSpec], out: Path, workers: int = 1, scheduler: str | None = None,
-            progress: bool = True, retry_failed: bool = False, score_cache: bool = True) -> list[dict]:
+            progress: bool = True, retry_failed: bool = False, score_cache: bool = True,
+            started: list | None = None) -> list[dict]:
     """Run what ``runs.jsonl`` does not hold yet, recording each run as it lands.
 
     ``scheduler`` None runs in this process (``workers`` 1) or on local worker processes;
     ``local`` or an address runs on Dask. ``score_cache``: the runs share scores of equal
-    inputs through ``out/score_cache/`` (the metrics are the same without it). Returns the
-    records of ``runs`` that finished, in plan order (all of them unless interrupted)."""
+    inputs through ``out/score_cache/`` (the metrics are the same without it). ``started``:
+    local workers already running (:func:`~cslam_sim.experiments.executors.early_workers`),
+    used first. Returns the records of ``runs`` that finished, in plan order (all of them
+    unless interrupted)."""
     if workers < 1:
         raise ConfigError("--workers", "must be >= 1")
     out.mkdir(parents=True, exist_ok=True)
@@ -215,7 +218,7 @@ def execute(runs: list[RunSpec], out: Path, workers: int = 1, scheduler: str | N
             elif scheduler:
                 run_dask(todo, record, scheduler, workers, cache_dir)
             elif workers > 1 and len(todo) > 1:
-                run_processes(todo, record, workers, cache_dir)
+                run_processes(todo, record, workers, cache_dir, started)
             else:
                 run_inline(todo, record, cache_dir)
     finally:
@@ -308,20 +311,22 @@ def write_tables(runs: list[RunSpec], records: Iterable[dict], out: Path) -> lis
 
 def run_sweep(path: str | Path, out: str | Path, overrides: list[str] | tuple[str, ...] = (),
               workers: int = 1, scheduler: str | None = None, progress: bool = True,
-              retry_failed: bool = False, score_cache: bool = True) -> tuple[list[RunSpec], list[dict]]:
+              retry_failed: bool = False, score_cache: bool = True,
+              started: list | None = None) -> tuple[list[RunSpec], list[dict]]:
     """Plan, execute and tabulate a sweep; returns the plan and the finished records.
     If interrupted, the tables of what finished are written before the interrupt goes on."""
     out = Path(out)
     runs = plan_sweep(path, overrides)
-    write_plan(runs, out)
-    (out / "environment.json").write_text(json.dumps(environment(), indent=1) + "\n")
     records: list[dict] = []
     try:
+        write_plan(runs, out)
+        (out / "environment.json").write_text(json.dumps(environment(), indent=1) + "\n")
         records = execute(runs, out, workers=workers, scheduler=scheduler, progress=progress,
-                          retry_failed=retry_failed, score_cache=score_cache)
+                          retry_failed=retry_failed, score_cache=score_cache, started=started)
     finally:
         if not records:
             done = load_journal(out) if (out / "runs.jsonl").exists() else {}
             records = [done[r.run_id] for r in runs if r.run_id in done]
-        write_tables(runs, records, out)
+        if out.is_dir():  # else the folder could not be made: that error goes on
+            write_tables(runs, records, out)
     return runs, records
