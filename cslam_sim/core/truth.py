@@ -43,3 +43,6 @@ class TruthTable:
 
     def __len__(self) -> int:
         return len(self._rows)
+
+    def items(self):  # noqa: ANN201 - a view of (key, ProductTruth) pairs
+        return self._rows.items()

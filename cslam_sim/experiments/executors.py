@@ -84,7 +84,7 @@ def run_task(data: dict, cache_dir: str | None = None) -> dict:
 
         cache = ScoreCache(cache_dir) if cache_dir else None
         with one_thread():
-            metrics = run_scenario(scenario_from_dict(data), score_cache=cache).metrics
+            metrics = run_scenario(scenario_from_dict(data), score_cache=cache, reuse_sensing=True).metrics
         out: dict = {"status": "ok", "metrics": to_jsonable(metrics)}
     except Exception as exc:  # noqa: BLE001 - a failed run is recorded, not fatal
         out = {"status": "failed", "error": one_line_error(exc), "traceback": traceback.format_exc()}

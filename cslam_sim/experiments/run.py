@@ -40,17 +40,19 @@ from cslam_sim.sim.pipeline import attach_pipeline
 
 
 def run_scenario(scenario: Scenario, progress: bool = False, store_path: str | Path | None = None,
-                 score_cache: ScoreCache | None = None) -> RunResult:
+                 score_cache: ScoreCache | None = None, reuse_sensing: bool = False) -> RunResult:
     """Simulate the mission, run the CSLAM pipeline on it and score against truth.
 
     ``store_path``: write the server's submap store to this SQLite file as the mission
     runs (one transaction per submap; closed into a single file at the end); by default
     the store lives in memory and is dropped with the run. ``score_cache``: reuse the
     consistency-based errors of clouds already scored (a sweep's cache; the metrics are
-    the same with or without it)."""
+    the same with or without it). ``reuse_sensing``: replay the sensing of an earlier run
+    of this process with the same vehicles, seabed, submapping and seed, if it is kept
+    (``Mission``; the metrics are the same either way)."""
     wall0 = time.perf_counter()
     keep_freed_memory()  # big freed arrays are reused, not faulted in afresh
-    mission = Mission(scenario)
+    mission = Mission(scenario, reuse_sensing=reuse_sensing)
     store = SqliteStore(store_path, mode="w") if store_path is not None else None
     hooks = {}
 
@@ -148,6 +150,7 @@ def _run_and_score(scenario: Scenario, mission: Mission, pipeline, hooks: dict, 
             "stages_s": stages,
             "server_cpu_s": pipeline.server.cpu_s,
             **({"score_cache_hits": score_cache.hits - hits0} if score_cache is not None else {}),
+            "sensing_reused": mission.sensing_reused,
         },
     }
     metrics["loop_closures"]["inlier_rate_at"] = inlier_rates_at(lc_rows, scenario.submaps.resolution_m)

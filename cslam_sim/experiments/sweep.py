@@ -36,6 +36,7 @@ from cslam_sim.experiments.executors import (
 )
 from cslam_sim.experiments.identity import environment
 from cslam_sim.experiments.sweep_plan import RunSpec, axis_names, plan_sweep, write_plan
+from cslam_sim.sim.engine import SENSING_SECTIONS_AFTER
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -164,6 +165,14 @@ def _append(path: Path, *recs: dict) -> None:
         os.close(fd)
 
 
+def sensing_order(spec: RunSpec) -> tuple[int, str]:
+    """Execution order: by seed, then runs that sense the same (equal but for the sections
+    sensing does not read), so that a worker replays the sensing it has just done
+    (``Mission(reuse_sensing=True)``). The order changes no result, only the reuse."""
+    sensed = {k: v for k, v in spec.data.items() if k not in SENSING_SECTIONS_AFTER}
+    return spec.seed, json.dumps(sensed, sort_keys=True, default=str)
+
+
 def execute(runs: list[RunSpec], out: Path, workers: int = 1, scheduler: str | None = None,
             progress: bool = True, retry_failed: bool = False, score_cache: bool = True,
             started: list | None = None) -> list[dict]:
@@ -186,6 +195,7 @@ def execute(runs: list[RunSpec], out: Path, workers: int = 1, scheduler: str | N
     done = load_journal(out)
     todo = [r for r in runs if r.run_id not in done
             or (retry_failed and done[r.run_id].get("status") != "ok")]
+    todo.sort(key=sensing_order)
     bar = None
     if progress:
         from tqdm import tqdm

@@ -10,11 +10,24 @@ code. ``Mission.position(name, t)`` gives any vehicle's true position at any tim
 channel needs ranges). Ground truth of every product goes to ``Mission.truth``.
 
 Determinism: every component draws from ``RngStreams(seed).get(<component name>)``.
+
+Sensing does not depend on anything that happens after it (the sensors measure from the
+precomputed true track, the builders see only their own measurements), so ``run`` senses
+first, every measurement of every sensor (:class:`Sensed`), and the SimPy processes then
+replay it: the same measurement times, the same products published at the same simulated
+times, so the other processes see exactly what they saw when sensing ran inside them.
+Because sensing depends only on part of the scenario (:func:`sensing_key`), a process that
+runs many missions (a sweep's worker: the codecs and losses of one seed share their
+vehicles, seabed and sensors) can reuse it: ``Mission(scenario, reuse_sensing=True)``.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
+import json
 import time
+from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -73,15 +86,97 @@ def sensor_stream_name(vehicle: str, kind: str, nth: int) -> str:
     return f"vehicle/{vehicle}/{kind}" if nth == 0 else f"vehicle/{vehicle}/{kind}/{nth}"
 
 
-class Mission:
-    """A running mission: environment, terrain, vehicle tracks, sensors, submaps."""
+@dataclass(frozen=True)
+class Measured:
+    """One measurement of a sensor as sensed: its time, the wall seconds its sensing and
+    product building took, and the product it closed (or None)."""
 
-    def __init__(self, scenario: Scenario, terrain: Terrain | None = None) -> None:
+    t_s: float
+    wall_s: float
+    product: Any
+
+
+@dataclass(frozen=True)
+class Sensed:
+    """Everything a mission's sensing produced, ready to be replayed: the seabed, the
+    tracks, each sensor's measurements in order (``slots``, as ``Mission.sensors``), the
+    product each builder closed at the end (``finals``), the builders' ground truth of
+    every product they closed, and the wall seconds sensing and submapping took."""
+
+    terrain: Terrain
+    tracks: dict[str, VehicleTrack]
+    slots: tuple[tuple[Measured, ...], ...]
+    finals: tuple[Any, ...]
+    truth: TruthTable
+    stage_wall_s: dict[str, float]
+
+
+SENSING_SECTIONS_AFTER = ("name", "codec", "comms", "server", "outputs")
+"""Scenario sections sensing does not read: every other one is part of :func:`sensing_key`
+(so a section added later counts until it is listed here)."""
+
+SENSING_MEMO_SIZE = 2
+"""How many sensed missions a process keeps for ``reuse_sensing`` (a sweep runs a seed's
+runs one after another, so two suffice)."""
+
+_SENSING_MEMO: OrderedDict[str, Sensed] = OrderedDict()
+
+
+def sensing_key(scenario: Scenario) -> str:
+    """SHA-256 of what a mission's sensing depends on: the resolved scenario without the
+    sections only the network, the server and the outputs read (``SENSING_SECTIONS_AFTER``)."""
+    data = scenario.model_dump(mode="json")
+    for section in SENSING_SECTIONS_AFTER:
+        data.pop(section, None)
+    return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
+
+
+def clear_sensing_memo() -> None:
+    """Forget every sensed mission this process keeps."""
+    _SENSING_MEMO.clear()
+
+
+def _read_only(obj: Any) -> None:
+    """Mark the arrays of a product, track or truth row (and of the grids and dicts they
+    hold) read-only: a reused mission's objects are shared with later missions, so an
+    in-place write must fail loudly instead of changing another run's data."""
+    if isinstance(obj, np.ndarray):
+        obj.setflags(write=False)
+    elif isinstance(obj, dict):
+        for v in obj.values():
+            _read_only(v)
+    elif isinstance(obj, (list, tuple)):
+        for v in obj:
+            _read_only(v)
+    elif dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        for f in dataclasses.fields(obj):
+            _read_only(getattr(obj, f.name))
+
+
+class Mission:
+    """A running mission: environment, terrain, vehicle tracks, sensors, submaps.
+
+    ``reuse_sensing``: take the sensing of an earlier mission of this process with the same
+    :func:`sensing_key` if one is kept (and keep this one's for later missions). The
+    products are then the same objects, with read-only arrays; everything downstream is
+    the same as when sensing runs afresh. Not with an explicit ``terrain``."""
+
+    def __init__(self, scenario: Scenario, terrain: Terrain | None = None,
+                 reuse_sensing: bool = False) -> None:
         self.scenario = scenario
         self.streams = RngStreams(scenario.seed)
         self.env = simpy.Environment()
-        self.terrain = terrain if terrain is not None else build_terrain(
-            scenario.terrain, self.streams.get("terrain"))
+        self._memo_key = sensing_key(scenario) if reuse_sensing and terrain is None else None
+        self.sensed: Sensed | None = _SENSING_MEMO.get(self._memo_key) if self._memo_key else None
+        """The mission's sensing once done (before ``run`` only if reused)."""
+        self.sensing_reused = self.sensed is not None
+        """True when this mission replays an earlier mission's sensing."""
+        if self.sensed is not None:
+            _SENSING_MEMO.move_to_end(self._memo_key)
+            self.terrain = self.sensed.terrain
+        else:
+            self.terrain = terrain if terrain is not None else build_terrain(
+                scenario.terrain, self.streams.get("terrain"))
         self.product_events = ProductEvents()
         self.truth = TruthTable()
         """Ground truth of every closed product (scoring only)."""
@@ -91,9 +186,13 @@ class Mission:
         """The closed bathymetric submaps of every vehicle, in closing order."""
         self.pings: dict[str, PingLog] = {}
         self.stage_wall_s: dict[str, float] = {"sensing": 0.0, "submapping": 0.0}
+        self._sensing_truth = TruthTable()  # the builders' truth of every product they close
         for k, vc in enumerate(scenario.vehicles):
-            track = build_track(k, vc, self.terrain.depth, self.terrain.contains, scenario.duration_s,
-                                1.0 / vc.dr.rate_hz, self.streams.get(f"vehicle/{vc.name}/dr"))
+            if self.sensed is not None:
+                track = self.sensed.tracks[vc.name]
+            else:
+                track = build_track(k, vc, self.terrain.depth, self.terrain.contains, scenario.duration_s,
+                                    1.0 / vc.dr.rate_hz, self.streams.get(f"vehicle/{vc.name}/dr"))
             self.tracks[vc.name] = track
             self.pings[vc.name] = PingLog()
             seen: dict[str, int] = {}
@@ -102,11 +201,11 @@ class Mission:
                 seen[cfg.kind] = nth + 1
                 sensor = SENSORS.get(cfg.kind)(cfg, self.terrain,
                                                self.streams.get(sensor_stream_name(vc.name, cfg.kind, nth)))
-                builder = PRODUCTS.get(sensor.product).builder(vc.name, scenario, vc, self.truth)
+                builder = PRODUCTS.get(sensor.product).builder(vc.name, scenario, vc, self._sensing_truth)
                 self.sensors.append(SensorSlot(vc.name, cfg.kind, sensor, builder))
         self.product_events.subscribe(self._collect)
-        for slot in self.sensors:
-            self.env.process(self.survey(slot))
+        for k in range(len(self.sensors)):
+            self.env.process(self.survey(k))
 
     # -- queries ---------------------------------------------------------------------
     def position(self, name: str, t_s: float) -> np.ndarray:
@@ -121,17 +220,38 @@ class Mission:
         if isinstance(product, Submap):
             self.submaps.append(product)
 
-    # -- processes -------------------------------------------------------------------
-    def survey(self, slot: SensorSlot):
-        """Sensor process: at each measurement time sense from the true pose and add the
-        measurement, with the DR pose of that time, to the product being built."""
+    # -- sensing ---------------------------------------------------------------------
+    def sense(self) -> Sensed:
+        """Every measurement of every sensor, with the products they close (done once,
+        by ``run``; a mission with ``reuse_sensing`` may have it already)."""
+        if self.sensed is not None:
+            return self.sensed
+        slots, finals = [], []
+        for slot in self.sensors:
+            measured, final = self._sense_slot(slot)
+            slots.append(measured)
+            finals.append(final)
+        sensed = Sensed(terrain=self.terrain, tracks=dict(self.tracks), slots=tuple(slots),
+                        finals=tuple(finals), truth=self._sensing_truth, stage_wall_s=dict(self.stage_wall_s))
+        if self._memo_key is not None:
+            for part in (sensed.tracks, sensed.slots, sensed.finals, dict(sensed.truth.items())):
+                _read_only(part)
+            _SENSING_MEMO[self._memo_key] = sensed
+            while len(_SENSING_MEMO) > SENSING_MEMO_SIZE:
+                _SENSING_MEMO.popitem(last=False)
+        self.sensed = sensed
+        return sensed
+
+    def _sense_slot(self, slot: SensorSlot) -> tuple[tuple[Measured, ...], Any]:
+        """One sensor's measurements from the true pose at each measurement time, each
+        added with the DR pose of that time to the product being built."""
         track = self.tracks[slot.vehicle]
-        log = self.pings[slot.vehicle]
         dt = 1.0 / slot.sensor.rate_hz
         states = track.states_at(measurement_times(track, slot.sensor.rate_hz))
+        out: list[Measured] = []
         for block in _blocks(states, MEASURE_BLOCK if hasattr(slot.sensor, "measure_many") else 1):
             # the true track is known in advance, so a block of measurements is sensed at
-            # once (same values as one by one); each is used at its own time below
+            # once (same values as one by one)
             w0 = time.perf_counter()
             if len(block) > 1:
                 measurements = slot.sensor.measure_many(np.array([b[1] for b in block]),
@@ -142,20 +262,39 @@ class Mission:
             self.stage_wall_s["sensing"] += block_s
             sense_s = block_s / len(block)  # each measurement's share
             for (t, true, dr, cov, _), measurement in zip(block, measurements):
-                if t > self.env.now:
-                    yield self.env.timeout(t - self.env.now)
                 w1 = time.perf_counter()
-                log.t_s.append(float(t))
                 product = slot.builder.add(t, dr, true, cov, measurement, dt)
                 w2 = time.perf_counter()
                 self.stage_wall_s["submapping"] += w2 - w1
-                log.wall_s.append(sense_s + w2 - w1)
-                log.interval_s.append(dt)
-                if product is not None:
-                    self.product_events.publish(product)
-        product = slot.builder.finish(final=True)
-        if product is not None:
-            self.product_events.publish(product)
+                out.append(Measured(float(t), sense_s + w2 - w1, product))
+        return tuple(out), slot.builder.finish(final=True)
+
+    # -- processes -------------------------------------------------------------------
+    def survey(self, k: int):
+        """Sensor process of ``self.sensors[k]``: at each of its measurement times, log
+        the measurement and publish the product it closed, if any (as sensed by
+        ``sense``)."""
+        slot = self.sensors[k]
+        sensed = self.sense()
+        log = self.pings[slot.vehicle]
+        dt = 1.0 / slot.sensor.rate_hz
+        for m in sensed.slots[k]:
+            if m.t_s > self.env.now:
+                yield self.env.timeout(m.t_s - self.env.now)
+            log.t_s.append(m.t_s)
+            log.wall_s.append(m.wall_s)
+            log.interval_s.append(dt)
+            if m.product is not None:
+                self._publish(m.product)
+        if sensed.finals[k] is not None:
+            self._publish(sensed.finals[k])
+
+    def _publish(self, product: Any) -> None:
+        # its truth enters the mission's table when it is published, as when it closes
+        truth = self.sensed.truth.get(product.key)
+        if truth is not None:
+            self.truth.record(product.key, truth)
+        self.product_events.publish(product)
 
     @property
     def end_time_s(self) -> float:
