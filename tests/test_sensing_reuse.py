@@ -130,3 +130,42 @@ def test_a_sweep_runs_the_runs_that_sense_alike_one_after_another(tmp_path):
     assert [r["metrics"]["timing"]["sensing_reused"] for r in journal] == [False, True] * 4
     table = pd.read_csv(tmp_path / "out" / "runs.csv")
     assert list(table["run_id"]) == [r.run_id for r in runs]  # the tables keep the plan's order
+
+
+def test_a_free_worker_keeps_to_its_group_then_takes_one_nobody_is_on():
+    from collections import deque
+
+    from cslam_sim.experiments.executors import next_task
+
+    groups = ["a", "a", "b", "b", "c", "c"]
+    q = deque(range(6))
+    assert next_task(q, groups, None, set()) == 0            # first worker: the first run
+    assert next_task(q, groups, None, {"a"}) == 2            # second: a group nobody is on
+    assert next_task(q, groups, "a", {"b"}) == 1             # own group first
+    assert next_task(q, groups, "a", {"b"}) == 4             # own group done: a free one
+    assert next_task(q, groups, "b", {"c"}) == 3
+    assert next_task(q, groups, "b", {"c"}) == 5             # nothing free: the queue's first
+    assert not q
+
+
+def test_two_workers_each_replay_their_own_seed(tmp_path):
+    """2 seeds x 2 codecs on 2 workers: each worker takes one seed and replays its
+    sensing once, and the rows are those of one worker."""
+    import json
+
+    import pandas as pd
+    import yaml
+
+    from cslam_sim.experiments.sweep import run_sweep
+
+    from test_sweep_execution import timing_free
+
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump({"scenario": TINY, "seeds": [1, 2],
+                                    "variants": {"png": ["codec.kind=png"], "ido": ["codec.kind=ido"]}}))
+    run_sweep(path, tmp_path / "one", progress=False)
+    run_sweep(path, tmp_path / "two", workers=2, progress=False)
+    journal = [json.loads(x) for x in (tmp_path / "two" / "runs.jsonl").read_text().splitlines()]
+    assert sum(r["metrics"]["timing"]["sensing_reused"] for r in journal) == 2
+    pd.testing.assert_frame_equal(timing_free(pd.read_csv(tmp_path / "one" / "runs.csv")),
+                                  timing_free(pd.read_csv(tmp_path / "two" / "runs.csv")))

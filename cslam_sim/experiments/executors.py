@@ -181,6 +181,8 @@ class _Worker:
         self.proc.start()
         child.close()
         self.task: int | None = None
+        self.group: Any = None
+        """The group of the last run this worker was given (``run_processes``)."""
 
     def stop(self, timeout_s: float) -> None:
         if self.proc.is_alive():
@@ -244,15 +246,31 @@ def _pinned_env() -> Iterator[None]:
                 os.environ[k] = v
 
 
+def next_task(queue: deque, groups: list, mine: Any, others: set) -> int:
+    """The queued run a free worker takes: the first of its own last group (``mine``), else
+    the first of a group no other worker is on (``others``), else the first in the queue.
+    A group is a set of runs that sense alike, so a worker keeps replaying its sensing and
+    two workers do not sense the same mission twice. Removes it from ``queue``."""
+    pick = next((i for i in queue if groups[i] == mine), None) if mine is not None else None
+    if pick is None:
+        pick = next((i for i in queue if groups[i] not in others), queue[0])
+    queue.remove(pick)
+    return pick
+
+
 def run_processes(todo: list, on_result: OnResult, workers: int, cache_dir: str | None = None,
-                  started: list[_Worker] | None = None) -> None:
+                  started: list[_Worker] | None = None,
+                  group: Callable[[Any], Any] | None = None) -> None:
     """Run on ``workers`` local processes, one run at a time per worker: first the live ones
-    of ``started`` (taken from that list), then newly spawned ones."""
+    of ``started`` (taken from that list), then newly spawned ones. ``group(spec)``: runs
+    of one group go to the same worker where they can (:func:`next_task`); without it, in
+    order."""
     import multiprocessing as mp
     from multiprocessing.connection import wait
 
     ctx = mp.get_context("spawn")
     queue = deque(range(len(todo)))
+    groups = [group(spec) for spec in todo] if group is not None else list(range(len(todo)))
     pool: list[_Worker] = []
 
     def start() -> _Worker:
@@ -269,7 +287,9 @@ def run_processes(todo: list, on_result: OnResult, workers: int, cache_dir: str 
 
     def assign(w: _Worker) -> None:
         if queue:
-            w.task = queue.popleft()
+            others = {groups[x.task] for x in pool if x is not w and x.task is not None}
+            w.task = next_task(queue, groups, w.group, others)
+            w.group = groups[w.task]
             w.conn.send((w.task, todo[w.task].data, cache_dir))
         else:
             w.task = None

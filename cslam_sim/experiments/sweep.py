@@ -228,7 +228,7 @@ def execute(runs: list[RunSpec], out: Path, workers: int = 1, scheduler: str | N
             elif scheduler:
                 run_dask(todo, record, scheduler, workers, cache_dir)
             elif workers > 1 and len(todo) > 1:
-                run_processes(todo, record, workers, cache_dir, started)
+                run_processes(todo, record, workers, cache_dir, started, group=sensing_order)
             else:
                 run_inline(todo, record, cache_dir)
     finally:
