@@ -115,9 +115,10 @@ SENSING_SECTIONS_AFTER = ("name", "codec", "comms", "server", "outputs")
 """Scenario sections sensing does not read: every other one is part of :func:`sensing_key`
 (so a section added later counts until it is listed here)."""
 
-SENSING_MEMO_SIZE = 2
-"""How many sensed missions a process keeps for ``reuse_sensing`` (a sweep runs a seed's
-runs one after another, so two suffice)."""
+SENSING_MEMO_SIZE = 1
+"""How many sensed missions a process keeps for ``reuse_sensing``: a sweep gives each worker
+the runs that sense alike one after another, so one suffices (the default mission's
+sensing holds about 160 MB of soundings, submaps and truth)."""
 
 _SENSING_MEMO: OrderedDict[str, Sensed] = OrderedDict()
 
