@@ -54,6 +54,16 @@ def test_the_key_follows_what_sensing_reads():
     assert sensing_key(_scenario(vehicles=[moved])) != base
 
 
+def test_the_key_follows_the_seabed_files(tmp_path):
+    tif = tmp_path / "seabed.xyz"
+    tif.write_text("0 0 -100\n")
+    scenario = _scenario(terrain={"kind": "grid", "path": str(tmp_path / "*.xyz")})
+    before = sensing_key(scenario)
+    assert sensing_key(scenario) == before
+    tif.write_text("0 0 -100\n10 0 -101\n")
+    assert sensing_key(scenario) != before
+
+
 def test_a_replayed_run_scores_exactly_as_a_fresh_one():
     """png senses, ido replays it (and at another loss); each equals its fresh run."""
     png = run_scenario(_scenario(codec={"kind": "png"}), reuse_sensing=True)

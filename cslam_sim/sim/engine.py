@@ -24,12 +24,14 @@ vehicles, seabed and sensors) can reuse it: ``Mission(scenario, reuse_sensing=Tr
 from __future__ import annotations
 
 import dataclasses
+import glob
 import hashlib
 import json
 import time
 from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -125,11 +127,21 @@ _SENSING_MEMO: OrderedDict[str, Sensed] = OrderedDict()
 
 def sensing_key(scenario: Scenario) -> str:
     """SHA-256 of what a mission's sensing depends on: the resolved scenario without the
-    sections only the network, the server and the outputs read (``SENSING_SECTIONS_AFTER``)."""
+    sections only the network, the server and the outputs read (``SENSING_SECTIONS_AFTER``),
+    and the size and modification time of each seabed file it names."""
     data = scenario.model_dump(mode="json")
     for section in SENSING_SECTIONS_AFTER:
         data.pop(section, None)
-    return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
+    paths = data.get("terrain", {}).get("path") or []
+    files = []
+    for pattern in [paths] if isinstance(paths, str) else paths:
+        for path in sorted(glob.glob(pattern)) or [pattern]:  # a glob, a file or builtin:
+            try:
+                st = Path(path).stat()
+                files.append([path, st.st_size, st.st_mtime_ns])
+            except OSError:
+                files.append([path, None, None])
+    return hashlib.sha256(json.dumps([data, files], sort_keys=True).encode()).hexdigest()
 
 
 def clear_sensing_memo() -> None:
