@@ -102,15 +102,14 @@ class Measured:
 class Sensed:
     """Everything a mission's sensing produced, ready to be replayed: the seabed, the
     tracks, each sensor's measurements in order (``slots``, as ``Mission.sensors``), the
-    product each builder closed at the end (``finals``), the builders' ground truth of
-    every product they closed, and the wall seconds sensing and submapping took."""
+    product each builder closed at the end (``finals``) and the builders' ground truth of
+    every product they closed."""
 
     terrain: Terrain
     tracks: dict[str, VehicleTrack]
     slots: tuple[tuple[Measured, ...], ...]
     finals: tuple[Any, ...]
     truth: TruthTable
-    stage_wall_s: dict[str, float]
 
 
 SENSING_SECTIONS_AFTER = ("name", "codec", "comms", "server", "outputs")
@@ -245,7 +244,7 @@ class Mission:
             slots.append(measured)
             finals.append(final)
         sensed = Sensed(terrain=self.terrain, tracks=dict(self.tracks), slots=tuple(slots),
-                        finals=tuple(finals), truth=self._sensing_truth, stage_wall_s=dict(self.stage_wall_s))
+                        finals=tuple(finals), truth=self._sensing_truth)
         if self._memo_key is not None:
             for part in (sensed.tracks, sensed.slots, sensed.finals, dict(sensed.truth.items())):
                 _read_only(part)
