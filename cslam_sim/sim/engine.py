@@ -302,10 +302,12 @@ class Mission:
             self._publish(sensed.finals[k])
 
     def _publish(self, product: Any) -> None:
-        # its truth enters the mission's table when it is published, as when it closes
-        truth = self.sensed.truth.get(product.key)
+        # its truth (if its builder keeps one) enters the mission's table when it is
+        # published, as it did when it closed
+        key = getattr(product, "key", None)
+        truth = self.sensed.truth.get(key) if key is not None else None
         if truth is not None:
-            self.truth.record(product.key, truth)
+            self.truth.record(key, truth)
         self.product_events.publish(product)
 
     @property
