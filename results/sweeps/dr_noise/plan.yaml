@@ -28,6 +28,36 @@
   grid:
     dr_noise: 0.01
     comms.map_loss: 0.0
+- run_id: 6e02338432098eed
+  variant: png
+  seed: 6
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: bb86ff3aac043909
+  variant: png
+  seed: 7
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: 0147a270554766b7
+  variant: png
+  seed: 8
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: a34089adc3637f52
+  variant: png
+  seed: 9
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: b3e6acf6b301d0f0
+  variant: png
+  seed: 10
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
 - run_id: 5fe2b45d91341400
   variant: png
   seed: 1
@@ -55,6 +85,36 @@
 - run_id: 0497793f90a83f1e
   variant: png
   seed: 5
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 67a725531f5900d4
+  variant: png
+  seed: 6
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 390775025a78cfdc
+  variant: png
+  seed: 7
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 730e886af0b92c7f
+  variant: png
+  seed: 8
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 84afc20bdb2f5fc0
+  variant: png
+  seed: 9
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 64dc09da01ab9ed6
+  variant: png
+  seed: 10
   grid:
     dr_noise: 0.01
     comms.map_loss: 0.4
@@ -88,6 +148,36 @@
   grid:
     dr_noise: 0.02
     comms.map_loss: 0.0
+- run_id: c9547702f2e74a7d
+  variant: png
+  seed: 6
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: b7d9d71e57cf488f
+  variant: png
+  seed: 7
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: 59c9e807b8d8def4
+  variant: png
+  seed: 8
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: 1c7852382440dedf
+  variant: png
+  seed: 9
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: 46c2be3b7c67aaed
+  variant: png
+  seed: 10
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
 - run_id: 598e321646cd2f14
   variant: png
   seed: 1
@@ -115,6 +205,36 @@
 - run_id: 1c9fe2d0a1fb2665
   variant: png
   seed: 5
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: c571c317bc7df18c
+  variant: png
+  seed: 6
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: b8067a4ff73335c7
+  variant: png
+  seed: 7
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: 7a9eacddec6aed88
+  variant: png
+  seed: 8
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: e2019a15316b420d
+  variant: png
+  seed: 9
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: 7148754d37129422
+  variant: png
+  seed: 10
   grid:
     dr_noise: 0.02
     comms.map_loss: 0.4
@@ -148,6 +268,36 @@
   grid:
     dr_noise: 0.03
     comms.map_loss: 0.0
+- run_id: 74bf7912a6bddb74
+  variant: png
+  seed: 6
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: eb3e97d1719e3623
+  variant: png
+  seed: 7
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: a145a73a1cee9f89
+  variant: png
+  seed: 8
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: 351ff5743affac24
+  variant: png
+  seed: 9
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: 6c8e681bac6569dc
+  variant: png
+  seed: 10
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
 - run_id: bc05ff1e64e30087
   variant: png
   seed: 1
@@ -175,6 +325,36 @@
 - run_id: d6896280491c5c2c
   variant: png
   seed: 5
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 7f5683d7f149afb2
+  variant: png
+  seed: 6
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 165f9d9e7d975cb6
+  variant: png
+  seed: 7
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 521fbc8cafef284c
+  variant: png
+  seed: 8
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 8c191ce102e75b85
+  variant: png
+  seed: 9
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 0007f988b5db3c17
+  variant: png
+  seed: 10
   grid:
     dr_noise: 0.03
     comms.map_loss: 0.4
@@ -208,6 +388,36 @@
   grid:
     dr_noise: 0.04
     comms.map_loss: 0.0
+- run_id: 78aaafe3576f0d68
+  variant: png
+  seed: 6
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: 4156d741b8983157
+  variant: png
+  seed: 7
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: 60658e649f6bec93
+  variant: png
+  seed: 8
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: 952a65171f33abeb
+  variant: png
+  seed: 9
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: 2a29a9451a8e3bd0
+  variant: png
+  seed: 10
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
 - run_id: c28e6971c2a237e6
   variant: png
   seed: 1
@@ -235,6 +445,36 @@
 - run_id: 49ef8d360cb88dc4
   variant: png
   seed: 5
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 0b18adb800c6dbcb
+  variant: png
+  seed: 6
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 2545c66bd569457b
+  variant: png
+  seed: 7
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 227204c4e04e4198
+  variant: png
+  seed: 8
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 5733d68af24d681f
+  variant: png
+  seed: 9
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 48fafdaee300802b
+  variant: png
+  seed: 10
   grid:
     dr_noise: 0.04
     comms.map_loss: 0.4
@@ -268,6 +508,36 @@
   grid:
     dr_noise: 0.05
     comms.map_loss: 0.0
+- run_id: a37816d5a23eb2b4
+  variant: png
+  seed: 6
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: 43fb42bddc55e5ed
+  variant: png
+  seed: 7
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: dd42ff7f28609dd4
+  variant: png
+  seed: 8
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: 8107eb84f1aa8bc1
+  variant: png
+  seed: 9
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: d6c83bbe1713c231
+  variant: png
+  seed: 10
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
 - run_id: 2e22ccd1c41e66cd
   variant: png
   seed: 1
@@ -295,6 +565,36 @@
 - run_id: 74c941fb3427fb8a
   variant: png
   seed: 5
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 58665c32d4544afd
+  variant: png
+  seed: 6
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 5dfb2164804e646d
+  variant: png
+  seed: 7
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 664ca4e82055e629
+  variant: png
+  seed: 8
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: d03e44f657f13497
+  variant: png
+  seed: 9
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: fe8383bc8a061682
+  variant: png
+  seed: 10
   grid:
     dr_noise: 0.05
     comms.map_loss: 0.4
@@ -328,6 +628,36 @@
   grid:
     dr_noise: 0.01
     comms.map_loss: 0.0
+- run_id: 4d85a35f142069c8
+  variant: ido
+  seed: 6
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: db5b277675b7457b
+  variant: ido
+  seed: 7
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: cf79bb508af6d962
+  variant: ido
+  seed: 8
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: d8af5dcbd3f82f15
+  variant: ido
+  seed: 9
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: 311daea92ed2645b
+  variant: ido
+  seed: 10
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
 - run_id: c98f0bd8fa871b68
   variant: ido
   seed: 1
@@ -355,6 +685,36 @@
 - run_id: 11acc2e7c18d12b5
   variant: ido
   seed: 5
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 29362587ad0861f3
+  variant: ido
+  seed: 6
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 70d7e3198d58ad40
+  variant: ido
+  seed: 7
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 34435f2d18da68e6
+  variant: ido
+  seed: 8
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: c04c9da950fad8c1
+  variant: ido
+  seed: 9
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: fae220a8023c8e8d
+  variant: ido
+  seed: 10
   grid:
     dr_noise: 0.01
     comms.map_loss: 0.4
@@ -388,6 +748,36 @@
   grid:
     dr_noise: 0.02
     comms.map_loss: 0.0
+- run_id: 141b8f68060adcea
+  variant: ido
+  seed: 6
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: 53847c168cf1820c
+  variant: ido
+  seed: 7
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: 5ebb1d21eed579b0
+  variant: ido
+  seed: 8
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: 318d01a3c5bce150
+  variant: ido
+  seed: 9
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: fbfccf39b519ea96
+  variant: ido
+  seed: 10
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
 - run_id: 81dbbee40b86f40e
   variant: ido
   seed: 1
@@ -415,6 +805,36 @@
 - run_id: 69c05f9bfe174006
   variant: ido
   seed: 5
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: f2362ea379dad0cc
+  variant: ido
+  seed: 6
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: 785703086f53d9b8
+  variant: ido
+  seed: 7
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: f7bbd182bc007d93
+  variant: ido
+  seed: 8
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: 42dd7834651b2ce7
+  variant: ido
+  seed: 9
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: 82520b800ba019a9
+  variant: ido
+  seed: 10
   grid:
     dr_noise: 0.02
     comms.map_loss: 0.4
@@ -448,6 +868,36 @@
   grid:
     dr_noise: 0.03
     comms.map_loss: 0.0
+- run_id: c492a8f2e0a904c5
+  variant: ido
+  seed: 6
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: 681c89feb00cea54
+  variant: ido
+  seed: 7
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: 1e1b27927625a867
+  variant: ido
+  seed: 8
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: 1ebd74eb7cc313aa
+  variant: ido
+  seed: 9
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: c4d81f27cba33a28
+  variant: ido
+  seed: 10
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
 - run_id: 8f57a28ba9354e6b
   variant: ido
   seed: 1
@@ -475,6 +925,36 @@
 - run_id: 18243e2cce83e457
   variant: ido
   seed: 5
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 8af0d2b5a42073ad
+  variant: ido
+  seed: 6
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: a0e94fbb1a51fe79
+  variant: ido
+  seed: 7
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: d51343cecc151346
+  variant: ido
+  seed: 8
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 55624d9dc0917c1a
+  variant: ido
+  seed: 9
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 45f7f9778b9e21be
+  variant: ido
+  seed: 10
   grid:
     dr_noise: 0.03
     comms.map_loss: 0.4
@@ -508,6 +988,36 @@
   grid:
     dr_noise: 0.04
     comms.map_loss: 0.0
+- run_id: 9f0d89198d96ca96
+  variant: ido
+  seed: 6
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: 8bbb2cc58e1d4589
+  variant: ido
+  seed: 7
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: c14b96785c88024c
+  variant: ido
+  seed: 8
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: 5f51cfeea32c4e17
+  variant: ido
+  seed: 9
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: 7bdab0a0f8c0c90e
+  variant: ido
+  seed: 10
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
 - run_id: 23e2b1b77049ee5d
   variant: ido
   seed: 1
@@ -535,6 +1045,36 @@
 - run_id: 6aaff926370b52ef
   variant: ido
   seed: 5
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 160a58f588267d7a
+  variant: ido
+  seed: 6
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 9f8bc843d6d898ad
+  variant: ido
+  seed: 7
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 7437ffd955177328
+  variant: ido
+  seed: 8
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: f2d9a18ed69f8994
+  variant: ido
+  seed: 9
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: deb73e3d218f033a
+  variant: ido
+  seed: 10
   grid:
     dr_noise: 0.04
     comms.map_loss: 0.4
@@ -568,6 +1108,36 @@
   grid:
     dr_noise: 0.05
     comms.map_loss: 0.0
+- run_id: 60997d34bb915f58
+  variant: ido
+  seed: 6
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: 910efa7187df2a20
+  variant: ido
+  seed: 7
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: 313ca1162db7948d
+  variant: ido
+  seed: 8
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: 80164d5ea4060e9d
+  variant: ido
+  seed: 9
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: d12becab848143fa
+  variant: ido
+  seed: 10
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
 - run_id: b1c0c3217ebfa317
   variant: ido
   seed: 1
@@ -595,6 +1165,36 @@
 - run_id: a7fd45f8ffe284f6
   variant: ido
   seed: 5
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 715a18f81534a504
+  variant: ido
+  seed: 6
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 5652b6502adb6700
+  variant: ido
+  seed: 7
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 4154187daf501a74
+  variant: ido
+  seed: 8
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 87206dfaa11f6c36
+  variant: ido
+  seed: 9
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 44b5bb545981ca8c
+  variant: ido
+  seed: 10
   grid:
     dr_noise: 0.05
     comms.map_loss: 0.4
@@ -628,6 +1228,36 @@
   grid:
     dr_noise: 0.01
     comms.map_loss: 0.0
+- run_id: a15f89809e40ba87
+  variant: id
+  seed: 6
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: bde63af488f8dc26
+  variant: id
+  seed: 7
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: c90566e9d2501df2
+  variant: id
+  seed: 8
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: e4a2fc09ea489342
+  variant: id
+  seed: 9
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: dfd186502c719cb6
+  variant: id
+  seed: 10
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
 - run_id: f8f2aa621c47ed53
   variant: id
   seed: 1
@@ -655,6 +1285,36 @@
 - run_id: 49a3b8a7bb0d8ccc
   variant: id
   seed: 5
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: d264ff222e7d228a
+  variant: id
+  seed: 6
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: f3b3503aa9b20b00
+  variant: id
+  seed: 7
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 862148ff2db9eb97
+  variant: id
+  seed: 8
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: ef3c5bf9ded65f61
+  variant: id
+  seed: 9
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 6dc1b67084b87dd1
+  variant: id
+  seed: 10
   grid:
     dr_noise: 0.01
     comms.map_loss: 0.4
@@ -688,6 +1348,36 @@
   grid:
     dr_noise: 0.02
     comms.map_loss: 0.0
+- run_id: 0778c9df24089c5d
+  variant: id
+  seed: 6
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: 9ba26117f4674bfd
+  variant: id
+  seed: 7
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: 7a6b2cd9bb69a737
+  variant: id
+  seed: 8
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: d2cdbc2c488ab775
+  variant: id
+  seed: 9
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: d2024023f343f453
+  variant: id
+  seed: 10
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
 - run_id: 5ddd96252af1b322
   variant: id
   seed: 1
@@ -715,6 +1405,36 @@
 - run_id: d698194958b6a695
   variant: id
   seed: 5
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: 0a298b1c0557cb42
+  variant: id
+  seed: 6
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: 4c66b0bae5ebd9e0
+  variant: id
+  seed: 7
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: b88e3ec9b258b17b
+  variant: id
+  seed: 8
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: 546ec2ca44d3fbc5
+  variant: id
+  seed: 9
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: 747020c773ed12d4
+  variant: id
+  seed: 10
   grid:
     dr_noise: 0.02
     comms.map_loss: 0.4
@@ -748,6 +1468,36 @@
   grid:
     dr_noise: 0.03
     comms.map_loss: 0.0
+- run_id: 56b70266bb7959e3
+  variant: id
+  seed: 6
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: d3c6960352039118
+  variant: id
+  seed: 7
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: 1d706ab11620f932
+  variant: id
+  seed: 8
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: 77ed5517ae2e5821
+  variant: id
+  seed: 9
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: ba0a2ceb86de5c40
+  variant: id
+  seed: 10
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
 - run_id: 97411c9668ccaf6b
   variant: id
   seed: 1
@@ -775,6 +1525,36 @@
 - run_id: afe0b92810ff01ee
   variant: id
   seed: 5
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 967e9aa514cbf4bf
+  variant: id
+  seed: 6
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 9133cbe58edee5cc
+  variant: id
+  seed: 7
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: eed1c92ebd6013c0
+  variant: id
+  seed: 8
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: a0ff95b402dbbd76
+  variant: id
+  seed: 9
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 7ada0c9495d3a734
+  variant: id
+  seed: 10
   grid:
     dr_noise: 0.03
     comms.map_loss: 0.4
@@ -808,6 +1588,36 @@
   grid:
     dr_noise: 0.04
     comms.map_loss: 0.0
+- run_id: 65b5d988036fd790
+  variant: id
+  seed: 6
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: 9285be792b558dcd
+  variant: id
+  seed: 7
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: 382579eb747fc734
+  variant: id
+  seed: 8
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: c4f8959dc55d4f79
+  variant: id
+  seed: 9
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: 02a7df834be5b449
+  variant: id
+  seed: 10
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
 - run_id: 71c604d375743e69
   variant: id
   seed: 1
@@ -835,6 +1645,36 @@
 - run_id: 8d320350a47e40eb
   variant: id
   seed: 5
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 16f16bcc21f693f5
+  variant: id
+  seed: 6
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 0ec97911419364dd
+  variant: id
+  seed: 7
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: c464d12917763008
+  variant: id
+  seed: 8
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 54d47f2cdf62b978
+  variant: id
+  seed: 9
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: cad6764b9b81a6df
+  variant: id
+  seed: 10
   grid:
     dr_noise: 0.04
     comms.map_loss: 0.4
@@ -868,6 +1708,36 @@
   grid:
     dr_noise: 0.05
     comms.map_loss: 0.0
+- run_id: 074676a1ab287a87
+  variant: id
+  seed: 6
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: f1a02ac8ad3b30bb
+  variant: id
+  seed: 7
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: 47973656c74b1c9e
+  variant: id
+  seed: 8
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: ad0fc536345e4ec4
+  variant: id
+  seed: 9
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: 5028cf93a7e18ede
+  variant: id
+  seed: 10
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
 - run_id: de49aab7b45b19b4
   variant: id
   seed: 1
@@ -895,6 +1765,36 @@
 - run_id: 1a094f6fd7ed7899
   variant: id
   seed: 5
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 3ba7fe44a9fb8050
+  variant: id
+  seed: 6
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: a132e2974a522858
+  variant: id
+  seed: 7
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 04dd8badd3bc926e
+  variant: id
+  seed: 8
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 35fb4eb12f31df7e
+  variant: id
+  seed: 9
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 2b3e4b905fd4fb43
+  variant: id
+  seed: 10
   grid:
     dr_noise: 0.05
     comms.map_loss: 0.4
@@ -928,6 +1828,36 @@
   grid:
     dr_noise: 0.01
     comms.map_loss: 0.0
+- run_id: 73dc35f62395767c
+  variant: pca-f
+  seed: 6
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: a1c7e33ba9408fa9
+  variant: pca-f
+  seed: 7
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: 53efef7c183a4f06
+  variant: pca-f
+  seed: 8
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: ac6b392349f233fb
+  variant: pca-f
+  seed: 9
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: 164ee7123bd61e49
+  variant: pca-f
+  seed: 10
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
 - run_id: 67f57d0771dae0e8
   variant: pca-f
   seed: 1
@@ -955,6 +1885,36 @@
 - run_id: 894c11204cff067b
   variant: pca-f
   seed: 5
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: f266fcd6bb13b340
+  variant: pca-f
+  seed: 6
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: af4635f30def6e5f
+  variant: pca-f
+  seed: 7
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 29d70e57a7ffe261
+  variant: pca-f
+  seed: 8
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: bf0954b3e0018453
+  variant: pca-f
+  seed: 9
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 0a8b5300d69a7cc3
+  variant: pca-f
+  seed: 10
   grid:
     dr_noise: 0.01
     comms.map_loss: 0.4
@@ -988,6 +1948,36 @@
   grid:
     dr_noise: 0.02
     comms.map_loss: 0.0
+- run_id: a76f5f82e7a893c1
+  variant: pca-f
+  seed: 6
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: 450b0beda2f275fa
+  variant: pca-f
+  seed: 7
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: 3f491e0f67ce5ba9
+  variant: pca-f
+  seed: 8
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: 4ad9c5299f8c20a8
+  variant: pca-f
+  seed: 9
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: 42d7a18d483578da
+  variant: pca-f
+  seed: 10
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
 - run_id: eb435dbe6813bbc0
   variant: pca-f
   seed: 1
@@ -1015,6 +2005,36 @@
 - run_id: d55b5c645b7e6776
   variant: pca-f
   seed: 5
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: dd1f3b93048b3b57
+  variant: pca-f
+  seed: 6
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: d6574338bd36f849
+  variant: pca-f
+  seed: 7
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: e76cc441bacf365b
+  variant: pca-f
+  seed: 8
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: b5bea565b09f80ff
+  variant: pca-f
+  seed: 9
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: ce7e4e9e73bfcc84
+  variant: pca-f
+  seed: 10
   grid:
     dr_noise: 0.02
     comms.map_loss: 0.4
@@ -1048,6 +2068,36 @@
   grid:
     dr_noise: 0.03
     comms.map_loss: 0.0
+- run_id: d05e14b60d95b309
+  variant: pca-f
+  seed: 6
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: 9a5a264418949dec
+  variant: pca-f
+  seed: 7
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: 15f113603453590b
+  variant: pca-f
+  seed: 8
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: a7ef12e1aaca1831
+  variant: pca-f
+  seed: 9
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: 062c7066d976f2f6
+  variant: pca-f
+  seed: 10
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
 - run_id: efc6455606a77df5
   variant: pca-f
   seed: 1
@@ -1075,6 +2125,36 @@
 - run_id: 392215b7f1e77aa4
   variant: pca-f
   seed: 5
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 0d0515c1a5d225a5
+  variant: pca-f
+  seed: 6
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 6f00a77e1001f045
+  variant: pca-f
+  seed: 7
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: c58cc73fbf0d4cd7
+  variant: pca-f
+  seed: 8
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: acd7c117290b3bf2
+  variant: pca-f
+  seed: 9
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 49868cce06e4549b
+  variant: pca-f
+  seed: 10
   grid:
     dr_noise: 0.03
     comms.map_loss: 0.4
@@ -1108,6 +2188,36 @@
   grid:
     dr_noise: 0.04
     comms.map_loss: 0.0
+- run_id: 2f734cf93e745276
+  variant: pca-f
+  seed: 6
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: 5fb34655bbedb1f0
+  variant: pca-f
+  seed: 7
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: 18ed63067a7141d6
+  variant: pca-f
+  seed: 8
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: fc57536184c0c250
+  variant: pca-f
+  seed: 9
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: 2d1a948a89fb7bab
+  variant: pca-f
+  seed: 10
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
 - run_id: b53c14f69ec6e47a
   variant: pca-f
   seed: 1
@@ -1135,6 +2245,36 @@
 - run_id: 8f2eccb88e32b9ae
   variant: pca-f
   seed: 5
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 143337faa1ff78c2
+  variant: pca-f
+  seed: 6
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 4746e86d9448b5d8
+  variant: pca-f
+  seed: 7
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 9d25e274a6b36db8
+  variant: pca-f
+  seed: 8
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 44bf694a3abe9560
+  variant: pca-f
+  seed: 9
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 586aa3144ab3a0ed
+  variant: pca-f
+  seed: 10
   grid:
     dr_noise: 0.04
     comms.map_loss: 0.4
@@ -1168,6 +2308,36 @@
   grid:
     dr_noise: 0.05
     comms.map_loss: 0.0
+- run_id: aeae4c6a667672d2
+  variant: pca-f
+  seed: 6
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: dd456781a607410f
+  variant: pca-f
+  seed: 7
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: 562489c31cb1b2a6
+  variant: pca-f
+  seed: 8
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: 71063d48d1fe4fea
+  variant: pca-f
+  seed: 9
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: 378e2f325ef6ed12
+  variant: pca-f
+  seed: 10
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
 - run_id: 8c9dd8c1727730ba
   variant: pca-f
   seed: 1
@@ -1195,6 +2365,36 @@
 - run_id: f798201a4491e32d
   variant: pca-f
   seed: 5
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 0105a53b16b4f5b8
+  variant: pca-f
+  seed: 6
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 8b00e24ca043407d
+  variant: pca-f
+  seed: 7
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: ca9ec1e0246d48da
+  variant: pca-f
+  seed: 8
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 82b3c76f65eb2ea5
+  variant: pca-f
+  seed: 9
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 0fc4cb80ab59405b
+  variant: pca-f
+  seed: 10
   grid:
     dr_noise: 0.05
     comms.map_loss: 0.4
@@ -1228,6 +2428,36 @@
   grid:
     dr_noise: 0.01
     comms.map_loss: 0.0
+- run_id: 8c9a8939f0538c2b
+  variant: pca-s
+  seed: 6
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: 288f81e3076306bd
+  variant: pca-s
+  seed: 7
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: 1999d1d96bf42aae
+  variant: pca-s
+  seed: 8
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: 46e0c762bbdae592
+  variant: pca-s
+  seed: 9
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: ef0cf4e0ee20800d
+  variant: pca-s
+  seed: 10
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
 - run_id: c69d0c413d4ce0e1
   variant: pca-s
   seed: 1
@@ -1255,6 +2485,36 @@
 - run_id: 52e38f219c1fac5a
   variant: pca-s
   seed: 5
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: c2f81898937adf16
+  variant: pca-s
+  seed: 6
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 947408f57e69e6f8
+  variant: pca-s
+  seed: 7
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 7c17ef396674a41a
+  variant: pca-s
+  seed: 8
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: e82f5869534aa853
+  variant: pca-s
+  seed: 9
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 578f0bff60401221
+  variant: pca-s
+  seed: 10
   grid:
     dr_noise: 0.01
     comms.map_loss: 0.4
@@ -1288,6 +2548,36 @@
   grid:
     dr_noise: 0.02
     comms.map_loss: 0.0
+- run_id: 4bac4a95257bd1ba
+  variant: pca-s
+  seed: 6
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: d706be9ce94ec9f6
+  variant: pca-s
+  seed: 7
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: c8d5428d5c61db7a
+  variant: pca-s
+  seed: 8
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: ad72f5748f02d12c
+  variant: pca-s
+  seed: 9
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: 24e1ed889f104a67
+  variant: pca-s
+  seed: 10
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
 - run_id: 9bffa505fbd82ebd
   variant: pca-s
   seed: 1
@@ -1315,6 +2605,36 @@
 - run_id: be8aa38c5cd659b6
   variant: pca-s
   seed: 5
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: 57cedcc9f43e93c0
+  variant: pca-s
+  seed: 6
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: cad9c0e4b90ad1f7
+  variant: pca-s
+  seed: 7
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: 050276db209e0106
+  variant: pca-s
+  seed: 8
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: bd84b8094e8e5fd9
+  variant: pca-s
+  seed: 9
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: d95b23eba63e400f
+  variant: pca-s
+  seed: 10
   grid:
     dr_noise: 0.02
     comms.map_loss: 0.4
@@ -1348,6 +2668,36 @@
   grid:
     dr_noise: 0.03
     comms.map_loss: 0.0
+- run_id: 407e3c480a0af01e
+  variant: pca-s
+  seed: 6
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: 4c582afdf40fc185
+  variant: pca-s
+  seed: 7
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: 310b21946cbc6d07
+  variant: pca-s
+  seed: 8
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: 43a0449947f28e9f
+  variant: pca-s
+  seed: 9
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: f1db5c566b6958b2
+  variant: pca-s
+  seed: 10
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
 - run_id: 38b486206c8c45b2
   variant: pca-s
   seed: 1
@@ -1375,6 +2725,36 @@
 - run_id: 751f5ef1d66a88b8
   variant: pca-s
   seed: 5
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 008e298409d081ad
+  variant: pca-s
+  seed: 6
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 931a640902f1cc48
+  variant: pca-s
+  seed: 7
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 2ae9f725260022cc
+  variant: pca-s
+  seed: 8
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: de948fcb43045369
+  variant: pca-s
+  seed: 9
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: d3e3827618ba116c
+  variant: pca-s
+  seed: 10
   grid:
     dr_noise: 0.03
     comms.map_loss: 0.4
@@ -1408,6 +2788,36 @@
   grid:
     dr_noise: 0.04
     comms.map_loss: 0.0
+- run_id: 7b65aab99977568c
+  variant: pca-s
+  seed: 6
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: e430f02236cc433e
+  variant: pca-s
+  seed: 7
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: d46f8887eb1549de
+  variant: pca-s
+  seed: 8
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: 92ddf925e23cb84a
+  variant: pca-s
+  seed: 9
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: 797ca3e7ba8e38fc
+  variant: pca-s
+  seed: 10
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
 - run_id: 057415817f9a4e29
   variant: pca-s
   seed: 1
@@ -1435,6 +2845,36 @@
 - run_id: b887c46940021714
   variant: pca-s
   seed: 5
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 5679fbccd7ad1baa
+  variant: pca-s
+  seed: 6
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 4d161d2a4e8abf3e
+  variant: pca-s
+  seed: 7
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 01d953b63833548a
+  variant: pca-s
+  seed: 8
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 594888cd952f3b6a
+  variant: pca-s
+  seed: 9
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 7776da06e6b7415d
+  variant: pca-s
+  seed: 10
   grid:
     dr_noise: 0.04
     comms.map_loss: 0.4
@@ -1468,6 +2908,36 @@
   grid:
     dr_noise: 0.05
     comms.map_loss: 0.0
+- run_id: 2507a64dea939d9a
+  variant: pca-s
+  seed: 6
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: 3f44e923c5395bd6
+  variant: pca-s
+  seed: 7
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: 30d0374e5f5c46cf
+  variant: pca-s
+  seed: 8
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: 67b8f1a725ce3779
+  variant: pca-s
+  seed: 9
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: 34c3ea8b096a717c
+  variant: pca-s
+  seed: 10
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
 - run_id: 727b4a9f5d420f75
   variant: pca-s
   seed: 1
@@ -1495,6 +2965,36 @@
 - run_id: 029a969b119ed00a
   variant: pca-s
   seed: 5
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: b6324e1fae662503
+  variant: pca-s
+  seed: 6
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 7a530d43e614c50e
+  variant: pca-s
+  seed: 7
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 1326df62028de62d
+  variant: pca-s
+  seed: 8
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 900ac85b71b946e1
+  variant: pca-s
+  seed: 9
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: c11119dc0efb1487
+  variant: pca-s
+  seed: 10
   grid:
     dr_noise: 0.05
     comms.map_loss: 0.4
@@ -1528,6 +3028,36 @@
   grid:
     dr_noise: 0.01
     comms.map_loss: 0.0
+- run_id: d7f3aef7c285f3db
+  variant: sgp
+  seed: 6
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: 959c33f124c446af
+  variant: sgp
+  seed: 7
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: 955f04f3fccdde27
+  variant: sgp
+  seed: 8
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: a9cd7ae2b7f6e00e
+  variant: sgp
+  seed: 9
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
+- run_id: ed65354ce55e83f8
+  variant: sgp
+  seed: 10
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.0
 - run_id: d73efefe45d358ab
   variant: sgp
   seed: 1
@@ -1555,6 +3085,36 @@
 - run_id: 94618d01326d746e
   variant: sgp
   seed: 5
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 228fdbca5fba7d55
+  variant: sgp
+  seed: 6
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 371808f8a4347f6c
+  variant: sgp
+  seed: 7
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: da26b6d56eafc5c6
+  variant: sgp
+  seed: 8
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: e8985c45bafa58b7
+  variant: sgp
+  seed: 9
+  grid:
+    dr_noise: 0.01
+    comms.map_loss: 0.4
+- run_id: 8976875b7960526f
+  variant: sgp
+  seed: 10
   grid:
     dr_noise: 0.01
     comms.map_loss: 0.4
@@ -1588,6 +3148,36 @@
   grid:
     dr_noise: 0.02
     comms.map_loss: 0.0
+- run_id: 0757a3efc82f3c5a
+  variant: sgp
+  seed: 6
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: 21bbe7c71a538ca0
+  variant: sgp
+  seed: 7
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: 34453bee24523cde
+  variant: sgp
+  seed: 8
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: ff6bb854e86594ab
+  variant: sgp
+  seed: 9
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
+- run_id: ac21302d5d290bae
+  variant: sgp
+  seed: 10
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.0
 - run_id: 73330c8a20ee0143
   variant: sgp
   seed: 1
@@ -1615,6 +3205,36 @@
 - run_id: 0b533998ffb600a1
   variant: sgp
   seed: 5
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: c2032668b9c12738
+  variant: sgp
+  seed: 6
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: 69de39b50014df90
+  variant: sgp
+  seed: 7
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: f2e97d024ac304bc
+  variant: sgp
+  seed: 8
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: 7e9fd70318c3f80d
+  variant: sgp
+  seed: 9
+  grid:
+    dr_noise: 0.02
+    comms.map_loss: 0.4
+- run_id: c4b2aaef86d497ee
+  variant: sgp
+  seed: 10
   grid:
     dr_noise: 0.02
     comms.map_loss: 0.4
@@ -1648,6 +3268,36 @@
   grid:
     dr_noise: 0.03
     comms.map_loss: 0.0
+- run_id: 465a2ff9741d23c4
+  variant: sgp
+  seed: 6
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: 844d7d82982e3871
+  variant: sgp
+  seed: 7
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: a6467f173b7c3497
+  variant: sgp
+  seed: 8
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: 95d170225e02527d
+  variant: sgp
+  seed: 9
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
+- run_id: 1d1bb3a7c93384df
+  variant: sgp
+  seed: 10
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.0
 - run_id: b933605ed586c74d
   variant: sgp
   seed: 1
@@ -1675,6 +3325,36 @@
 - run_id: 1af6bd0d82be797d
   variant: sgp
   seed: 5
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: a3557d59ede0c0ef
+  variant: sgp
+  seed: 6
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 2639a28e3a39b4d4
+  variant: sgp
+  seed: 7
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: f4d3054c3a88662e
+  variant: sgp
+  seed: 8
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: 4410baa32d2f3b9c
+  variant: sgp
+  seed: 9
+  grid:
+    dr_noise: 0.03
+    comms.map_loss: 0.4
+- run_id: f4ebc4bf7b25dcf0
+  variant: sgp
+  seed: 10
   grid:
     dr_noise: 0.03
     comms.map_loss: 0.4
@@ -1708,6 +3388,36 @@
   grid:
     dr_noise: 0.04
     comms.map_loss: 0.0
+- run_id: 48a333bc78852177
+  variant: sgp
+  seed: 6
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: fcba3b4c108aacef
+  variant: sgp
+  seed: 7
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: c97d473306ca5499
+  variant: sgp
+  seed: 8
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: bd2bbd0c917ea90c
+  variant: sgp
+  seed: 9
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
+- run_id: 9d63ed2ef5f6f6ee
+  variant: sgp
+  seed: 10
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.0
 - run_id: b12b7634eb22551f
   variant: sgp
   seed: 1
@@ -1735,6 +3445,36 @@
 - run_id: feaa5f4f62de4f9c
   variant: sgp
   seed: 5
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 9617a9d6bade14fa
+  variant: sgp
+  seed: 6
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: ac51ed8d4a2ece7d
+  variant: sgp
+  seed: 7
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 290fa72e7078895e
+  variant: sgp
+  seed: 8
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: 68927037c20dd96d
+  variant: sgp
+  seed: 9
+  grid:
+    dr_noise: 0.04
+    comms.map_loss: 0.4
+- run_id: d3d7a8b535d3d740
+  variant: sgp
+  seed: 10
   grid:
     dr_noise: 0.04
     comms.map_loss: 0.4
@@ -1768,6 +3508,36 @@
   grid:
     dr_noise: 0.05
     comms.map_loss: 0.0
+- run_id: 3d05e03437c90e50
+  variant: sgp
+  seed: 6
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: 5bb1099f40332391
+  variant: sgp
+  seed: 7
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: c3cce39839c46784
+  variant: sgp
+  seed: 8
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: 385fb3441d6c38e1
+  variant: sgp
+  seed: 9
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
+- run_id: dc557862d1710843
+  variant: sgp
+  seed: 10
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.0
 - run_id: 20a37461e86268fc
   variant: sgp
   seed: 1
@@ -1795,6 +3565,36 @@
 - run_id: 1b1f087673458dbb
   variant: sgp
   seed: 5
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: b6f117ac16e93e41
+  variant: sgp
+  seed: 6
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 266cafadd5743b4c
+  variant: sgp
+  seed: 7
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: f7edafbf2634c46b
+  variant: sgp
+  seed: 8
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 4cf80108a646bb44
+  variant: sgp
+  seed: 9
+  grid:
+    dr_noise: 0.05
+    comms.map_loss: 0.4
+- run_id: 1012481976dbc815
+  variant: sgp
+  seed: 10
   grid:
     dr_noise: 0.05
     comms.map_loss: 0.4
