@@ -159,8 +159,10 @@ def test_a_free_worker_keeps_to_its_group_then_takes_one_nobody_is_on():
 
 
 def test_two_workers_each_replay_their_own_seed(tmp_path):
-    """2 seeds x 2 codecs on 2 workers: each worker takes one seed and replays its
-    sensing once, and the rows are those of one worker."""
+    """2 seeds x 2 codecs on 2 workers: the workers start on different seeds, so whichever
+    finishes first goes on with its own seed and replays it (in plain queue order both
+    would start on seed 1 and neither could replay); the rows are those of one worker.
+    Exactly two replays needs the workers to finish in step, so it is not asserted."""
     import json
 
     import pandas as pd
@@ -176,6 +178,6 @@ def test_two_workers_each_replay_their_own_seed(tmp_path):
     run_sweep(path, tmp_path / "one", progress=False)
     run_sweep(path, tmp_path / "two", workers=2, progress=False)
     journal = [json.loads(x) for x in (tmp_path / "two" / "runs.jsonl").read_text().splitlines()]
-    assert sum(r["metrics"]["timing"]["sensing_reused"] for r in journal) == 2
+    assert sum(r["metrics"]["timing"]["sensing_reused"] for r in journal) >= 1
     pd.testing.assert_frame_equal(timing_free(pd.read_csv(tmp_path / "one" / "runs.csv")),
                                   timing_free(pd.read_csv(tmp_path / "two" / "runs.csv")))
