@@ -36,7 +36,7 @@ from cslam_sim.experiments.executors import (
 )
 from cslam_sim.experiments.identity import environment
 from cslam_sim.experiments.sweep_plan import RunSpec, axis_names, plan_sweep, write_plan
-from cslam_sim.sim.engine import SENSING_SECTIONS_AFTER
+from cslam_sim.sim.engine import sensed_sections
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -169,8 +169,7 @@ def sensing_order(spec: RunSpec) -> tuple[int, str]:
     """Execution order: by seed, then runs that sense the same (equal but for the sections
     sensing does not read), so that a worker replays the sensing it has just done
     (``Mission(reuse_sensing=True)``). The order changes no result, only the reuse."""
-    sensed = {k: v for k, v in spec.data.items() if k not in SENSING_SECTIONS_AFTER}
-    return spec.seed, json.dumps(sensed, sort_keys=True, default=str)
+    return spec.seed, json.dumps(sensed_sections(spec.data), sort_keys=True, default=str)
 
 
 def execute(runs: list[RunSpec], out: Path, workers: int = 1, scheduler: str | None = None,

@@ -124,13 +124,16 @@ sensing holds about 160 MB of soundings, submaps and truth)."""
 _SENSING_MEMO: OrderedDict[str, Sensed] = OrderedDict()
 
 
+def sensed_sections(data: dict) -> dict:
+    """The sections of scenario data sensing reads (all but ``SENSING_SECTIONS_AFTER``)."""
+    return {k: v for k, v in data.items() if k not in SENSING_SECTIONS_AFTER}
+
+
 def sensing_key(scenario: Scenario) -> str:
-    """SHA-256 of what a mission's sensing depends on: the resolved scenario without the
-    sections only the network, the server and the outputs read (``SENSING_SECTIONS_AFTER``),
-    and the size and modification time of each seabed file it names."""
-    data = scenario.model_dump(mode="json")
-    for section in SENSING_SECTIONS_AFTER:
-        data.pop(section, None)
+    """SHA-256 of what a mission's sensing depends on: the resolved scenario's
+    :func:`sensed_sections` and the size and modification time of each seabed file it
+    names."""
+    data = sensed_sections(scenario.model_dump(mode="json"))
     paths = data.get("terrain", {}).get("path") or []
     files = []
     for pattern in [paths] if isinstance(paths, str) else paths:
