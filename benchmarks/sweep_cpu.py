@@ -1,7 +1,7 @@
 """Wall and CPU time of one seed of the packet-loss study, this checkout against an earlier
 commit, and whether its rows are the reference table's.
 
-    python benchmarks/sweep_cpu.py --before ea5e80d [--seed 3] [--workers 2] [--out FILE]
+    python benchmarks/sweep_cpu.py --before ea5e80d [--seed 3] [--workers 2] [--out FILE] [--keep DIR]
 
 Runs the 30 runs of ``scenarios/sweeps/packet_loss.yaml`` for one seed (6 codecs x 5
 losses) with ``cslam-sim sweep --workers N`` from a fresh folder, first from the earlier
@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -65,6 +66,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=3)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", type=Path, default=ROOT / "results/speed/sweep_cpu.md")
+    ap.add_argument("--keep", type=Path, default=None,
+                    help="copy both sweeps' folders here (before/, after/) for later comparison")
     args = ap.parse_args(argv)
     head = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
                           capture_output=True, text=True, check=True).stdout.strip()
@@ -82,6 +85,9 @@ def main(argv: list[str] | None = None) -> int:
             new = rows(tmp / "out_after" / "runs.csv")
             same_before = rows(tmp / "out_before" / "runs.csv").equals(new)
             same_ref = rows(REFERENCE, new["run_id"]).equals(new) if REFERENCE.exists() else None
+            if args.keep is not None:
+                for name in ("before", "after"):
+                    shutil.copytree(tmp / f"out_{name}", args.keep / name, dirs_exist_ok=True)
         finally:
             subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old_tree)],
                            check=False, capture_output=True)
