@@ -26,6 +26,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from cslam_sim.experiments.sweep import untimed_rows
+
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = ROOT / "scenarios/sweeps/packet_loss.yaml"
 REFERENCE = ROOT / "results/sweeps/packet_loss/runs.csv"
@@ -55,9 +57,7 @@ def sweep(tree: Path, sweep_file: Path, out: Path, workers: int) -> dict:
 
 def rows(path: Path, ids: pd.Series | None = None) -> pd.DataFrame:
     df = pd.read_csv(path)
-    if ids is not None:
-        df = df[df["run_id"].isin(ids)]
-    return df[[c for c in df.columns if not c.startswith("timing.")]].sort_values("run_id").reset_index(drop=True)
+    return untimed_rows(df[df["run_id"].isin(ids)] if ids is not None else df)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -27,14 +27,11 @@ from pathlib import Path
 
 import pandas as pd
 
+from cslam_sim.experiments.sweep import untimed_rows
+
 ROOT = Path(__file__).resolve().parents[1]
 REFERENCE = ROOT / "results/sweeps/packet_loss/runs.csv"
 RUN_WALL = "timing.wall_time_s"
-
-
-def rows(df: pd.DataFrame) -> pd.DataFrame:
-    """Rows sorted by run id, timing columns aside."""
-    return df[[c for c in df.columns if not c.startswith("timing.")]].sort_values("run_id").reset_index(drop=True)
 
 
 def folder_timing(folder: Path, ref: pd.DataFrame) -> dict:
@@ -50,7 +47,7 @@ def folder_timing(folder: Path, ref: pd.DataFrame) -> dict:
         "replayed": sum(bool((r.get("metrics") or {}).get("timing", {}).get("sensing_reused")) for r in recs),
         "ref_runs": len(same_ref),
         "ref_run_wall_s": float(same_ref[RUN_WALL].sum()),
-        "same_rows": len(same_ref) == len(table) and rows(same_ref).equals(rows(table)),
+        "same_rows": len(same_ref) == len(table) and untimed_rows(same_ref).equals(untimed_rows(table)),
         "by_loss": table.groupby("comms.map_loss")[RUN_WALL].mean().to_dict()
         if "comms.map_loss" in table else {},
     }

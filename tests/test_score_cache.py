@@ -11,11 +11,11 @@ import numpy as np
 import pandas as pd
 
 from cslam_sim.experiments.score_cache import ScoreCache
-from cslam_sim.experiments.sweep import SCORE_CACHE_DIR, run_sweep
+from cslam_sim.experiments.sweep import SCORE_CACHE_DIR, run_sweep, untimed_rows
 from cslam_sim.metrics import cbee as cbee_module
 from cslam_sim.metrics.cbee import cbee_by_pose_set, cbee_memo_params
 
-from test_sweep_execution import timing_free, tiny_sweep
+from test_sweep_execution import tiny_sweep
 
 
 def _cloud(seed: int, n: int = 4000) -> tuple[np.ndarray, np.ndarray]:
@@ -110,8 +110,8 @@ def test_a_sweep_reuses_shared_scores_and_gives_the_same_rows(tmp_path):
     assert "score_cache_hits" not in without[0]["metrics"]["timing"]
     assert not (tmp_path / "off" / SCORE_CACHE_DIR).exists()
     assert "numpy" in (tmp_path / "on" / "environment.json").read_text()
-    on = timing_free(pd.read_csv(tmp_path / "on" / "runs.csv"))
-    off = timing_free(pd.read_csv(tmp_path / "off" / "runs.csv"))
+    on = untimed_rows(pd.read_csv(tmp_path / "on" / "runs.csv"))
+    off = untimed_rows(pd.read_csv(tmp_path / "off" / "runs.csv"))
     pd.testing.assert_frame_equal(on, off)
 
 

@@ -168,9 +168,7 @@ def test_two_workers_each_replay_their_own_seed(tmp_path):
     import pandas as pd
     import yaml
 
-    from cslam_sim.experiments.sweep import run_sweep
-
-    from test_sweep_execution import timing_free
+    from cslam_sim.experiments.sweep import run_sweep, untimed_rows
 
     path = tmp_path / "s.yaml"
     path.write_text(yaml.safe_dump({"scenario": TINY, "seeds": [1, 2],
@@ -179,5 +177,5 @@ def test_two_workers_each_replay_their_own_seed(tmp_path):
     run_sweep(path, tmp_path / "two", workers=2, progress=False)
     journal = [json.loads(x) for x in (tmp_path / "two" / "runs.jsonl").read_text().splitlines()]
     assert sum(r["metrics"]["timing"]["sensing_reused"] for r in journal) >= 1
-    pd.testing.assert_frame_equal(timing_free(pd.read_csv(tmp_path / "one" / "runs.csv")),
-                                  timing_free(pd.read_csv(tmp_path / "two" / "runs.csv")))
+    pd.testing.assert_frame_equal(untimed_rows(pd.read_csv(tmp_path / "one" / "runs.csv")),
+                                  untimed_rows(pd.read_csv(tmp_path / "two" / "runs.csv")))

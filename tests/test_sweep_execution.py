@@ -18,7 +18,7 @@ import yaml
 
 from cslam_sim.cli import main
 from cslam_sim.experiments.executors import WORKER_NAME, early_workers
-from cslam_sim.experiments.sweep import execute, load_journal, run_sweep
+from cslam_sim.experiments.sweep import execute, load_journal, run_sweep, untimed_rows
 from cslam_sim.experiments.sweep_plan import plan_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -44,11 +44,6 @@ def tiny_sweep(tmp_path: Path, seeds: list[int], variants: dict | None = None) -
     path.write_text(yaml.safe_dump({"scenario": TINY, "seeds": seeds,
                                     "variants": variants or {"png": ["codec.kind=png"]}}))
     return path
-
-
-def timing_free(df: pd.DataFrame) -> pd.DataFrame:
-    cols = [c for c in df.columns if not c.startswith("timing.")]
-    return df[cols].sort_values("run_id").reset_index(drop=True)
 
 
 def _children(pid: int) -> list[int]:
@@ -230,8 +225,8 @@ def test_workers_started_ahead_are_used_first_and_the_rest_stopped(tmp_path):
         assert procs[2].is_alive()
     assert not procs[2].is_alive()
     assert all(r["status"] == "ok" for r in records)
-    pd.testing.assert_frame_equal(timing_free(pd.read_csv(tmp_path / "inline" / "runs.csv")),
-                                  timing_free(pd.read_csv(tmp_path / "ahead" / "runs.csv")))
+    pd.testing.assert_frame_equal(untimed_rows(pd.read_csv(tmp_path / "inline" / "runs.csv")),
+                                  untimed_rows(pd.read_csv(tmp_path / "ahead" / "runs.csv")))
 
 
 def test_one_worker_two_workers_and_a_local_cluster_give_the_same_rows(tmp_path):
@@ -243,7 +238,7 @@ def test_one_worker_two_workers_and_a_local_cluster_give_the_same_rows(tmp_path)
     for name, kwargs in {"inline": {}, "processes": {"workers": 2},
                          "dask": {"workers": 2, "scheduler": "local"}}.items():
         run_sweep(sweep, tmp_path / name, progress=False, **kwargs)
-        tables[name] = timing_free(pd.read_csv(tmp_path / name / "runs.csv"))
+        tables[name] = untimed_rows(pd.read_csv(tmp_path / name / "runs.csv"))
     assert len(tables["inline"]) == 4 and (tables["inline"]["status"] == "ok").all()
     pd.testing.assert_frame_equal(tables["inline"], tables["processes"])
     pd.testing.assert_frame_equal(tables["inline"], tables["dask"])

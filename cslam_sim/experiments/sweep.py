@@ -274,6 +274,12 @@ def runs_table(runs: list[RunSpec], records: Iterable[dict]) -> pd.DataFrame:
     return df[lead + [c for c in df.columns if c not in lead]]
 
 
+def untimed_rows(table: pd.DataFrame) -> pd.DataFrame:
+    """A runs table's rows sorted by ``run_id``, without its ``timing.*`` columns: what
+    sweeps of the same plan give alike on any executor, in any order (docs/sweeps.md)."""
+    return table[[c for c in table.columns if not c.startswith("timing.")]].sort_values("run_id").reset_index(drop=True)
+
+
 def write_tables(runs: list[RunSpec], records: Iterable[dict], out: Path) -> list[dict]:
     """Write runs.csv, summary.csv and summary.md; returns the summary rows."""
     import pandas as pd

@@ -24,7 +24,6 @@ vehicles, seabed and sensors) can reuse it: ``Mission(scenario, reuse_sensing=Tr
 from __future__ import annotations
 
 import dataclasses
-import glob
 import hashlib
 import json
 import time
@@ -43,7 +42,7 @@ from cslam_sim.core.truth import TruthTable
 from cslam_sim.mapping.products import PRODUCTS, ProductBuilder
 from cslam_sim.scenario import Scenario
 from cslam_sim.sensors import SENSORS, Sensor
-from cslam_sim.world.terrain import Terrain, build_terrain
+from cslam_sim.world.terrain import Terrain, build_terrain, resolve_paths
 from cslam_sim.world.vehicles import VehicleTrack, build_track
 
 
@@ -132,17 +131,13 @@ def sensed_sections(data: dict) -> dict:
 def sensing_key(scenario: Scenario) -> str:
     """SHA-256 of what a mission's sensing depends on: the resolved scenario's
     :func:`sensed_sections` and the size and modification time of each seabed file it
-    names."""
+    names (expanded as the seabed builder expands them, relative to the working folder)."""
     data = sensed_sections(scenario.model_dump(mode="json"))
-    paths = data.get("terrain", {}).get("path") or []
+    paths = data.get("terrain", {}).get("path")
     files = []
-    for pattern in [paths] if isinstance(paths, str) else paths:
-        for path in sorted(glob.glob(pattern)) or [pattern]:  # a glob, a file or builtin:
-            try:
-                st = Path(path).stat()
-                files.append([path, st.st_size, st.st_mtime_ns])
-            except OSError:
-                files.append([path, None, None])
+    for path in resolve_paths(paths) if paths else []:
+        st = Path(path).stat()
+        files.append([path, st.st_size, st.st_mtime_ns])
     return hashlib.sha256(json.dumps([data, files], sort_keys=True).encode()).hexdigest()
 
 

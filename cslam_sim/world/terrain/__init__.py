@@ -9,6 +9,7 @@ Importing this package registers every kind.
 from . import synthetic, mosaic  # noqa: F401  # isort: skip  (registers the kinds; synthetic ones first)
 from .base import TERRAINS, Terrain, build_terrain, parse_terrain_config
 from .config import GridConfig, MixConfig, SyntheticBase, TerrainConfig
+from .mosaic import resolve_paths
 
 __all__ = [
     "TERRAINS",
@@ -19,4 +20,5 @@ __all__ = [
     "TerrainConfig",
     "build_terrain",
     "parse_terrain_config",
+    "resolve_paths",
 ]

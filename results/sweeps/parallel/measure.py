@@ -23,6 +23,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from cslam_sim.experiments.sweep import untimed_rows
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[2]
 SWEEP = HERE / "parallel16.yaml"
@@ -48,8 +50,7 @@ def run_cpu(out: Path) -> float:
 
 
 def table(out: Path) -> pd.DataFrame:
-    df = pd.read_csv(out / "runs.csv")
-    return df[[c for c in df.columns if not c.startswith("timing.")]].sort_values("run_id").reset_index(drop=True)
+    return untimed_rows(pd.read_csv(out / "runs.csv"))
 
 
 def kill_test(work: Path) -> dict:
@@ -83,7 +84,7 @@ def main() -> None:
         return
     configs = [("1 worker", ["--workers", "1"]), ("2 workers", ["--workers", "2"])] * args.rounds
     configs.append(("LocalCluster, 2 workers", ["--workers", "2", "--scheduler", "local"]))
-    res, _tables = [], []
+    res = []
     for k, (name, extra) in enumerate(configs):
         out = work / out_name(k, name)
         shutil.rmtree(out, ignore_errors=True)
