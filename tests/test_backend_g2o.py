@@ -1,4 +1,4 @@
-"""``graph.g2o`` (cslam_sim.io.g2o): the server's final graph written in g2o's format and
+"""``graph.g2o`` (cslam_sim.slam.backend.g2o): the server's final graph written in g2o's format and
 read back by ``gtsam.readG2o`` — same vertices, poses, edges, measurements and
 information — and by our own reader for the landmark edges readG2o skips."""
 
@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from cslam_sim.core import se2
-from cslam_sim.io.g2o import g2o_vertex_ids, read_g2o, write_g2o
+from cslam_sim.slam.backend.g2o import g2o_vertex_ids, read_g2o, write_g2o
 from cslam_sim.slam.backend import BackendConfig, PoseGraph, scanline_label
 
 ODO_COV = np.array([[0.2, 0.01, 0.001], [0.01, 0.3, -0.002], [0.001, -0.002, 1e-3]])

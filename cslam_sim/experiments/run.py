@@ -182,7 +182,7 @@ def _g2o_text(server) -> str:
     """The server's final pose graph in g2o text (written as graph.g2o)."""
     import tempfile
 
-    from cslam_sim.io.g2o import write_g2o
+    from cslam_sim.slam.backend.g2o import write_g2o
 
     with tempfile.TemporaryDirectory() as tmp:
         path = write_g2o(server.graph, Path(tmp) / "graph.g2o", notes=G2O_NOTES)

@@ -5,6 +5,5 @@
   and deterministic CSV writers.
 - ``raster``: GeoTIFF writer/reader for ``map.tif`` (north-up, NaN nodata).
 - ``jsonsafe``: strict JSON (NaN → null, numpy → Python) for ``metrics.json``.
-- ``g2o``: ``graph.g2o``, the server's final pose graph (docs/backend.md).
 - ``netcdf``, ``pointcloud``: ``cslam-sim export``'s NetCDF-CF, ``.xyz`` and ``.ply`` (docs/store.md).
 """
