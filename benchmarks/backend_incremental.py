@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from cslam_sim.slam.backend import BackendConfig, PoseGraph
-from cslam_sim.experiments.outliers import (
+from cslam_sim.testing.outliers import (
     position_rmse,
     replace_with_false_closures,
     synthetic_multi_vehicle,

@@ -2,7 +2,7 @@
 
 Run:  /work/venv/bin/python benchmarks/codecs_baselines.py [--submaps N] [--out DIR]
 
-Submaps come from the default scenario's mission (``experiments.codec_bench.submap_grids``,
+Submaps come from the default scenario's mission (``experiments.codec_bench.pool.submap_grids``,
 first ``--submaps`` of a 2400 s run, 5 m cells). For each codec setting it reports the
 median payload bytes, the mean CR (cells × 4 B / payload, docs/codecs.md), the mean MSE over
 covered cells and the median encode / decode wall time. Writes
@@ -79,7 +79,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--submaps", type=int, default=20)
     ap.add_argument("--out", type=Path, default=Path("results/codecs_baselines"))
     args = ap.parse_args(argv)
-    from cslam_sim.experiments.codec_bench import submap_grids
+    from cslam_sim.experiments.codec_bench.pool import submap_grids
 
     grids = submap_grids("scenarios/default.yaml", ["duration_s=2400"], limit=args.submaps)
     cells = [g.z.size for _, g in grids]

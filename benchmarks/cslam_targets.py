@@ -24,7 +24,7 @@ RES = ROOT / "results" / "cslam"
 
 def load(name: str) -> dict[str, list[dict]]:
     """Run metrics of the sweep ``results/cslam/<name>`` by variant."""
-    from cslam_sim.experiments.sweep import load_journal
+    from cslam_sim.experiments.sweep.runner import load_journal
 
     out: dict[str, list[dict]] = {}
     for rec in load_journal(RES / name).values():

@@ -168,7 +168,7 @@ def codec_rows(t: Table) -> list[str]:
 
 def load_runs() -> dict[str, list[dict]]:
     """The CSLAM sweep's run metrics by variant, each with its seed as ``_seed``."""
-    from cslam_sim.experiments.sweep import load_journal
+    from cslam_sim.experiments.sweep.runner import load_journal
 
     out: dict[str, list[dict]] = {}
     for rec in load_journal(CSLAM.parent).values():

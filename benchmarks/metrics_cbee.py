@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from cslam_sim.core.rng import RngStreams
-from cslam_sim.experiments.scoring import place_submaps
+from cslam_sim.experiments.run.scoring import place_submaps
 from cslam_sim.metrics.cbee import consistency_cbee
 from cslam_sim.scenario import load_scenario
 from cslam_sim.sim.engine import Mission

@@ -41,7 +41,7 @@ def anchor_errors(store_path: Path, result) -> np.ndarray:  # noqa: ANN001
 
 
 def study(name: str, tmp: Path) -> dict:
-    from cslam_sim.experiments.run import run_scenario
+    from cslam_sim.experiments.run.mission import run_scenario
     from cslam_sim.scenario import load_scenario
 
     path = ROOT / "scenarios" / f"{name}.yaml"

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import importlib.util
 import sys
 import time
 from pathlib import Path
@@ -33,16 +32,6 @@ from cslam_sim.world.terrain import build_terrain
 
 MONTEREY = {"kind": "grid", "path": "builtin:monterey"}
 
-_TESTS = Path(__file__).resolve().parents[1] / "tests" / "test_registration_grids.py"
-
-
-def _pairs_module():
-    spec = importlib.util.spec_from_file_location("registration_pairs", _TESTS)
-    module = importlib.util.module_from_spec(spec)
-    assert spec.loader is not None
-    sys.modules[spec.name] = module  # its dataclasses look their module up
-    spec.loader.exec_module(module)
-    return module
 
 
 def _errors(pairs, pair, pose: np.ndarray) -> tuple[float, float]:
@@ -67,11 +56,11 @@ def register_top_k(src, dst, k: int):
 
 
 def run(pairs_per_kind: int, seed: int, top_k: int = 0) -> list[dict]:
-    pm = _pairs_module()
+    from cslam_sim.testing import registration_pairs as pm
     rows = []
     for kind in [*pm.TERRAINS, "monterey"]:
         terrain = (build_terrain(MONTEREY, np.random.default_rng(0)) if kind == "monterey"
-                   else pm._terrain(kind))
+                   else pm.terrain_of(kind))
         for same in (True, False):
             rng = np.random.default_rng([seed, int(same)])
             for k in range(pairs_per_kind):

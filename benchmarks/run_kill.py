@@ -6,7 +6,7 @@ run's wall time (the shorter of two). Odd trials write into a fresh folder (allo
 outcome: no folder, or the new complete run); even trials ``--overwrite`` an existing
 complete run made with another seed (allowed: the old complete run, or the new one). A
 folder is complete when its ``run.json`` says ``complete`` and every file it lists exists
-(``cslam_sim.experiments.outputs.is_complete_run``). The phase at the kill is read off
+(``cslam_sim.experiments.run.outputs.is_complete_run``). The phase at the kill is read off
 the run's progress output (mission, scoring, saving). Finally one more run into each
 folder must succeed and leave no temporary siblings behind. See
 docs/outputs.md#run-folder-lifecycle.
@@ -29,7 +29,7 @@ from pathlib import Path
 
 import yaml
 
-from cslam_sim.experiments.outputs import is_complete_run, read_run_json
+from cslam_sim.experiments.run.outputs import is_complete_run, read_run_json
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIO = {

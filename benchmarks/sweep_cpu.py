@@ -26,7 +26,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from cslam_sim.experiments.sweep import untimed_rows
+from cslam_sim.experiments.sweep.runner import untimed_rows
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = ROOT / "scenarios/sweeps/packet_loss.yaml"

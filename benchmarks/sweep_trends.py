@@ -33,7 +33,7 @@ import pandas as pd
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from cslam_sim.experiments.report import SERVER_CPU, add_derived, read_runs  # noqa: E402
+from cslam_sim.experiments.sweep.report import SERVER_CPU, add_derived, read_runs  # noqa: E402
 
 CONSISTENCY = "server_map.consistency_cbee_m"
 RENAVIGATED = "consistency_cbee_m"

@@ -95,14 +95,14 @@ def _save_progress(enabled: bool, steps: int) -> tuple[Callable[[str], None] | N
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from cslam_sim.experiments.outputs import (
+    from cslam_sim.experiments.run.outputs import (
         check_output_folder,
         commit_run_folder,
         prepare_run_folder,
         save_run,
         summary_lines,
     )
-    from cslam_sim.experiments.run import run_scenario
+    from cslam_sim.experiments.run.mission import run_scenario
     from cslam_sim.scenario import load_scenario
 
     out = check_output_folder(args.out, args.overwrite)
@@ -154,7 +154,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
 def cmd_schema(args: argparse.Namespace) -> int:
     if args.markdown:
-        from cslam_sim.docgen import render_scenario_keys
+        from cslam_sim.commands.docgen import render_scenario_keys
 
         print(render_scenario_keys())
         return 0

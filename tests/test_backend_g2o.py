@@ -169,7 +169,7 @@ def test_gtsam_readG2o_loses_edges_after_a_header_comment(tmp_path: Path) -> Non
 def test_multi_vehicle_survey_round_trips(tmp_path: Path) -> None:
     """The synthetic 3-vehicle survey (a lost submap per vehicle, so anchor indices skip)
     with 20 % false closures: readG2o sees every anchor and exactly the accepted edges."""
-    from cslam_sim.experiments.outliers import replace_with_false_closures, synthetic_multi_vehicle
+    from cslam_sim.testing.outliers import replace_with_false_closures, synthetic_multi_vehicle
 
     spec, _ = synthetic_multi_vehicle(np.random.default_rng(1), n_vehicles=3, lc_radius_m=40.0)
     spec = replace_with_false_closures(spec, 0.2, np.random.default_rng(5))

@@ -1,4 +1,4 @@
-"""Outlier-robustness mechanics (cslam_sim.experiments.outliers): 20 % of a multi-vehicle
+"""Outlier-robustness mechanics (cslam_sim.testing.outliers): 20 % of a multi-vehicle
 graph's true closures replaced by random false ones."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from cslam_sim.slam.backend import BackendConfig
-from cslam_sim.experiments.outliers import (
+from cslam_sim.testing.outliers import (
     outlier_robustness,
     position_rmse,
     replace_with_false_closures,

@@ -14,7 +14,7 @@ import yaml
 
 from cslam_sim.cli import main
 from cslam_sim.errors import ConfigError
-from cslam_sim.experiments.run import run_scenario
+from cslam_sim.experiments.run.mission import run_scenario
 from cslam_sim.scenario import MAX_GRID_CELLS, grid_cell_estimates, load_scenario
 from cslam_sim.sim.engine import Mission
 

@@ -1,34 +1,18 @@
-"""A small run of the codec fuzz benchmark (``benchmarks/codecs_fuzz.py``; its 10,000-payload
-figures are in ``results/codecs/fuzz.md``): every registered codec, four mutation kinds, no
+"""A small run of the codec fuzz (``cslam_sim.testing.codec_fuzz``; the benchmark
+``benchmarks/codecs_fuzz.py`` runs it at scale, its 10,000-payload figures are in ``results/codecs/fuzz.md``): every registered codec, four mutation kinds, no
 exception but ``DecodeError``, CPU time per decode under 1 s, peak allocation within the
 bound the payload's header declares. Plus the SGP kernel's memory bound for a large M."""
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 import tracemalloc
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from cslam_sim.codecs import sgp
 from cslam_sim.core.grid import Grid
-
-_PATH = Path(__file__).resolve().parents[1] / "benchmarks" / "codecs_fuzz.py"
-
-
-def _bench():
-    spec = importlib.util.spec_from_file_location("codecs_fuzz", _PATH)
-    module = importlib.util.module_from_spec(spec)
-    assert spec.loader is not None
-    sys.modules["codecs_fuzz"] = module
-    spec.loader.exec_module(module)
-    return module
-
-
-BENCH = _bench()
+from cslam_sim.testing import codec_fuzz as BENCH
 
 
 def _grid() -> Grid:

@@ -11,7 +11,7 @@ from cslam_sim.comms.config import MODEM_PRESETS
 from cslam_sim.comms.helpers import build_network
 from cslam_sim.comms.link import LINK_HEADER_BYTES
 from cslam_sim.errors import ConfigError
-from cslam_sim.experiments.identity import scenario_hash
+from cslam_sim.experiments.run.identity import scenario_hash
 from cslam_sim.scenario import load_scenario
 
 DEFAULT = Path(__file__).resolve().parents[1] / "scenarios" / "default.yaml"

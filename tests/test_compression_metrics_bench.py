@@ -10,7 +10,16 @@ import numpy as np
 import pytest
 
 from cslam_sim.core.grid import Grid
-from cslam_sim.experiments import codec_bench as cb
+from cslam_sim.experiments.codec_bench.aggregate import METRICS, aggregate
+from cslam_sim.experiments.codec_bench.pool import (
+    TABLE3_THIRDS,
+    available_items,
+    default_sweep,
+    run_benchmark,
+    submap_grids,
+)
+from cslam_sim.experiments.codec_bench.table import CSV_COLUMNS, read_csv, write_csv
+from cslam_sim.experiments.codec_bench.verdicts import summary_markdown, table3_markdown, target_rows
 
 
 def _grid(seed: int) -> Grid:
@@ -25,7 +34,7 @@ def _grid(seed: int) -> Grid:
 
 
 def test_default_sweep_covers_table_one() -> None:
-    items = cb.default_sweep()
+    items = default_sweep()
     methods = {it.method for it in items}
     assert methods == {"png", "jpeg", "jpeg2000", "sgp", "quadtree", "pca", "pca-smooth", "pca-plus1", "ido"}
     jpeg = [it.config["quality"] for it in items if it.method == "jpeg"]
@@ -33,26 +42,26 @@ def test_default_sweep_covers_table_one() -> None:
     assert [it.config["ratio"] for it in items if it.method == "jpeg2000"] == [float(r) for r in range(1, 41, 4)]
     assert [it.param for it in items if it.method == "ido"] == ["0", "5", "10", "15", "20", "25", "30", "all"]
     assert all(it.param == "" for it in items if it.method in ("png", "jpeg", "jpeg2000", "sgp", "quadtree"))
-    quick = cb.default_sweep(quick=True, methods=["pca", "ido"])
+    quick = default_sweep(quick=True, methods=["pca", "ido"])
     assert {it.method for it in quick} == {"pca", "ido"}
-    assert [it.param for it in quick if it.method == "ido"] == list(cb.TABLE3_THIRDS)
+    assert [it.param for it in quick if it.method == "ido"] == list(TABLE3_THIRDS)
 
 
 def test_benchmark_rows_and_csv_follow_the_contract(tmp_path) -> None:
-    items, skipped = cb.available_items(cb.default_sweep(quick=True, methods=["png", "quadtree", "ido"]))
+    items, skipped = available_items(default_sweep(quick=True, methods=["png", "quadtree", "ido"]))
     items = [it for it in items if it.method != "ido" or it.param == "all"]
     assert {it.method for it in items} == {"png", "quadtree", "ido"}, skipped
     grids = [("a-0", _grid(0)), ("a-1", _grid(1))]
-    rows = cb.run_benchmark(grids, items, workers=1)
+    rows = run_benchmark(grids, items, workers=1)
     assert len(rows) == len(items) * 2
     assert not [r for r in rows if r["error"]]
     path = tmp_path / "codecs.csv"
-    assert cb.write_csv(rows, path) == len(rows)
+    assert write_csv(rows, path) == len(rows)
     with path.open() as fh:
         reader = csv.reader(fh)
         header = next(reader)
         body = list(reader)
-    assert header == list(cb.CSV_COLUMNS) + ["setting"]
+    assert header == list(CSV_COLUMNS) + ["setting"]
     for rec in body:
         row = dict(zip(header, rec))
         assert row["submap"] in ("a-0", "a-1")
@@ -60,12 +69,12 @@ def test_benchmark_rows_and_csv_follow_the_contract(tmp_path) -> None:
         assert float(row["cr"]) == pytest.approx(45 * 50 * 4 / int(row["packet_bytes"]), rel=1e-5)
         if row["method"] == "png":
             assert float(row["mse"]) < 0.01 and float(row["fpr"]) > 0.9
-    back = cb.read_csv(path)
+    back = read_csv(path)
     assert len(back) == len(rows) and back[0]["method"] == rows[0]["method"]
 
 
 def _agg(method: str, setting: str, **m: float) -> dict:
-    base = {k: float("nan") for k in cb.METRICS}
+    base = {k: float("nan") for k in METRICS}
     base.update(m)
     return {"method": method, "setting": setting, "param": setting.split("=")[1], "n": 3, **base}
 
@@ -77,7 +86,7 @@ def test_table3_and_targets_compare_at_the_same_third() -> None:
                                               nmf=100, packet_bytes=200, cr=50)
         agg[("ido", f"orientations={third}")] = _agg("ido", f"orientations={third}", mse=mse_ido, fpr=0.3,
                                                      fmr=0.5, nmf=150, packet_bytes=210, cr=48, meoe_deg=5.0)
-    rows = {r["target"]: r for r in cb.target_rows(agg)}
+    rows = {r["target"]: r for r in target_rows(agg)}
     assert rows["ID(O) / PCA MSE at 0"]["value"] == pytest.approx(0.5)
     assert rows["ID(O) / PCA MSE at 0"]["verdict"] == "met"
     assert rows["ID(O) / PCA MSE at 10"]["verdict"] == "MISSED"
@@ -88,16 +97,16 @@ def test_table3_and_targets_compare_at_the_same_third() -> None:
     assert rows["ID(O) / PCA FMR at 0"]["value"] == pytest.approx(0.625)
     assert rows["ID(O) / PCA FMR at 0"]["verdict"] == "MISSED"  # bound 0.62
     assert rows["ID MEOE (deg)"]["verdict"] == "met"
-    md = cb.table3_markdown(agg)
+    md = table3_markdown(agg)
     assert md.count("\n") == 1 + 4  # header, rule, four rows
-    summary = cb.summary_markdown(agg, "# t", ["a note"])
+    summary = summary_markdown(agg, "# t", ["a note"])
     assert "a note" in summary and "MISSED" in summary
 
 
 def test_aggregate_means_and_timing_medians() -> None:
     rows = [{"method": "png", "param": "", "setting": "s", "error": "", "mse": v, "encode_s": t,
              "cr": 2.0, "packet_bytes": 10.0} for v, t in ((1.0, 1.0), (2.0, 2.0), (6.0, 100.0))]
-    a = cb.aggregate(rows)[("png", "s")]
+    a = aggregate(rows)[("png", "s")]
     assert a["mse"] == pytest.approx(3.0)
     assert a["encode_s"] == pytest.approx(2.0)
     assert a["n"] == 3 and math.isnan(a["meoe_deg"])
@@ -115,14 +124,14 @@ def test_legacy_feature_mode_reproduces_the_earlier_codecs_csv_rows(tmp_path) ->
         expected = list(csv.DictReader(fh))
     from cslam_sim.commands.codecs import DEFAULT_SCENARIO
 
-    grids = cb.submap_grids(DEFAULT_SCENARIO, ["submaps.pings=140", "duration_s=300"], limit=1)
+    grids = submap_grids(DEFAULT_SCENARIO, ["submaps.pings=140", "duration_s=300"], limit=1)
     assert grids[0][0] == "auv1-0"
     wanted = {(r["method"], r["setting"]) for r in expected}
-    items = [it for it in cb.default_sweep() if (it.method, it.setting) in wanted]
+    items = [it for it in default_sweep() if (it.method, it.setting) in wanted]
     assert len(items) == len(expected)
-    rows = cb.run_benchmark(grids, items, workers=1, features="legacy")
+    rows = run_benchmark(grids, items, workers=1, features="legacy")
     path = tmp_path / "codecs.csv"
-    cb.write_csv(rows, path)
+    write_csv(rows, path)
     with path.open(newline="") as fh:
         got = {(r["method"], r["setting"]): r for r in csv.DictReader(fh)}
     for old in expected:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cslam_sim.experiments.run import run_scenario
+from cslam_sim.experiments.run.mission import run_scenario
 from cslam_sim.scenario import load_scenario
 
 

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from cslam_sim.docgen import render_scenario_keys, scenario_sections
-from cslam_sim.experiments.outputs import RUN_FILE_PATTERNS
+from cslam_sim.commands.docgen import render_scenario_keys, scenario_sections
+from cslam_sim.experiments.run.outputs import RUN_FILE_PATTERNS
 
 ROOT = Path(__file__).resolve().parents[1]
 UNFOLLOWABLE = re.compile(r"CONTRACT|ARCHITECTURE\.md|[Ii]ssue[ -]\d+")
@@ -34,7 +34,7 @@ def test_every_scenario_key_is_in_docs_scenario_md():
         if "Same keys as" in body:
             continue
         missing += [f"{path}.{name}" for name in model.model_fields if f"| `{name}` |" not in body]
-    assert not missing, f"undocumented keys (run python -m cslam_sim.docgen): {missing[:10]}"
+    assert not missing, f"undocumented keys (run python -m cslam_sim.commands.docgen): {missing[:10]}"
 
 
 def test_generated_tables_render_every_kind():

@@ -9,7 +9,7 @@ from matplotlib.figure import Figure
 
 from cslam_sim.core.grid import Grid
 from cslam_sim.metrics.consistency import consistency_bins
-from cslam_sim.plots import plot_map, plot_trajectories, save_run_figures
+from cslam_sim.plots.run import plot_map, plot_trajectories, save_run_figures
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -80,7 +80,7 @@ def test_big_grids_are_drawn_decimated_with_the_same_extent() -> None:
 def test_trajectories_legend_is_compact_and_closures_use_no_vehicle_colour() -> None:
     from matplotlib.colors import to_rgba
 
-    from cslam_sim.plots import _VEHICLE_COLOURS, trajectory_legend_handles
+    from cslam_sim.plots.run import _VEHICLE_COLOURS, trajectory_legend_handles
 
     terrain, trajs, lcs, _, _ = _inputs()
     many = {f"auv{k}": trajs["auv1"] for k in range(8)}
@@ -97,7 +97,7 @@ def test_trajectories_legend_is_compact_and_closures_use_no_vehicle_colour() -> 
 
 
 def test_histogram_labels_its_overflow_bin_and_error_map_states_clipping() -> None:
-    from cslam_sim.plots import error_map_limit, plot_consistency_histogram, plot_error_map
+    from cslam_sim.plots.run import error_map_limit, plot_consistency_histogram, plot_error_map
 
     values = np.r_[np.linspace(0.1, 0.5, 995), [5.0, 6.0, 7.0, 8.0, 9.0]]
     fig = Figure()

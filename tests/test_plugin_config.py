@@ -20,9 +20,9 @@ from cslam_sim.comms.base import CHANNELS, MACS
 from cslam_sim.comms.config import TdmaConfig
 from cslam_sim.core.plugins import validate_plugin
 from cslam_sim.core.registry import Registry
-from cslam_sim.docgen import render_scenario_keys
+from cslam_sim.commands.docgen import render_scenario_keys
 from cslam_sim.errors import ConfigError
-from cslam_sim.experiments.identity import scenario_hash
+from cslam_sim.experiments.run.identity import scenario_hash
 from cslam_sim.scenario import load_scenario, scenario_schema
 from cslam_sim.slam.config import FRONTENDS
 from cslam_sim.world.plans import PLANS, plan_waypoints

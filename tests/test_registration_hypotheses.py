@@ -10,7 +10,7 @@ from cslam_sim.mapping.features import Features, extract_features, knn_correspon
 from cslam_sim.slam.config import FrontendConfig
 from cslam_sim.slam.hypotheses import oriented_poses, rank_hypotheses
 from cslam_sim.slam.loop_closure import Attempt, MapEntry, TttFrontend
-from test_registration_grids import _terrain, is_correct, make_pair
+from cslam_sim.testing.registration_pairs import is_correct, make_pair, terrain_of
 
 
 def _features(xy: np.ndarray, theta: np.ndarray) -> Features:
@@ -34,7 +34,7 @@ def test_one_oriented_match_gives_the_exact_pose() -> None:
 
 
 def test_true_pose_ranks_first_and_duplicates_are_scored_once() -> None:
-    pair = make_pair(_terrain("fractal"), np.random.default_rng(4))
+    pair = make_pair(terrain_of("fractal"), np.random.default_rng(4))
     rng = np.random.default_rng(5)
     wrong = pair.true_pose + np.column_stack([rng.uniform(-60, 60, (30, 2)), rng.uniform(-0.5, 0.5, 30)])
     poses = np.vstack([wrong, pair.true_pose, pair.true_pose])
@@ -59,7 +59,7 @@ def _correct_matches(pair, fa: Features, fb: Features, m: np.ndarray) -> np.ndar
 def test_fallback_registers_a_pair_with_a_single_correct_match() -> None:
     """Only one correct match among the putative ones (TEASER needs three): the fallback
     still recovers the transform within a cell and 2° on most pairs, never a wrong one."""
-    terrain = _terrain("fractal")
+    terrain = terrain_of("fractal")
     rng = np.random.default_rng(21)
     fe = TttFrontend(FrontendConfig())
     tried = correct = wrong = 0
@@ -85,7 +85,7 @@ def test_front_end_with_fallback_accepts_no_pair_of_different_places() -> None:
     fe = TttFrontend(FrontendConfig(hypotheses=True))
     accepted = 0
     for kind in ["fractal", "seamount", "canyon"]:
-        terrain = _terrain(kind)
+        terrain = terrain_of(kind)
         rng = np.random.default_rng(33)
         for k in range(15):
             pair = make_pair(terrain, rng, same_place=False)
@@ -96,7 +96,7 @@ def test_front_end_with_fallback_accepts_no_pair_of_different_places() -> None:
 
 def test_fallback_can_be_switched_off() -> None:
     """With hypotheses disabled a failed TEASER registration is final."""
-    pair = make_pair(_terrain("fractal"), np.random.default_rng(8))
+    pair = make_pair(terrain_of("fractal"), np.random.default_rng(8))
     fa, fb = extract_features(pair.src), extract_features(pair.dst)
     cfg = FrontendConfig(hypotheses=False, min_matches=3)
     fe = TttFrontend(cfg)
@@ -124,7 +124,7 @@ def test_gate_spares_verifications_of_different_places_but_keeps_true_ones(monke
         return real(*args, **kwargs)
 
     monkeypatch.setattr(lc, "_verify", counting)
-    terrain = _terrain("fractal")
+    terrain = terrain_of("fractal")
     counts = {}
     for ratio in (1.0, 0.2):
         fe = TttFrontend(FrontendConfig(hypotheses_max_mse_ratio=ratio))

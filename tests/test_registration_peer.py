@@ -4,29 +4,17 @@ when open3d is not installed; the full table is ``benchmarks/registration_peer.p
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
 
+from cslam_sim.testing import registration_peer as bench
+
 o3d = pytest.importorskip("open3d")
-
-_PATH = Path(__file__).resolve().parents[1] / "benchmarks" / "registration_peer.py"
-
-
-def _bench():
-    spec = importlib.util.spec_from_file_location("registration_peer", _PATH)
-    module = importlib.util.module_from_spec(spec)
-    assert spec.loader is not None
-    spec.loader.exec_module(module)
-    return module
 
 
 def test_ours_at_least_as_accurate_and_successful_as_open3d() -> None:
     """At 30 % and 5 % inliers (150 correspondences, 4 trials each) our success rate is not
     lower and our median rotation and translation errors are not larger."""
-    bench = _bench()
     rows = bench.run(o3d, 150, 4, 1, shares=(0.3, 0.05))
     for s_ours, s_o3d in zip(*[[s for s in bench.summarise(rows) if s["solver"] == name]
                                for name in ("ours", "open3d_ransac")]):

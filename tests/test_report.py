@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 from cslam_sim.cli import main
-from cslam_sim.experiments.report import (
+from cslam_sim.experiments.sweep.report import (
     SERVER_CPU,
     SERVER_TIME,
     add_derived,

@@ -18,8 +18,8 @@ import yaml
 
 from cslam_sim import __version__
 from cslam_sim.errors import ConfigError
-from cslam_sim.experiments.identity import scenario_hash
-from cslam_sim.experiments.outputs import (
+from cslam_sim.experiments.run.identity import scenario_hash
+from cslam_sim.experiments.run.outputs import (
     PARTIAL_SUFFIX,
     commit_run_folder,
     is_complete_run,

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from cslam_sim.experiments.run import run_scenario
+from cslam_sim.experiments.run.mission import run_scenario
 from cslam_sim.io.raster import read_geotiff
 from cslam_sim.io.tables import LOOP_CLOSURE_COLUMNS, PACKET_COLUMNS, TRAJECTORY_COLUMNS
 from cslam_sim.io.tum import read_tum

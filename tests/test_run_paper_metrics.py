@@ -3,7 +3,7 @@ pooled mean position error and inlier rates at three thresholds, beside the olde
 
 from __future__ import annotations
 
-from cslam_sim.experiments.run import run_scenario
+from cslam_sim.experiments.run.mission import run_scenario
 from cslam_sim.scenario import load_scenario
 
 

@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from cslam_sim.experiments.score_cache import ScoreCache
-from cslam_sim.experiments.sweep import SCORE_CACHE_DIR, run_sweep, untimed_rows
+from cslam_sim.experiments.run.score_cache import ScoreCache
+from cslam_sim.experiments.sweep.runner import SCORE_CACHE_DIR, run_sweep, untimed_rows
 from cslam_sim.metrics import cbee as cbee_module
 from cslam_sim.metrics.cbee import cbee_by_pose_set, cbee_memo_params
 
@@ -130,7 +130,7 @@ def test_environment_names_the_installed_versions(monkeypatch):
 
     import numpy
 
-    from cslam_sim.experiments import identity
+    from cslam_sim.experiments.run import identity
 
     env = identity.environment()
     assert env["numpy"] == numpy.__version__ and env["python"].count(".") == 2

@@ -9,7 +9,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from cslam_sim.experiments.run import run_scenario
+from cslam_sim.experiments.run.mission import run_scenario
 from cslam_sim.scenario import scenario_from_dict
 from cslam_sim.sim import engine
 from cslam_sim.sim.engine import Mission, sensing_key
@@ -122,8 +122,8 @@ def test_a_sweep_runs_the_runs_that_sense_alike_one_after_another(tmp_path):
     import pandas as pd
     import yaml
 
-    from cslam_sim.experiments.sweep import run_sweep, sensing_order
-    from cslam_sim.experiments.sweep_plan import plan_sweep
+    from cslam_sim.experiments.sweep.runner import run_sweep, sensing_order
+    from cslam_sim.experiments.sweep.plan import plan_sweep
 
     path = tmp_path / "s.yaml"
     path.write_text(yaml.safe_dump({
@@ -145,7 +145,7 @@ def test_a_sweep_runs_the_runs_that_sense_alike_one_after_another(tmp_path):
 def test_a_free_worker_keeps_to_its_group_then_takes_one_nobody_is_on():
     from collections import deque
 
-    from cslam_sim.experiments.executors import next_task
+    from cslam_sim.experiments.sweep.executors import next_task
 
     groups = ["a", "a", "b", "b", "c", "c"]
     q = deque(range(6))
@@ -168,7 +168,7 @@ def test_two_workers_each_replay_their_own_seed(tmp_path):
     import pandas as pd
     import yaml
 
-    from cslam_sim.experiments.sweep import run_sweep, untimed_rows
+    from cslam_sim.experiments.sweep.runner import run_sweep, untimed_rows
 
     path = tmp_path / "s.yaml"
     path.write_text(yaml.safe_dump({"scenario": TINY, "seeds": [1, 2],

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from cslam_sim.codecs.base import CODECS
-from cslam_sim.experiments.run import run_scenario
+from cslam_sim.experiments.run.mission import run_scenario
 from cslam_sim.scenario import load_scenario
 
 from conftest import SMALL

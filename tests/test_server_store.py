@@ -7,7 +7,7 @@ import copy
 import numpy as np
 import pytest
 
-from cslam_sim.experiments.run import run_scenario
+from cslam_sim.experiments.run.mission import run_scenario
 from cslam_sim.mapping.store import open_store
 from cslam_sim.mapping.store.sqlite import side_files
 from cslam_sim.scenario import load_scenario

@@ -13,7 +13,7 @@ from pydantic import Field
 
 from cslam_sim.core.plugins import PluginConfig
 from cslam_sim.core.submap import Submap
-from cslam_sim.experiments.run import run_scenario
+from cslam_sim.experiments.run.mission import run_scenario
 from cslam_sim.mapping.products import PRODUCTS
 from cslam_sim.mapping.products.base import ProductKind
 from cslam_sim.scenario import load_scenario

@@ -111,7 +111,7 @@ def test_position_query_is_continuous():
 def test_rerender_with_dr_pings_reproduces_the_dr_map():
     """Re-rendering a submap ping by ping from its DR ping poses gives exactly its DR-projected
     points; from the true ping poses, its true-pose points."""
-    from cslam_sim.experiments.scoring import rerender
+    from cslam_sim.experiments.run.scoring import rerender
 
     m = Mission(scenario({"kind": "fractal"}, duration=400))
     m.run()

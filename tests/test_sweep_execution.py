@@ -17,9 +17,9 @@ import pytest
 import yaml
 
 from cslam_sim.cli import main
-from cslam_sim.experiments.executors import WORKER_NAME, early_workers
-from cslam_sim.experiments.sweep import execute, load_journal, run_sweep, untimed_rows
-from cslam_sim.experiments.sweep_plan import plan_sweep
+from cslam_sim.experiments.sweep.executors import WORKER_NAME, early_workers
+from cslam_sim.experiments.sweep.runner import execute, load_journal, run_sweep, untimed_rows
+from cslam_sim.experiments.sweep.plan import plan_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 

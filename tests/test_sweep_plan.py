@@ -10,8 +10,8 @@ import pytest
 import yaml
 
 from cslam_sim.errors import ConfigError
-from cslam_sim.experiments.identity import scenario_hash
-from cslam_sim.experiments.sweep_plan import expand_path, plan_sweep, set_value, yaml_scalar
+from cslam_sim.experiments.run.identity import scenario_hash
+from cslam_sim.experiments.sweep.plan import expand_path, plan_sweep, set_value, yaml_scalar
 from cslam_sim.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -78,7 +78,7 @@ def test_run_id_is_stable_across_processes(tmp_path):
     path = write_sweep(tmp_path, {"seeds": [1, 2], "variants": {"a": ["codec.kind=png"], "b": []},
                                   "grid": {"comms.map_loss": [0.0, 0.5]}})
     here = [r.run_id for r in plan_sweep(path)]
-    code = ("import sys; from cslam_sim.experiments.sweep_plan import plan_sweep; "
+    code = ("import sys; from cslam_sim.experiments.sweep.plan import plan_sweep; "
             "print(' '.join(r.run_id for r in plan_sweep(sys.argv[1])))")
     out = subprocess.run([sys.executable, "-c", code, str(path)], capture_output=True, text=True, check=True,
                          env={"PYTHONPATH": str(ROOT), "PYTHONHASHSEED": "12345", "PATH": "/usr/bin:/bin"})

@@ -126,7 +126,7 @@ def test_mission_over_a_half_no_data_grid_runs_and_scores(tmp_path):
     """A real-grid mission (GeoTIFF, kind: grid) over a survey grid that is 50 % no-data
     in irregular patches completes; every sounding lies on data; the maps score against
     the cells with data."""
-    from cslam_sim.experiments.run import run_scenario
+    from cslam_sim.experiments.run.mission import run_scenario
 
     base = build_terrain({"kind": "fractal", "extent_m": [1600, 1600], "resolution_m": 4.0,
                           "mean_depth_m": 120.0, "relief_m": 50.0, "seed": 11},

@@ -63,7 +63,11 @@ def _json_safe(v: object) -> object:
 def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
-    from cslam_sim.experiments import codec_bench as cb
+    from cslam_sim.experiments.codec_bench.aggregate import aggregate
+    from cslam_sim.experiments.codec_bench.pool import available_items, default_sweep, run_benchmark, submap_grids
+    from cslam_sim.experiments.codec_bench.table import write_csv
+    from cslam_sim.experiments.codec_bench.verdicts import summary_markdown, target_rows
+    from cslam_sim.plots.codecs import write_plots
 
     if args.methods:
         bad = [m for m in args.methods if m not in _METHODS]
@@ -84,26 +88,26 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError(str(args.out), f"cannot create the output folder ({exc.strerror})") from None
 
     start = time.perf_counter()
-    items, skipped = cb.available_items(cb.default_sweep(args.quick, args.methods))
+    items, skipped = available_items(default_sweep(args.quick, args.methods))
     notes = [f"skipped {m}: {why}" for m, why in skipped.items()]
     for n in notes:
         print(n, file=sys.stderr)
     print(f"generating submaps of {scenario} ({' '.join(overrides)}) ...", file=sys.stderr, flush=True)
-    grids = cb.submap_grids(scenario, overrides, seed=args.seed, limit=limit)
+    grids = submap_grids(scenario, overrides, seed=args.seed, limit=limit)
     if not grids:
         raise ConfigError(str(scenario), "the scenario produced no usable submaps")
     t_gen = time.perf_counter() - start
     with tqdm(total=len(grids), desc=f"{len(items)} settings x {len(grids)} submaps", unit="submap") as bar:
-        rows = cb.run_benchmark(grids, items, workers=args.workers, progress=bar.update,
+        rows = run_benchmark(grids, items, workers=args.workers, progress=bar.update,
                                 features=args.features)
     failed = [r for r in rows if r.get("error")]
     if failed:
         kinds = sorted({(r["method"], r["error"][:120]) for r in failed})
         notes += [f"{len(failed)} evaluations failed, e.g. " + "; ".join(f"{m}: {e}" for m, e in kinds[:3])]
-    n_rows = cb.write_csv(rows, args.out / "codecs.csv")
-    agg = cb.aggregate(rows)
+    n_rows = write_csv(rows, args.out / "codecs.csv")
+    agg = aggregate(rows)
     if not args.no_plots:
-        cb.write_plots(agg, args.out)
+        write_plots(agg, args.out)
     elapsed = time.perf_counter() - start
     command = "cslam-sim codecs " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["codecs"] else "cslam-sim codecs"
     cells = [g.z.size for _, g in grids]
@@ -113,12 +117,12 @@ def run(args: argparse.Namespace) -> int:
               f"(median {sorted(cells)[len(cells) // 2]} cells); {len(items)} settings; {n_rows} rows "
               f"in `codecs.csv`; feature mode `{args.features}`."
               f"{' QUICK run (subset of the sweep).' if args.quick else ''}")
-    (args.out / "summary.md").write_text(cb.summary_markdown(agg, header, notes))
+    (args.out / "summary.md").write_text(summary_markdown(agg, header, notes))
     summary = {"command": command, "scenario": str(scenario), "overrides": overrides, "quick": bool(args.quick),
                "features": args.features,
                "submaps": len(grids), "elapsed_s": elapsed, "notes": notes,
                "settings": [{k: _json_safe(v) for k, v in a.items()} for a in agg.values()],
-               "targets": [{k: _json_safe(v) for k, v in t.items()} for t in cb.target_rows(agg)]}
+               "targets": [{k: _json_safe(v) for k, v in t.items()} for t in target_rows(agg)]}
     (args.out / "summary.json").write_text(json.dumps(summary, indent=1))
     print(f"wrote {n_rows} rows to {args.out / 'codecs.csv'} and the summary in {elapsed:.0f} s")
     return 0

@@ -16,7 +16,7 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from cslam_sim.experiments.report import write_report
+    from cslam_sim.experiments.sweep.report import write_report
 
     path = write_report(args.dir, reference=args.reference, figures=not args.no_figures)
     print(f"report -> {path}")

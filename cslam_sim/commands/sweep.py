@@ -37,7 +37,7 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from cslam_sim.experiments.executors import SweepInterrupted, check_scheduler, early_workers, stop_on_signals
+    from cslam_sim.experiments.sweep.executors import SweepInterrupted, check_scheduler, early_workers, stop_on_signals
 
     out = Path(args.out)
     if args.scheduler:
@@ -50,8 +50,8 @@ def run(args: argparse.Namespace) -> int:
     ahead = 0 if (args.dry_run or args.scheduler) else args.workers
     try:
         with stop_on_signals(), early_workers(ahead) as started:
-            from cslam_sim.experiments.sweep import run_sweep
-            from cslam_sim.experiments.sweep_plan import plan_sweep, write_plan
+            from cslam_sim.experiments.sweep.runner import run_sweep
+            from cslam_sim.experiments.sweep.plan import plan_sweep, write_plan
 
             if args.dry_run:
                 runs = plan_sweep(args.sweep, args.overrides)

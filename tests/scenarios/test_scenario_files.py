@@ -23,7 +23,7 @@ from typing import Any
 import pytest
 import yaml
 
-from cslam_sim.experiments.run import run_scenario
+from cslam_sim.experiments.run.mission import run_scenario
 from cslam_sim.scenario import resolve_paths, scenario_from_dict
 
 HERE = Path(__file__).resolve().parent

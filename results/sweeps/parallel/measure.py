@@ -23,7 +23,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from cslam_sim.experiments.sweep import untimed_rows
+from cslam_sim.experiments.sweep.runner import untimed_rows
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[2]

@@ -207,7 +207,7 @@ def write_report(run_dir: str | Path, reference: str | None = None, figures: boo
 
     written: list[Path] = []
     if figures:
-        from cslam_sim.experiments.report_figures import save_sweep_figures
+        from cslam_sim.plots.sweep import save_sweep_figures
 
         written = save_sweep_figures(run_dir / "figures", ok, axes, present, AXIS_LABELS)
 

@@ -1,6 +1,7 @@
-"""Outlier-robustness mechanics for the pose-graph back-end (issue target: "with 20% of
-the loop closures replaced by random false ones, GNC keeps ATE within 10% of the clean
-run"; ID(O) paper section VII, GNC-TLS rejecting invalid loop closures).
+"""Outlier-robustness mechanics for the pose-graph back-end (docs/backend.md, "Outlier robustness":
+with 20 % of the loop closures replaced by random false ones, GNC keeps the ATE within
+10 % of the clean run; ID(O) paper section VII, GNC-TLS rejecting invalid loop closures).
+Test and benchmark support: used by the back-end's tests and its benchmarks.
 
 - :class:`GraphSpec` — a vehicles-only pose graph as plain data (priors, anchor nodes,
   odometry, loop closures), built into a :class:`~cslam_sim.slam.backend.PoseGraph` by

@@ -18,7 +18,7 @@ An override path may hold ``*`` for "every item of this list" (``vehicles.*.alti
 Overrides apply in the order: ``set``, the variant's list, the grid values, the command
 line's ``--set`` (last wins), then the seed.
 
-Each run's ``run_id`` is :func:`cslam_sim.experiments.identity.scenario_hash` of its fully
+Each run's ``run_id`` is :func:`cslam_sim.experiments.run.identity.scenario_hash` of its fully
 resolved, validated scenario (seed included), the same hash ``run.json`` records: editing a
 sweep file changes the ids of exactly the runs whose scenario it changes, so a resumed
 sweep redoes those and keeps the rest. Two runs of one plan with the same resolved scenario
@@ -35,7 +35,7 @@ from typing import Any
 import yaml
 
 from cslam_sim.errors import ConfigError
-from cslam_sim.experiments.identity import scenario_hash
+from cslam_sim.experiments.run.identity import scenario_hash
 from cslam_sim.scenario import apply_override, read_yaml, resolve_paths, scenario_from_dict
 
 SWEEP_KEYS = frozenset({"scenario", "seeds", "set", "variants", "grid"})

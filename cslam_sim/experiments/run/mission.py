@@ -15,15 +15,15 @@ import numpy as np
 
 from cslam_sim.codecs.config import codec_label
 from cslam_sim.core.allocator import keep_freed_memory
-from cslam_sim.experiments.reporting import (
+from cslam_sim.experiments.run.closures import (
     loop_closure_metrics,
     loop_closure_rows,
     loop_closure_segments,
 )
-from cslam_sim.experiments.result import RunResult, VehicleTrajectory
-from cslam_sim.experiments.robustness import false_closure_hook
-from cslam_sim.experiments.score_cache import ScoreCache
-from cslam_sim.experiments.scoring import (
+from cslam_sim.experiments.run.result import RunResult, VehicleTrajectory
+from cslam_sim.experiments.run.robustness import false_closure_hook
+from cslam_sim.experiments.run.score_cache import ScoreCache
+from cslam_sim.experiments.run.scoring import (
     place_submaps,
     score_maps,
     score_server_map,

@@ -3,7 +3,7 @@ metric against one grid axis, one line per variant (codec) with ±1 std error ba
 seeds; one panel per value of the other grid axes (e.g. map error vs DR noise at 0 % and
 at 40 % packet loss). Without a grid axis, one bar per variant.
 
-Two layers, as in :mod:`cslam_sim.plots`: ``plot_metric_vs_axis(ax, ...)`` draws on an
+Two layers, as in :mod:`cslam_sim.plots.run`: ``plot_metric_vs_axis(ax, ...)`` draws on an
 axes; ``save_sweep_figures`` makes, writes and closes the figures (Agg, no display).
 """
 

@@ -77,8 +77,8 @@ def run_task(data: dict, cache_dir: str | None = None) -> dict:
     ``cache_dir``: the sweep's score cache folder (reused scores; same metrics)."""
     cpu0, wall0 = time.process_time(), time.perf_counter()
     try:
-        from cslam_sim.experiments.run import run_scenario
-        from cslam_sim.experiments.score_cache import ScoreCache
+        from cslam_sim.experiments.run.mission import run_scenario
+        from cslam_sim.experiments.run.score_cache import ScoreCache
         from cslam_sim.io.jsonsafe import to_jsonable
         from cslam_sim.scenario import scenario_from_dict
 
@@ -161,7 +161,7 @@ def _worker_main(conn: Any, parent_pid: int) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     with contextlib.suppress(ImportError):  # ahead of the first run; a real error shows there
-        import cslam_sim.experiments.run  # noqa: F401
+        import cslam_sim.experiments.run.mission  # noqa: F401
     while True:
         try:
             msg = conn.recv()
@@ -222,7 +222,7 @@ def early_workers(n: int) -> Iterator[list[_Worker]]:
         if n > 1:
             with _pinned_env():
                 if sys.platform.startswith("linux"):
-                    import cslam_sim.experiments.run  # noqa: F401 - the forked workers inherit it
+                    import cslam_sim.experiments.run.mission  # noqa: F401 - the forked workers inherit it
                 ctx = mp.get_context("fork" if _fork_is_safe() else "spawn")
                 started.extend(_Worker(ctx) for _ in range(n))
         yield started

@@ -1,8 +1,8 @@
 """Monte Carlo sweeps: many runs of one scenario over seeds, named variants and a grid of
 overrides (docs/sweeps.md), on local processes or a Dask cluster, resumable and robust.
 
-The sweep file and its expansion live in :mod:`cslam_sim.experiments.sweep_plan`, the
-executors in :mod:`cslam_sim.experiments.executors`; this module keeps the journal and the
+The sweep file and its expansion live in :mod:`cslam_sim.experiments.sweep.plan`, the
+executors in :mod:`cslam_sim.experiments.sweep.executors`; this module keeps the journal and the
 tables:
 
 - ``runs.jsonl``: one JSON object per finished run, appended (and fsynced) the moment it
@@ -28,14 +28,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from cslam_sim.errors import ConfigError
-from cslam_sim.experiments.executors import (
+from cslam_sim.experiments.sweep.executors import (
     run_dask,
     run_inline,
     run_processes,
     stop_on_signals,
 )
-from cslam_sim.experiments.identity import environment
-from cslam_sim.experiments.sweep_plan import RunSpec, axis_names, plan_sweep, write_plan
+from cslam_sim.experiments.run.identity import environment
+from cslam_sim.experiments.sweep.plan import RunSpec, axis_names, plan_sweep, write_plan
 from cslam_sim.sim.engine import sensed_sections
 
 if TYPE_CHECKING:
@@ -180,7 +180,7 @@ def execute(runs: list[RunSpec], out: Path, workers: int = 1, scheduler: str | N
     ``scheduler`` None runs in this process (``workers`` 1) or on local worker processes;
     ``local`` or an address runs on Dask. ``score_cache``: the runs share scores of equal
     inputs through ``out/score_cache/`` (the metrics are the same without it). ``started``:
-    local workers already running (:func:`~cslam_sim.experiments.executors.early_workers`),
+    local workers already running (:func:`~cslam_sim.experiments.sweep.executors.early_workers`),
     used first. Returns the records of ``runs`` that finished, in plan order (all of them
     unless interrupted)."""
     if workers < 1:

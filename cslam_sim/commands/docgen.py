@@ -7,8 +7,8 @@ sensors, codec, channel, sound speed, MAC, front-end) are validated through thei
 (``cslam_sim.core.plugins.plugin_field``); every kind registered when the document is made
 gets its own table (kinds sharing one model, like the front-ends, share one table).
 
-    python -m cslam_sim.docgen            # rewrite the generated part of docs/scenario.md
-    python -m cslam_sim.docgen --check    # exit 1 if it is out of date
+    python -m cslam_sim.commands.docgen            # rewrite the generated part of docs/scenario.md
+    python -m cslam_sim.commands.docgen --check    # exit 1 if it is out of date
     cslam-sim schema --markdown           # print the tables
 """
 
@@ -27,9 +27,9 @@ from pydantic import BaseModel
 from cslam_sim.core.plugins import PluginFamily
 from pydantic_core import PydanticUndefined
 
-BEGIN = "<!-- BEGIN GENERATED KEYS: python -m cslam_sim.docgen -->"
+BEGIN = "<!-- BEGIN GENERATED KEYS: python -m cslam_sim.commands.docgen -->"
 END = "<!-- END GENERATED KEYS -->"
-DOC = Path(__file__).resolve().parents[1] / "docs" / "scenario.md"
+DOC = Path(__file__).resolve().parents[2] / "docs" / "scenario.md"
 
 
 def _models_in(annotation: Any) -> list[type[BaseModel]]:
@@ -245,7 +245,7 @@ def main(argv: list[str] | None = None) -> int:
     new = updated_document(text)
     if args.check:
         if new != text:
-            print(f"{args.doc} is out of date: run python -m cslam_sim.docgen", file=sys.stderr)
+            print(f"{args.doc} is out of date: run python -m cslam_sim.commands.docgen", file=sys.stderr)
             return 1
         return 0
     args.doc.write_text(new)

@@ -33,8 +33,8 @@ import numpy as np
 
 from cslam_sim import __version__
 from cslam_sim.errors import ConfigError
-from cslam_sim.experiments.identity import environment, scenario_hash
-from cslam_sim.experiments.result import RunResult
+from cslam_sim.experiments.run.identity import environment, scenario_hash
+from cslam_sim.experiments.run.result import RunResult
 from cslam_sim.io.jsonsafe import write_json
 from cslam_sim.io.raster import write_geotiff
 from cslam_sim.io.tables import (
@@ -257,7 +257,7 @@ def save_run(result: RunResult, out_dir: str | Path, figures: bool = True,
         written.append(out / "server_map.tif")
     if figures:
         say("figures")
-        from cslam_sim.plots import save_run_figures
+        from cslam_sim.plots.run import save_run_figures
 
         trajs = {name: {"true": tr.true[:, :2], "dr": tr.dr[:, :2],
                         "est": None if tr.est is None else tr.est[:, :2]}

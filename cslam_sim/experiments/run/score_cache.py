@@ -32,7 +32,7 @@ _FORMAT = 2
 
 @functools.lru_cache(maxsize=1)
 def _environment() -> dict:
-    from cslam_sim.experiments.identity import environment
+    from cslam_sim.experiments.run.identity import environment
 
     return environment()
 
