@@ -9,6 +9,7 @@ figure is computed here from the mission's truth side table.
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -24,6 +25,8 @@ from cslam_sim.experiments.run.result import RunResult, VehicleTrajectory
 from cslam_sim.experiments.run.robustness import false_closure_hook
 from cslam_sim.experiments.run.score_cache import ScoreCache
 from cslam_sim.experiments.run.scoring import (
+    MapScores,
+    ServerMapScores,
     place_submaps,
     score_maps,
     score_server_map,
@@ -70,20 +73,60 @@ def run_scenario(scenario: Scenario, progress: bool = False, store_path: str | P
 
 def _run_and_score(scenario: Scenario, mission: Mission, pipeline, hooks: dict, progress: bool,
                    wall0: float, score_cache: ScoreCache | None = None) -> RunResult:
+    """Run the mission, then score it in steps: trajectories, maps and closures, the
+    real-time ratio, the metrics and the result."""
     mission.run(progress=progress)
     pipeline.finalize()
     wall_sim = time.perf_counter() - wall0
-    server = pipeline.servers.get(scenario.server_vehicle)
-
-    # 1. per-ping trajectories (truth, DR, estimate)
-    est_traj = pipeline.trajectory_estimates()
-    trajs: dict[str, VehicleTrajectory] = {}
-    for name, track in mission.tracks.items():
-        trajs[name] = VehicleTrajectory(t_s=track.t_s, true=track.true, dr=track.dr,
-                                        est=est_traj.get(name), depth_m=track.depth_m)
-
-    # 2. maps with the three pose sets
+    trajs = _trajectories(mission, pipeline)
     t_score = time.perf_counter()
+    scored = _score(scenario, mission, pipeline, trajs, hooks, score_cache)
+    wall_score = time.perf_counter() - t_score
+    realtime_ratio = _realtime_ratio(mission, pipeline)
+    timing = {
+        "wall_time_s": time.perf_counter() - wall0,
+        "realtime_factor": mission.end_time_s / wall_sim if wall_sim > 0 else None,
+        "realtime_ratio": realtime_ratio,
+        "stages_s": {**mission.stage_wall_s, **pipeline.stage_wall_s(), "scoring": wall_score},
+        "server_cpu_s": pipeline.server.cpu_s,
+        **({"score_cache_hits": scored.cache_hits} if score_cache is not None else {}),
+        "sensing_reused": mission.sensing_reused,
+    }
+    metrics = _metrics(scenario, mission, pipeline, trajs, scored, timing)
+    return _result(scenario, mission, pipeline, trajs, scored, metrics)
+
+
+@dataclass
+class _Scored:
+    """What scoring a finished mission against its truth gives (``_score``)."""
+
+    maps: MapScores
+    """The fused maps with the true, DR and estimated poses."""
+    ate_m: float
+    dr_ate_m: float
+    server_map: ServerMapScores
+    closure_rows: list[dict]
+    closure_metrics: dict
+    cbee: dict
+    server_cbee: float | None
+    graph_g2o: str | None
+    cache_hits: int
+    """Scores the sweep's cache supplied (0 without one)."""
+
+
+def _trajectories(mission: Mission, pipeline) -> dict[str, VehicleTrajectory]:
+    """Every vehicle's per-DR-step true, DR and estimated poses."""
+    est_traj = pipeline.trajectory_estimates()
+    return {name: VehicleTrajectory(t_s=track.t_s, true=track.true, dr=track.dr, est=est_traj.get(name),
+                                    depth_m=track.depth_m)
+            for name, track in mission.tracks.items()}
+
+
+def _score(scenario: Scenario, mission: Mission, pipeline, trajs: dict[str, VehicleTrajectory],
+           hooks: dict, score_cache: ScoreCache | None) -> _Scored:
+    """Maps placed with the three pose sets, the trajectories, the server's own map and its
+    loop closures, scored against the truth side table."""
+    server = pipeline.servers.get(scenario.server_vehicle)
     est_anchor = pipeline.anchor_estimates()
     est_pings = {n: (tr.t_s, tr.est) for n, tr in trajs.items() if tr.est is not None}
     clouds = place_submaps(mission.submaps, mission.truth, est_anchor, est_pings)
@@ -102,58 +145,66 @@ def _run_and_score(scenario: Scenario, mission: Mission, pipeline, hooks: dict, 
     hits0 = score_cache.hits if score_cache is not None else 0
     cbee = cbee_by_pose_set(clouds, scenario.seed, memo=memo)
     server_cbee = cbee_of_stream(server_cloud, scenario.seed, "metrics/cbee/server", memo=memo)
-    wall_score = time.perf_counter() - t_score
+    hits = score_cache.hits - hits0 if score_cache is not None else 0
+    return _Scored(scores, ate, dr_ate, server_map, lc_rows, lc_metrics, cbee, server_cbee, graph_g2o, hits)
 
-    # 3. timing: a ping meets real time when its sensing, submapping and whatever
-    #    processing it triggered (coding, decoding, loop closure, optimisation) fit in
-    #    one ping interval
+
+def _realtime_ratio(mission: Mission, pipeline) -> float | None:
+    """Share of measurements whose sensing, product building and whatever processing they
+    triggered (coding, decoding, loop closure, optimisation) fit in one measurement
+    interval."""
     extra = pipeline.ping_extra_wall()
     ok, total = 0, 0
     for name, log in mission.pings.items():
         w = np.asarray(log.wall_s) + extra.get(name, 0.0)
         ok += int(np.sum(w <= np.asarray(log.interval_s)))
         total += len(w)
-    wall_total = time.perf_counter() - wall0
-    stages = {**mission.stage_wall_s, **pipeline.stage_wall_s(), "scoring": wall_score}
+    return ok / total if total else None
 
+
+def _metrics(scenario: Scenario, mission: Mission, pipeline, trajs: dict[str, VehicleTrajectory],
+             scored: _Scored, timing: dict) -> dict:
+    """``metrics.json`` (docs/outputs.md)."""
+    scores, server_map = scored.maps, scored.server_map
     cons = scores.consistency
     metrics = {
         "scenario": scenario.name,
         "seed": scenario.seed,
         "codec": codec_label(scenario.codec),
         "submaps": len(mission.submaps),
-        "ate_m": ate,
-        "dr_ate_m": dr_ate,
+        "ate_m": scored.ate_m,
+        "dr_ate_m": scored.dr_ate_m,
         "consistency_error_m": cons["est"].error_m,
         "dr_consistency_error_m": cons["dr"].error_m,
         "truepose_consistency_error_m": cons["true"].error_m,
-        **cbee,
+        **scored.cbee,
         **mean_errors_over_fleet(trajs),
         "map_error_m": scores.map_error_m["est"],
         "dr_map_error_m": scores.map_error_m["dr"],
         "truepose_map_error_m": scores.map_error_m["true"],
         "map_coverage": scores.coverage["est"],
-        "loop_closures": lc_metrics,
+        "loop_closures": scored.closure_metrics,
         "packets": pipeline.packet_metrics(),
         "server_map": {
             "submaps": server_map.submaps,
             "map_error_m": server_map.map_error_m,
             "consistency_error_m": server_map.consistency_error_m,
             "map_coverage": server_map.map_coverage,
-            "consistency_cbee_m": server_cbee,
+            "consistency_cbee_m": scored.server_cbee,
         },
         "sim_time_s": mission.end_time_s,
-        "timing": {
-            "wall_time_s": wall_total,
-            "realtime_factor": mission.end_time_s / wall_sim if wall_sim > 0 else None,
-            "realtime_ratio": ok / total if total else None,
-            "stages_s": stages,
-            "server_cpu_s": pipeline.server.cpu_s,
-            **({"score_cache_hits": score_cache.hits - hits0} if score_cache is not None else {}),
-            "sensing_reused": mission.sensing_reused,
-        },
+        "timing": timing,
     }
-    metrics["loop_closures"]["inlier_rate_at"] = inlier_rates_at(lc_rows, scenario.submaps.resolution_m)
+    metrics["loop_closures"]["inlier_rate_at"] = inlier_rates_at(scored.closure_rows,
+                                                                 scenario.submaps.resolution_m)
+    return metrics
+
+
+def _result(scenario: Scenario, mission: Mission, pipeline, trajs: dict[str, VehicleTrajectory],
+            scored: _Scored, metrics: dict) -> RunResult:
+    """The run's plain-data result: metrics, trajectories, maps and tables."""
+    scores, server_map = scored.maps, scored.server_map
+    cons = scores.consistency
     return RunResult(
         scenario_name=scenario.name,
         seed=scenario.seed,
@@ -166,11 +217,11 @@ def _run_and_score(scenario: Scenario, mission: Mission, pipeline, hooks: dict, 
         terrain=mission.terrain.grid,
         terrain_geo=dict(getattr(mission.terrain, "geo", {}) or {}),
         packet_rows=pipeline.packet_rows(),
-        loop_closure_rows=lc_rows,
-        loop_closure_segments=loop_closure_segments(lc_rows, mission.truth),
+        loop_closure_rows=scored.closure_rows,
+        loop_closure_segments=loop_closure_segments(scored.closure_rows, mission.truth),
         extras={"error_grids": {**scores.error_grids, "server": server_map.error}, "coverage": scores.coverage,
                 "submap_outlines": [_outline(sm) for sm in mission.submaps],
-                "graph_g2o": graph_g2o},
+                "graph_g2o": scored.graph_g2o},
     )
 
 
