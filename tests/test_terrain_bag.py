@@ -15,9 +15,9 @@ import yaml
 h5py = pytest.importorskip("h5py")
 
 from cslam_sim.errors import ConfigError
-from cslam_sim.world.terrain.bag import BAG_NODATA, _wkt_label, read_bag
+from cslam_sim.io.bag import BAG_NODATA, _wkt_label, read_bag
 from cslam_sim.world.terrain.base import build_terrain, parse_terrain_config
-from cslam_sim.world.terrain.readers import read_any
+from cslam_sim.io.readers import read_any
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "data" / "bag"

@@ -13,13 +13,10 @@ from cslam_sim.core.grid import Grid
 from cslam_sim.errors import ConfigError
 from cslam_sim.world.terrain import build_terrain
 from cslam_sim.world.terrain.geodesy import EARTH_RADIUS_M, lonlat_to_mercator
-from cslam_sim.world.terrain.gridio import (
-    read_esri_ascii,
-    write_esri_ascii,
-    write_geotiff,
-    write_netcdf,
-    write_xyz,
-)
+from cslam_sim.io.netcdf import write_netcdf
+from cslam_sim.io.pointcloud import write_xyz
+from cslam_sim.io.raster import write_geotiff
+from cslam_sim.io.sources import read_esri_ascii, write_esri_ascii
 from cslam_sim.world.terrain.mosaic import nice_resolution
 
 RNG = np.random.default_rng(0)

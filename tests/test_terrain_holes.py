@@ -17,7 +17,7 @@ from cslam_sim.scenario import load_scenario
 from cslam_sim.sensors.config import MbesConfig
 from cslam_sim.sensors.mbes import Mbes
 from cslam_sim.world.terrain import Terrain, build_terrain
-from cslam_sim.world.terrain.gridio import write_geotiff
+from cslam_sim.io.raster import write_geotiff
 from cslam_sim.world.terrain.synthetic import fbm_field
 from cslam_sim.world.vehicles import VehicleConfig, build_track, depth_profile
 

@@ -176,7 +176,7 @@ def test_mosaic_has_no_steps_at_the_seams(monterey: Terrain) -> None:
 def test_mercator_geotiff_export_round_trips(monterey: Terrain, tmp_path: Path) -> None:
     """Writing the mosaic back as an EPSG:3857 GeoTIFF (from ``geo``) and reloading it
     gives the same frame, extent and depths (to resampling error)."""
-    from cslam_sim.world.terrain.gridio import write_geotiff
+    from cslam_sim.io.raster import write_geotiff
 
     write_geotiff(str(tmp_path / "map.tif"), monterey.grid, monterey.geo)
     again = build_terrain(

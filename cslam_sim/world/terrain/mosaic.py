@@ -2,7 +2,7 @@
 square-celled ground grid in the local ENU frame (docs/terrain.md, "Frame and conventions").
 
 Steps: resolve ``path`` (file, list, glob, ``builtin:monterey``) -> read each file
-(``gridio``) -> convert values to positive-down depth (``values``; no-data and, by
+(``cslam_sim.io.readers``) -> convert values to positive-down depth (``values``; no-data and, by
 default, land to NaN) -> choose the frame: for EPSG:3857 / lon-lat sources the local
 tangent plane of ``geodesy`` with (0, 0) at the SW corner of the union's SW cell and the
 east scale at the mosaic-centre latitude; for metre grids a plain shift -> resample every
@@ -22,12 +22,12 @@ import numpy as np
 
 from cslam_sim.core.grid import Grid
 from cslam_sim.errors import ConfigError
+from cslam_sim.io.readers import read_any
+from cslam_sim.io.sources import SourceGrid
 
 from .base import TERRAINS, Terrain, apply_origin
 from .config import GridConfig
 from .geodesy import EARTH_RADIUS_M, LocalTangentPlane, lonlat_to_mercator, mercator_to_lonlat
-from .gridio import SourceGrid
-from .readers import read_any
 
 BUILTIN = {"monterey": "monterey/*.tif"}
 """``builtin:<name>`` paths: globs inside ``cslam_sim/data``."""

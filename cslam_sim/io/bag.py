@@ -31,7 +31,7 @@ import numpy as np
 
 from cslam_sim.errors import ConfigError
 
-from .gridio import MERCATOR_CODES, SourceGrid, normalised_grid
+from cslam_sim.io.sources import MERCATOR_CODES, SourceGrid, normalised_grid
 
 BAG_NODATA = 1.0e6
 """No-data value of the BAG elevation and uncertainty grids."""

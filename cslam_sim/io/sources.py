@@ -1,17 +1,21 @@
-"""Readers (and symmetric writers) of gridded bathymetry files.
+"""Readers of gridded bathymetry files as they come (the terrain's inputs), and the ESRI
+ASCII writer.
 
 Formats: GeoTIFF (``tifffile``; georeferencing from ModelTransformationTag 34264 or
 ModelPixelScale 33550 + ModelTiepoint 33922, CRS from the GeoKeys, no-data from
 GDAL_NODATA 42113), NetCDF/GMT grids (classic NetCDF3 via ``scipy.io.netcdf_file``;
 NetCDF4/HDF5 via ``netCDF4`` or ``h5py`` if importable; COARDS/CF ``x/y/lon/lat`` grids and
 the old GMT native ``x_range/spacing/dimension/z`` layout), ESRI ASCII grids, XYZ text
-on a regular lattice; single-resolution BAG files are read by ``bag.py`` (needs ``h5py``) and
+on a regular lattice; single-resolution BAG files are read by ``bag`` (needs ``h5py``) and
 ``readers.read_any`` picks the reader of a file.
 
-Every reader returns a ``SourceGrid``: the raw values (NaN = no data) with the native
-coordinate of each column and row centre, normalised so that both coordinate arrays
-increase (row 0 is the southern edge, whatever the file's row order). Mosaicking and
-conversion to ground metres are in ``mosaic.py``.
+Every reader returns a ``SourceGrid``: the raw values (NaN = no data, whatever marker the
+file declares) with the native coordinate of each column and row centre, normalised so
+that both coordinate arrays increase (row 0 is the southern edge, whatever the file's row
+order). Mosaicking and conversion to ground metres are the terrain's
+(``cslam_sim.world.terrain.mosaic``). The writers of the package's own rasters are
+``raster`` (GeoTIFF), ``netcdf`` (NetCDF-CF) and ``pointcloud`` (``.xyz``, ``.ply``); all
+follow one no-data rule (the package docstring).
 """
 
 from __future__ import annotations
@@ -26,6 +30,7 @@ import numpy as np
 
 from cslam_sim.core.grid import Grid
 from cslam_sim.errors import ConfigError
+from cslam_sim.io.nodata import TEXT_NODATA
 
 MERCATOR_CODES = {3857, 3785, 900913, 102100, 102113}
 """EPSG (and legacy) codes of Web Mercator."""
@@ -131,7 +136,7 @@ def _geotiff_affine(path: str, tags: dict[int, Any]) -> tuple[float, float, floa
     )
 
 
-def read_geotiff(path: str) -> SourceGrid:
+def read_geotiff_source(path: str) -> SourceGrid:
     """Read band 1 of a GeoTIFF; row order comes from the sign of its y scale."""
     import tifffile
 
@@ -160,41 +165,6 @@ def read_geotiff(path: str) -> SourceGrid:
         except ValueError:
             nodata = None
     return _normalised(path, arr, xs, ys, _geotiff_crs(path, keys), nodata)
-
-
-def write_geotiff(path: str, grid: Grid, geo: dict | None = None, nodata: float = -9999.0) -> None:
-    """Write a Grid (depth, positive down) as a north-up float32 GeoTIFF.
-
-    Without ``geo`` (or with a "local" one) the georeferencing is the local frame in metres
-    (pixel scale + tiepoint, no CRS keys). With a terrain's ``geo`` holding
-    ``origin_lonlat`` and ``lat_ref_deg`` it is written in EPSG:3857: square Mercator cells
-    of ``resolution_m / cos(lat_ref)`` anchored at the grid's north-west corner (sub-decimetre
-    placement error over a few km, from Mercator's non-linear northing)."""
-    import tifffile
-
-    from .geodesy import LocalTangentPlane, lonlat_to_mercator
-
-    r = grid.resolution_m
-    z = np.where(np.isfinite(grid.z), grid.z, nodata).astype(np.float32)[::-1]
-    x_w, y_n = grid.x0, grid.y0 + grid.height_m
-    keys: tuple[int, ...] = ()
-    scale = r
-    if geo is not None and geo.get("origin_lonlat") is not None:
-        lon0, lat0 = geo["origin_lonlat"]
-        ltp = LocalTangentPlane(lon0, lat0, geo["lat_ref_deg"])
-        lon_w, lat_n = ltp.to_lonlat(np.array(x_w), np.array(y_n))
-        mx, my = lonlat_to_mercator(lon_w, lat_n)
-        x_w, y_n = float(mx), float(my)
-        scale = r / float(np.cos(np.radians(geo["lat_ref_deg"])))
-        keys = (1, 1, 0, 4, 1024, 0, 1, 1, 1025, 0, 1, 1, 3072, 0, 1, 3857, 3076, 0, 1, 9001)
-    tags = [
-        (33550, "d", 3, (scale, scale, 0.0), False),
-        (33922, "d", 6, (0.0, 0.0, 0.0, x_w, y_n, 0.0), False),
-        (42113, "s", 0, f"{nodata:g}", False),
-    ]
-    if keys:
-        tags.append((34735, "H", len(keys), keys, False))
-    tifffile.imwrite(path, z, extratags=tags)
 
 
 # -- NetCDF / GMT --------------------------------------------------------------------------
@@ -332,7 +302,7 @@ def _read_gmt_native(
     return _normalised(path, z, xs, ys, crs, values_hint=_values_hint(attrs["z"]))
 
 
-def read_netcdf(path: str) -> SourceGrid:
+def read_netcdf_source(path: str) -> SourceGrid:
     """Read the 2-D bathymetry variable of a NetCDF (COARDS/CF or GMT) grid."""
     arrays, attrs, glob = _open_netcdf(path)
     if {"x_range", "y_range", "dimension", "z"} <= set(arrays):
@@ -363,25 +333,6 @@ def read_netcdf(path: str) -> SourceGrid:
         crs,
         values_hint=_values_hint(attrs[zname]),
     )
-
-
-def write_netcdf(path: str, grid: Grid, values: str = "depth") -> None:
-    """Write a Grid as a classic NetCDF3 COARDS grid (x, y in local metres, z positive down)."""
-    from scipy.io import netcdf_file
-
-    xs, ys = grid.cell_centers()
-    with netcdf_file(path, "w") as nc:
-        nc.createDimension("x", xs.size)
-        nc.createDimension("y", ys.size)
-        vx = nc.createVariable("x", "d", ("x",))
-        vy = nc.createVariable("y", "d", ("y",))
-        vx[:], vy[:] = xs, ys
-        vx.units = vy.units = "m"
-        vz = nc.createVariable("z", "f", ("y", "x"))
-        vz._FillValue = np.float32(-9999.0)
-        sign = 1.0 if values == "depth" else -1.0
-        vz[:] = np.where(np.isfinite(grid.z), sign * grid.z, -9999.0).astype(np.float32)
-        vz.positive = "down" if values == "depth" else "up"
 
 
 # -- ESRI ASCII grid -----------------------------------------------------------------------
@@ -451,8 +402,9 @@ def read_esri_ascii(path: str) -> SourceGrid:
     )
 
 
-def write_esri_ascii(path: str, grid: Grid, nodata: float = -9999.0, fmt: str = "%.6f") -> None:
-    """Write a Grid as an ESRI ASCII grid (north row first; NaN -> ``nodata``)."""
+def write_esri_ascii(path: str, grid: Grid, nodata: float = TEXT_NODATA, fmt: str = "%.6f") -> None:
+    """Write a Grid as an ESRI ASCII grid (north row first; NaN -> ``nodata``, declared in
+    the header: the format holds numbers only)."""
     z = np.where(np.isfinite(grid.z), grid.z, nodata)[::-1]
     rows, cols = grid.shape
     header = (
@@ -481,7 +433,7 @@ def _lattice_axis(path: str, v: np.ndarray, name: str) -> tuple[np.ndarray, np.n
     return uniq[0] + np.arange(n) * step, idx
 
 
-def read_xyz(path: str) -> SourceGrid:
+def read_xyz_source(path: str) -> SourceGrid:
     """Read ``x y z`` text (whitespace/comma/semicolon separated, '#' comments, optional
     header line) on a regular lattice; lattice cells without a point become NaN."""
     try:
@@ -513,13 +465,3 @@ def read_xyz(path: str) -> SourceGrid:
     z = np.full((ys.size, xs.size), np.nan)
     z[iy, jx] = data[:, 2]
     return _normalised(path, z, xs, ys, "local")
-
-
-def write_xyz(path: str, grid: Grid, skip_nan: bool = True) -> None:
-    """Write a Grid's cell centres as ``x y z`` text (one header comment line)."""
-    xs, ys = grid.cell_centers()
-    xx, yy = np.meshgrid(xs, ys)
-    cols = np.column_stack([xx.ravel(), yy.ravel(), np.asarray(grid.z, dtype=float).ravel()])
-    if skip_nan:
-        cols = cols[np.isfinite(cols[:, 2])]
-    np.savetxt(path, cols, fmt="%.6f", header="x y z")
