@@ -114,3 +114,35 @@ def test_terrain_geo_dicts_are_honoured_or_kept_local(tmp_path: Path) -> None:
     assert geotiff_crs(tmp_path / "m.tif")["epsg"] == 3857
     assert back.x0 == pytest.approx(-1.356e7 + 1.25 * 250.0)
     assert back.resolution_m == pytest.approx(1.25 * 5.0)
+
+
+def test_every_raster_writer_follows_the_one_no_data_rule(tmp_path) -> None:
+    """NaN cells: NaN declared on disk in the float formats (GeoTIFF ``GDAL_NODATA`` "nan",
+    NetCDF ``_FillValue`` NaN), the declared -9999 in ESRI ASCII, left out of ``.xyz``; and
+    each reads back as NaN in the same cells."""
+    import tifffile
+    from scipy.io import netcdf_file
+
+    from cslam_sim.io.netcdf import read_netcdf, write_netcdf
+    from cslam_sim.io.nodata import TEXT_NODATA
+    from cslam_sim.io.pointcloud import write_xyz
+    from cslam_sim.io.sources import read_esri_ascii, write_esri_ascii
+
+    g = _northward_grid()
+    z = g.z.astype(float).copy()
+    z[1, 2] = np.nan
+    g = g.with_z(z)
+    holes = np.isnan(z)
+    write_geotiff(tmp_path / "m.tif", g)
+    with tifffile.TiffFile(tmp_path / "m.tif") as tif:
+        assert str(tif.pages.first.tags[42113].value).strip("\x00") == "nan"
+    assert np.array_equal(np.isnan(read_geotiff(tmp_path / "m.tif").z), holes)
+    write_netcdf(tmp_path / "m.nc", g)
+    with netcdf_file(tmp_path / "m.nc", "r", mmap=False) as nc:
+        assert np.isnan(nc.variables["depth"]._FillValue)
+    assert np.array_equal(np.isnan(read_netcdf(tmp_path / "m.nc")[0].z), holes)
+    write_esri_ascii(str(tmp_path / "m.asc"), g)
+    assert f"NODATA_value {TEXT_NODATA:g}" in (tmp_path / "m.asc").read_text()
+    assert np.isnan(read_esri_ascii(str(tmp_path / "m.asc")).z).sum() == holes.sum()
+    write_xyz(tmp_path / "m.xyz", g)
+    assert len((tmp_path / "m.xyz").read_text().splitlines()) == (~holes).sum()

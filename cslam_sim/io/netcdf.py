@@ -3,7 +3,8 @@
 NetCDF-3 (64-bit offset) through ``scipy.io.netcdf_file``, following the CF conventions
 (1.8): coordinate variables ``x`` (east) and ``y`` (north) in metres of the local ENU
 frame at the cell centres, ``y`` increasing northwards like ``Grid`` rows; ``depth(y,
-x)`` float32, metres, ``positive = "down"``, no data as ``_FillValue`` = ``FILL_VALUE``;
+x)`` float32, metres, ``positive = "down"``, no data as ``_FillValue`` = NaN (the one
+no-data rule, ``cslam_sim.io.nodata``);
 further layers (e.g. ``slope(y, x)`` in degrees) as variables of the same shape.
 ``read_netcdf`` reads such a file back into a ``Grid`` and its layers.
 """
@@ -17,8 +18,8 @@ from scipy.io import netcdf_file
 
 from cslam_sim.core.grid import Grid
 
-FILL_VALUE = np.float32(-9999.0)
-"""No-data marker (a depth of -9999 m lies above the sea surface: never a sounding)."""
+FILL_VALUE = np.float32(np.nan)
+"""No-data marker: NaN, declared as ``_FillValue`` (``cslam_sim.io.nodata``)."""
 
 LAYER_ATTRS: dict[str, dict[str, str]] = {
     "slope": {"long_name": "seabed slope", "units": "degree"},
@@ -85,7 +86,7 @@ def read_netcdf(path: str | Path) -> tuple[Grid, dict[str, np.ndarray]]:
                 continue
             data = np.array(var[:], dtype=np.float32)
             fill = getattr(var, "_FillValue", None)
-            if fill is not None:
+            if fill is not None and np.isfinite(fill):  # files of other writers
                 data[data == np.float32(fill)] = np.nan
             layers[name] = data
         r = float(nc.resolution_m) if hasattr(nc, "resolution_m") else float(xs[1] - xs[0])
