@@ -17,6 +17,7 @@ from test_codec_ido_support import (
 )
 
 from cslam_sim.codecs.base import CODECS, HEADER_BYTES, encode_mask
+from cslam_sim.codecs.index_packing import pack_indices, unpack_indices
 from cslam_sim.codecs.ido import (
     ESS_BITMAP,
     ESS_U8,
@@ -27,8 +28,6 @@ from cslam_sim.codecs.ido import (
     Codebook,
     IdoCodec,
     IdoParams,
-    _pack_ess,
-    _unpack_ess,
     dequantise_angles,
     ess_format,
     make_ido,
@@ -184,13 +183,14 @@ def test_angle_quantisation() -> None:
 
 @pytest.mark.parametrize("n_active,n_ess", [(100, 3), (100, 20), (300, 10), (300, 100), (8, 8), (1, 0)])
 def test_essential_index_formats_round_trip(n_active: int, n_ess: int) -> None:
-    """The smallest index format is chosen and every format round-trips."""
+    """The smallest index format is chosen and every format round-trips (the packing
+    ``cslam_sim.codecs.index_packing`` shares with PCA)."""
     idx = np.sort(np.random.default_rng(n_active).choice(n_active, n_ess, replace=False))
     fmt = ess_format(n_active, n_ess)
     sizes = {ESS_BITMAP: -(-n_active // 8), ESS_U16: 2 * n_ess, ESS_U8: n_ess if n_active <= 256 else 10**9}
     assert sizes[fmt] == min(sizes.values())
     for f in (ESS_BITMAP, ESS_U16) + ((ESS_U8,) if n_active <= 256 else ()):
-        np.testing.assert_array_equal(_unpack_ess(f, _pack_ess(f, idx, n_active), n_active, n_ess), idx)
+        np.testing.assert_array_equal(unpack_indices(f, pack_indices(f, idx, n_active), n_active, n_ess, "x"), idx)
 
 
 def _valid_payload(ctx, o="all") -> tuple[IdoCodec, bytes]:

@@ -66,6 +66,15 @@ from cslam_sim.codecs.base import (
     pack_header,
     unpack_header,
 )
+from cslam_sim.codecs.index_packing import (
+    INDEX_BITMAP,
+    INDEX_U8,
+    INDEX_U16,
+    index_bytes,
+    index_format,
+    pack_indices,
+    unpack_indices,
+)
 from cslam_sim.codecs.ido_orient import (
     SearchBudget,
     block_errors,
@@ -84,7 +93,9 @@ CODEC_ID = 0x49
 """Codec id byte of ID(O) in the common header ('I')."""
 VERSION = 1
 MODE_ID, MODE_IDO, MODE_ESSENTIAL = 0, 1, 2
-ESS_BITMAP, ESS_U8, ESS_U16 = 0, 1, 2
+ESS_BITMAP, ESS_U8, ESS_U16 = INDEX_BITMAP, INDEX_U8, INDEX_U16
+"""Formats of the essential-orientation indices (``cslam_sim.codecs.index_packing``)."""
+ess_format = index_format
 _SUB = struct.Struct("<Hff")
 _MARGIN = 2
 """Extra cells around the block grid so rotated sampling stays inside (J=9 needs 1.7)."""
@@ -423,40 +434,6 @@ def dequantise_angles(q: np.ndarray) -> np.ndarray:
     return q.astype(float) * (2 * np.pi / _O_LEVELS)
 
 
-# -- essential-index packing --------------------------------------------------------------
-
-def ess_format(n_active: int, n_ess: int) -> int:
-    """Smallest of bitmap / u8 list / u16 list for ``n_ess`` of ``n_active`` indices."""
-    sizes = {ESS_BITMAP: -(-n_active // 8), ESS_U16: 2 * n_ess}
-    if n_active <= 256:
-        sizes[ESS_U8] = n_ess
-    return min(sizes, key=lambda f: (sizes[f], f))
-
-
-def _ess_bytes(fmt: int, n_active: int, n_ess: int) -> int:
-    return {ESS_BITMAP: -(-n_active // 8), ESS_U8: n_ess, ESS_U16: 2 * n_ess}[fmt]
-
-
-def _pack_ess(fmt: int, idx: np.ndarray, n_active: int) -> bytes:
-    if fmt == ESS_BITMAP:
-        bits = np.zeros(-(-n_active // 8) * 8, dtype=bool)
-        bits[idx] = True
-        return np.packbits(bits, bitorder="little").tobytes()
-    return idx.astype("<u1" if fmt == ESS_U8 else "<u2").tobytes()
-
-
-def _unpack_ess(fmt: int, raw: bytes, n_active: int, n_ess: int) -> np.ndarray:
-    if fmt == ESS_BITMAP:
-        bits = np.unpackbits(np.frombuffer(raw, np.uint8), bitorder="little")
-        if bits[n_active:].any() or int(bits.sum()) != n_ess:
-            raise DecodeError("essential-orientation bitmap does not match its count")
-        return np.flatnonzero(bits[:n_active])
-    idx = np.frombuffer(raw, "<u1" if fmt == ESS_U8 else "<u2").astype(np.int64)
-    if idx.size and (np.any(np.diff(idx) <= 0) or idx[-1] >= n_active):
-        raise DecodeError("essential-orientation indices are not sorted, unique and in range")
-    return idx
-
-
 def packet_size(mask_bytes: int, n_active: int, mode: int, n_ess: int = 0, wide_depth: bool = False) -> int:
     """Payload bytes of the documented layout (module docstring)."""
     from cslam_sim.codecs.base import HEADER_BYTES
@@ -466,7 +443,7 @@ def packet_size(mask_bytes: int, n_active: int, mode: int, n_ess: int = 0, wide_
     if mode == MODE_IDO:
         size += n_active
     elif mode == MODE_ESSENTIAL:
-        size += _ess_bytes(ess_format(n_active, n_ess), n_active, n_ess) + n_ess
+        size += index_bytes(ess_format(n_active, n_ess), n_active, n_ess) + n_ess
     return size
 
 
@@ -612,7 +589,7 @@ class IdoCodec:
         if enc.mode == MODE_IDO:
             out += enc.theta_q.tobytes()
         elif enc.mode == MODE_ESSENTIAL:
-            out += _pack_ess(fmt, enc.essential, n)
+            out += pack_indices(fmt, enc.essential, n)
             out += enc.theta_q[enc.essential].tobytes()
         return bytes(out)
 
@@ -661,7 +638,7 @@ class IdoCodec:
         if mode == MODE_IDO:
             fixed = dequantise_angles(np.frombuffer(reader.take(n), np.uint8))
         elif mode == MODE_ESSENTIAL:
-            ess = _unpack_ess(fmt, reader.take(_ess_bytes(fmt, n, n_ess)), n, n_ess)
+            ess = unpack_indices(fmt, reader.take(index_bytes(fmt, n, n_ess)), n, n_ess, "essential-orientation")
             fixed[ess] = dequantise_angles(np.frombuffer(reader.take(n_ess), np.uint8))
         if reader.remaining:
             raise DecodeError(f"{reader.remaining} trailing bytes after the ID(O) body")

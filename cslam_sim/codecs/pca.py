@@ -63,6 +63,15 @@ from scipy import ndimage
 
 from cslam_sim.codecs.base import CODECS, HEADER_BYTES, CodecContext, encode_mask, pack_header
 from cslam_sim.codecs.common import read_frame, restore_grid
+from cslam_sim.codecs.index_packing import (
+    INDEX_BITMAP,
+    INDEX_U8,
+    INDEX_U16,
+    index_bytes,
+    index_format,
+    pack_indices,
+    unpack_indices,
+)
 from cslam_sim.core.grid import Grid
 from cslam_sim.errors import ConfigError, DecodeError
 from cslam_sim.mapping.inpaint import inpaint_dctpls, nearest_fill
@@ -72,7 +81,8 @@ VERSION = 1
 BASIS_PATH = Path(__file__).resolve().parent.parent / "data" / "pca_basis.npz"
 """The shipped eigen-surface basis (package data)."""
 MODE_NONE, MODE_ALL, MODE_SOME = 0, 1, 2
-SEL_BITMAP, SEL_U8, SEL_U16 = 0, 1, 2
+SEL_BITMAP, SEL_U8, SEL_U16 = INDEX_BITMAP, INDEX_U8, INDEX_U16
+"""Formats of the third-coefficient selection (``cslam_sim.codecs.index_packing``)."""
 FILL_S = 0.01
 """DCT-PLS smoothing parameter of the hole / padding fill."""
 _SUB = struct.Struct("<Hff")
@@ -237,18 +247,6 @@ def _quantise_means(m: np.ndarray) -> tuple[np.ndarray, float, float]:
     return q.astype(np.uint8), lo, step
 
 
-def _selection_format(n_active: int, n: int) -> int:
-    """Smallest of bitmap / u8 list / u16 list (ties: lowest code) — as ID(O)."""
-    sizes = {SEL_BITMAP: -(-n_active // 8), SEL_U16: 2 * n}
-    if n_active <= 256:
-        sizes[SEL_U8] = n
-    return min(sizes, key=lambda f: (sizes[f], f))
-
-
-def _selection_bytes(fmt: int, n_active: int, n: int) -> int:
-    return {SEL_BITMAP: -(-n_active // 8), SEL_U8: n, SEL_U16: 2 * n}[fmt]
-
-
 def packet_size(mask_bytes: int, n_active: int, third: int | str, variant: str) -> int:
     """Payload bytes of the documented layout for ``n_active`` blocks."""
     mode, n = _mode(third, n_active)
@@ -257,7 +255,7 @@ def packet_size(mask_bytes: int, n_active: int, third: int | str, variant: str) 
     size = HEADER_BYTES + mask_bytes + _SUB.size + 2 * ranks + (variant == "smooth")
     size += n_active * (1 + shape_ranks) + n
     if mode == MODE_SOME:
-        size += 2 + _selection_bytes(_selection_format(n_active, n), n_active, n)
+        size += 2 + index_bytes(index_format(n_active, n), n_active, n)
     return size
 
 
@@ -320,7 +318,7 @@ class PcaCodec:
             ranks.append(third[sel])
         scales = [_scale16(c) for c in ranks]
         flags = mode | (int(plus1) << 2) | (int(smooth) << 3)
-        fmt = _selection_format(n, n_third) if mode == MODE_SOME else 0
+        fmt = index_format(n, n_third) if mode == MODE_SOME else 0
         flags |= fmt << 4
         out = bytearray(pack_header(CODEC_ID, VERSION, grid, flags))
         out += encode_mask(mask)
@@ -334,7 +332,7 @@ class PcaCodec:
         for c, s in zip(ranks[:shape_ranks], scales):
             out += np.clip(np.rint(c / s), -127, 127).astype("i1").tobytes()
         if mode == MODE_SOME:
-            out += _pack_selection(fmt, sel, n)
+            out += pack_indices(fmt, sel, n)
         if mode != MODE_NONE:
             out += np.clip(np.rint(ranks[-1] / scales[-1]), -127, 127).astype("i1").tobytes()
         return bytes(out)
@@ -358,7 +356,7 @@ class PcaCodec:
             (n_third,) = body.unpack("H")
             if not 0 < n_third < n or (fmt == SEL_U8 and n > 256):
                 raise DecodeError(f"bad third-coefficient count {n_third} for {n} blocks")
-            if fmt != _selection_format(n, n_third):
+            if fmt != index_format(n, n_third):
                 raise DecodeError("unexpected selection format")
         sigma = body.unpack("B")[0] / 20.0 if smooth else 0.0
         shape_ranks = 2 if plus1 else 1
@@ -371,7 +369,7 @@ class PcaCodec:
             coef[:, k] = body.array("i1", n) * scales[k]
         sel = np.arange(n)
         if mode == MODE_SOME:
-            sel = _unpack_selection(fmt, body.take(_selection_bytes(fmt, n, n_third)), n, n_third)
+            sel = unpack_indices(fmt, body.take(index_bytes(fmt, n, n_third)), n, n_third, "third-coefficient")
         if mode != MODE_NONE:
             coef[sel, shape_ranks] = body.array("i1", n_third) * scales[-1]
         body.finish()
@@ -392,23 +390,3 @@ class PcaCodec:
             canvas = ndimage.gaussian_filter(nearest_fill(np.where(known, canvas, 0.0), known),
                                              sigma, mode="nearest")
         return canvas[: shape[0], : shape[1]]
-
-
-def _pack_selection(fmt: int, idx: np.ndarray, n_active: int) -> bytes:
-    if fmt == SEL_BITMAP:
-        bits = np.zeros(-(-n_active // 8) * 8, dtype=bool)
-        bits[idx] = True
-        return np.packbits(bits, bitorder="little").tobytes()
-    return idx.astype("<u1" if fmt == SEL_U8 else "<u2").tobytes()
-
-
-def _unpack_selection(fmt: int, raw: bytes, n_active: int, n: int) -> np.ndarray:
-    if fmt == SEL_BITMAP:
-        bits = np.unpackbits(np.frombuffer(raw, np.uint8), bitorder="little")
-        if bits[n_active:].any() or int(bits.sum()) != n:
-            raise DecodeError("third-coefficient bitmap does not match its count")
-        return np.flatnonzero(bits[:n_active])
-    idx = np.frombuffer(raw, "<u1" if fmt == SEL_U8 else "<u2").astype(np.int64)
-    if idx.size and (np.any(np.diff(idx) <= 0) or idx[-1] >= n_active):
-        raise DecodeError("third-coefficient indices are not sorted, unique and in range")
-    return idx
