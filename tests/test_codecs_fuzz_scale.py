@@ -1,5 +1,5 @@
 """A small run of the codec fuzz (``cslam_sim.testing.codec_fuzz``; the benchmark
-``benchmarks/codecs_fuzz.py`` runs it at scale, its 10,000-payload figures are in ``results/codecs/fuzz.md``): every registered codec, four mutation kinds, no
+``benchmarks/faults/codecs_fuzz.py`` runs it at scale, its 10,000-payload figures are in ``results/codecs/fuzz.md``): every registered codec, four mutation kinds, no
 exception but ``DecodeError``, CPU time per decode under 1 s, peak allocation within the
 bound the payload's header declares. Plus the SGP kernel's memory bound for a large M."""
 

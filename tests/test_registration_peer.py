@@ -1,6 +1,6 @@
 """Peer comparison smoke test: on identical correspondences our TEASER-style solver is at
 least as accurate and at least as successful as Open3D's correspondence RANSAC (skipped
-when open3d is not installed; the full table is ``benchmarks/registration_peer.py``)."""
+when open3d is not installed; the full table is ``benchmarks/studies/registration_peer.py``)."""
 
 from __future__ import annotations
 

@@ -188,7 +188,7 @@ def test_interrupted_run_leaves_no_run_json(tmp_path, small_scenario, sig):
 
 @pytest.mark.slow
 def test_sigkill_at_random_moments_leaves_nothing_or_a_complete_run(tmp_path, short_file):
-    """The small version of benchmarks/run_kill.py: SIGKILL three times at random moments of
+    """The small version of benchmarks/faults/run_kill.py: SIGKILL three times at random moments of
     a run; the folder is either absent or complete, and the next run cleans up and succeeds."""
     out = tmp_path / "run"
     t0 = time.monotonic()

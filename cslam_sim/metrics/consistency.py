@@ -23,7 +23,7 @@ The computation is vectorised: per-bin moments with ``np.bincount`` in one strea
 over chunks of points, accumulated about a reference point of each bin (so they stay
 exact at depths of kilometres), then one batched ``np.linalg.eigvalsh`` over the kept
 bins. Ten to
-twenty million points take a few seconds (``benchmarks/metrics_consistency.py``).
+twenty million points take a few seconds (``benchmarks/speed/metrics_consistency.py``).
 """
 
 from __future__ import annotations

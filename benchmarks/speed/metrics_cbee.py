@@ -1,0 +1,62 @@
+"""Timing and grid-size sensitivity of the consistency-based error (docs/metrics.md).
+
+Runs the default scenario (seed 1, ideal channel, IDO), places the merged clouds of the
+three pose sets as the run does, and computes ``consistency_cbee`` on each with 250, 500
+(the default) and 1000 cells per side, timing each call (CPU seconds):
+
+    python benchmarks/speed/metrics_cbee.py
+
+Writes results/metrics/cbee_benchmark.md.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from cslam_sim.core.rng import RngStreams
+from cslam_sim.experiments.run.scoring import place_submaps
+from cslam_sim.metrics.cbee import consistency_cbee
+from cslam_sim.scenario import load_scenario
+from cslam_sim.sim.engine import Mission
+from cslam_sim.sim.pipeline import attach_pipeline
+
+ROOT = Path(__file__).resolve().parents[2]
+OUT = ROOT / "results" / "metrics" / "cbee_benchmark.md"
+
+
+def main() -> int:
+    scenario = load_scenario(ROOT / "scenarios" / "default.yaml", ["comms.channel.kind=ideal"], seed=1)
+    mission = Mission(scenario)
+    pipeline = attach_pipeline(mission)
+    mission.run()
+    pipeline.finalize()
+    est = pipeline.trajectory_estimates()
+    pings = {n: (tr.t_s, est[n]) for n, tr in mission.tracks.items() if n in est}
+    clouds = place_submaps(mission.submaps, mission.truth, pipeline.anchor_estimates(), pings)
+    n_points = len(clouds["est"][0])
+    lines = ["# Consistency-based error: timing and grid size", "",
+             f"`python benchmarks/speed/metrics_cbee.py` — default scenario, seed 1, ideal channel, IDO; "
+             f"{n_points} points, {int(np.max(clouds['est'][1])) + 1} submaps. CPU seconds of one "
+             "`consistency_cbee` call (single thread).", "",
+             "| cells | estimate (m) | DR (m) | true poses (m) | estimate / DR | CPU s per pose set (max) |",
+             "|---|---|---|---|---|---|"]
+    for cells in (250, 500, 1000):
+        err, cpu = {}, []
+        for name in ("est", "dr", "true"):
+            t0 = time.process_time()
+            err[name] = consistency_cbee(*clouds[name], RngStreams(1).get(f"metrics/cbee/{name}"),
+                                         cells=cells).error_m
+            cpu.append(time.process_time() - t0)
+        lines.append(f"| {cells} | {err['est']:.3f} | {err['dr']:.3f} | {err['true']:.3f} | "
+                     f"{err['est'] / err['dr']:.3f} | {max(cpu):.2f} |")
+    OUT.parent.mkdir(parents=True, exist_ok=True)
+    OUT.write_text("\n".join(lines) + "\n")
+    print(OUT.read_text())
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
