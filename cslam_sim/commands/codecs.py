@@ -118,7 +118,9 @@ def run(args: argparse.Namespace) -> int:
               f"in `codecs.csv`; feature mode `{args.features}`."
               f"{' QUICK run (subset of the sweep).' if args.quick else ''}")
     (args.out / "summary.md").write_text(summary_markdown(agg, header, notes))
-    summary = {"command": command, "scenario": str(scenario), "overrides": overrides, "quick": bool(args.quick),
+    # the default is named as it stands in the repository, not by this machine's path to it
+    shown = str(args.scenario) if args.scenario else "scenarios/default.yaml"
+    summary = {"command": command, "scenario": shown, "overrides": overrides, "quick": bool(args.quick),
                "features": args.features,
                "submaps": len(grids), "elapsed_s": elapsed, "notes": notes,
                "settings": [{k: _json_safe(v) for k, v in a.items()} for a in agg.values()],
