@@ -12,7 +12,11 @@ from cslam_sim.commands.docgen import render_scenario_keys, scenario_sections
 from cslam_sim.experiments.run.outputs import RUN_FILE_PATTERNS
 
 ROOT = Path(__file__).resolve().parents[1]
-UNFOLLOWABLE = re.compile(r"CONTRACT|ARCHITECTURE\.md|[Ii]ssue[ -]\d+")
+UNFOLLOWABLE = re.compile(r"CONTRACT|ARCHITECTURE\.md|\b[Ii]ssue[ -]\d+|\bissue (?:item|target)|\bthe issue's")
+"""Pointers at planning documents a reader of the repository cannot open."""
+MACHINE_PATH = re.compile(r"(?<![\w.])/(?:work|root|home/[^/\s]+)/|/[\w./-]*venv/bin/python")
+"""Absolute paths of one machine: its work or home folders, a virtual environment's Python."""
+TEXT_SUFFIXES = {".md", ".py", ".yaml", ".yml", ".txt", ".json", ".toml", ".cfg"}
 OTHERS_FIX: tuple[str, ...] = ()
 """Files allowed to keep such references for now (none)."""
 
@@ -65,15 +69,28 @@ def test_metrics_keys_are_documented(metric):
     assert f"`{metric}`" in (ROOT / "docs" / "outputs.md").read_text()
 
 
+def _text_files() -> list[Path]:
+    """Every text file a reader of the repository meets: README, docs, the package, the
+    benchmarks, the committed results, the scenarios and the tests (not the test data,
+    which holds third-party notices)."""
+    files = [ROOT / "README.md"]
+    for folder in ("docs", "cslam_sim", "benchmarks", "results", "scenarios", "tests"):
+        for f in sorted((ROOT / folder).rglob("*")):
+            if f.suffix in TEXT_SUFFIXES and f.is_file() and "data" not in f.relative_to(ROOT).parts[1:2]:
+                files.append(f)
+    return files
+
+
 def test_no_references_a_reader_cannot_follow():
-    files = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md")), *sorted((ROOT / "cslam_sim").rglob("*.py"))]
+    """No pointer at a planning document, and no path of one machine (an absolute home,
+    work or virtual-environment folder), in anything the repository holds."""
     bad = []
-    for f in files:
+    for f in _text_files():
         rel = f.relative_to(ROOT).as_posix()
-        if rel.startswith(OTHERS_FIX):
+        if rel.startswith(OTHERS_FIX) or rel == "tests/test_docs_reference.py":
             continue
-        for k, line in enumerate(f.read_text().splitlines(), 1):
-            if UNFOLLOWABLE.search(line):
+        for k, line in enumerate(f.read_text(errors="replace").splitlines(), 1):
+            if UNFOLLOWABLE.search(line) or MACHINE_PATH.search(line):
                 bad.append(f"{rel}:{k}: {line.strip()[:80]}")
     assert not bad, "\n".join(bad)
 
@@ -108,3 +125,31 @@ def test_doc_anchors_exist():
             if name in anchors and anchor not in anchors[name]:
                 missing.append(f"{f.relative_to(ROOT)}: {name}#{anchor}")
     assert not missing, missing
+
+
+@pytest.mark.parametrize("line, caught", [
+    ("see the issue's criterion", True), ("issue-3 targets", True), ("issue item 3", True),
+    ("the issue target", True), ("Issue 12", True), ("CONTRACT.md §4", True),
+    ("run /work/venv/bin/python x.py", True), ("cd /home/alice/cslam", True), ("/root/.cache", True),
+    ("python benchmarks/speed/run_cpu.py --before 1a2b3c4", False), ("--out /tmp/run", False),
+    (". .venv/bin/activate", False), ("a tissue 3 cm thick", False),
+])
+def test_the_guard_pattern_catches_what_it_must(line: str, caught: bool) -> None:
+    assert bool(UNFOLLOWABLE.search(line) or MACHINE_PATH.search(line)) is caught
+
+
+def test_every_benchmark_is_listed_and_takes_help():
+    """benchmarks/README.md lists every script by folder, and each script parses its
+    arguments with argparse (so ``python benchmarks/<folder>/<script>.py --help`` works)."""
+    import ast
+
+    readme = (ROOT / "benchmarks" / "README.md").read_text()
+    scripts = sorted((ROOT / "benchmarks").glob("*/*.py"))
+    assert scripts
+    for script in scripts:
+        assert f"`{script.name}`" in readme.split(f"## {script.parent.name}/", 1)[-1].split("\n## ")[0], script
+        tree = ast.parse(script.read_text())
+        assert any(isinstance(n, ast.Attribute) and n.attr == "ArgumentParser" for n in ast.walk(tree)), script
+        assert not any(isinstance(n, ast.Attribute) and n.attr in ("spec_from_file_location", "exec_module")
+                       for n in ast.walk(tree)), f"{script} loads a file by path"
+        assert "sys.path" not in script.read_text(), f"{script} edits sys.path"

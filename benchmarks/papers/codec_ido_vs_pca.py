@@ -1,11 +1,11 @@
 """ID(O) vs the PCA baselines at equal numbers of third elements (Table III style
 targets): MSE ratio of ID(O) to PCA (paper protocol), PCA-smooth and PCA-plus1 (byte
-matched), and packet sizes, on mission submaps (``codec_ido_timing.mission_grids``).
+matched), and packet sizes, on mission submaps (``cslam_sim.testing.mission_grids``).
 
     python benchmarks/papers/codec_ido_vs_pca.py [--duration-s 1500]
 
-Writes ``results/ido/vs_pca.md``. The full comparison (FPR/FMR/NMF too) is the lead's
-``cslam-sim codecs`` benchmark; this is the codec owner's quick check.
+Writes ``results/ido/vs_pca.md``. The full comparison (FPR/FMR/NMF too) is ``cslam-sim
+codecs``; this is a quick check of the codec alone.
 """
 
 from __future__ import annotations
@@ -16,11 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from codec_ido_timing import mission_grids
-
 from cslam_sim.codecs.base import CodecContext
 from cslam_sim.codecs.config import build_codec
+from cslam_sim.testing.mission_grids import mission_grids
 
 THIRDS: tuple[int | str, ...] = (0, 10, 20, 30, "all")
 

@@ -15,6 +15,7 @@ its measured value and verdict.
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 import numpy as np
@@ -70,6 +71,8 @@ def verdict(ok: bool) -> str:
 
 
 def main() -> None:
+    argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     ideal, net, outl = load("ideal"), load("network"), load("outliers")
     ideal.update(load("codecs"))
     if "ido" in ideal and "clean" not in outl:

@@ -19,6 +19,7 @@ method wins); *±25 %* — our value is within 25 % of the paper's.
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 from pathlib import Path
@@ -253,6 +254,8 @@ def per_seed_table(runs: dict[str, list[dict]]) -> str:
 
 
 def main() -> int:
+    argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     t = Table()
     notes = codec_rows(t)
     runs = load_runs()

@@ -30,10 +30,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT))
+from cslam_sim.experiments.sweep.report import SERVER_CPU, add_derived, read_runs
 
-from cslam_sim.experiments.sweep.report import SERVER_CPU, add_derived, read_runs  # noqa: E402
+ROOT = Path(__file__).resolve().parents[2]
 
 CONSISTENCY = "server_map.consistency_cbee_m"
 RENAVIGATED = "consistency_cbee_m"

@@ -25,27 +25,12 @@ from cslam_sim.codecs.base import CodecContext
 from cslam_sim.codecs.config import build_codec
 from cslam_sim.codecs.ido import IdoParams, make_ido, orientation_errors_deg
 from cslam_sim.core.grid import Grid
+from cslam_sim.testing.mission_grids import TERRAINS, mission_grids
 
 MODES: tuple[tuple[str, int | str], ...] = (("ido", "all"), ("id", 0), ("ido-10", 10),
                                             ("ido-20", 20), ("ido-30", 30))
-TERRAINS = {
-    "fractal": None,  # the default scenario's own seabed
-    "canyon": {"kind": "canyon", "extent_m": [3000, 3000], "resolution_m": 2.0,
-               "mean_depth_m": 400, "relief_m": 40, "depth_m": 120},
-}
 TARGETS = {"ido_encode_ms": 20.0, "ido_decode_ms": 10.0, "id_decode_s": 0.3,
            "id_meoe_deg": 13.0, "ido20_meoe_deg": 1.0, "ido_png_ratio": 0.12}
-
-
-def mission_grids(terrain: str, duration_s: float) -> list[Grid]:
-    """Submap grids of the default scenario flown over ``terrain``."""
-    from cslam_sim.sim.engine import generate_submaps
-    from cslam_sim.scenario import load_scenario
-
-    sc = load_scenario("scenarios/default.yaml", overrides=[f"duration_s={duration_s:g}"])
-    if TERRAINS[terrain] is not None:
-        sc = load_scenario({**sc.model_dump(mode="json", exclude_none=True), "terrain": TERRAINS[terrain]})
-    return [s.grid for s in generate_submaps(sc)]
 
 
 def timed(fn, *args):

@@ -11,6 +11,7 @@ Writes results/metrics/cbee_benchmark.md.
 
 from __future__ import annotations
 
+import argparse
 import time
 from pathlib import Path
 
@@ -28,6 +29,8 @@ OUT = ROOT / "results" / "metrics" / "cbee_benchmark.md"
 
 
 def main() -> int:
+    argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     scenario = load_scenario(ROOT / "scenarios" / "default.yaml", ["comms.channel.kind=ideal"], seed=1)
     mission = Mission(scenario)
     pipeline = attach_pipeline(mission)

@@ -12,6 +12,7 @@ column per profile.
 
 from __future__ import annotations
 
+import argparse
 import re
 import sys
 from collections import Counter
@@ -48,10 +49,11 @@ def inclusive(path: Path) -> tuple[Counter, int]:
 
 
 def main(argv: list[str]) -> int:
-    if not argv:
-        print(__doc__)
-        return 2
-    profiles = [(Path(p).name, *inclusive(Path(p))) for p in argv]
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], epilog=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("profiles", nargs="+", type=Path, help="py-spy raw profiles (-f raw)")
+    args = ap.parse_args(argv)
+    profiles = [(p.name, *inclusive(p)) for p in args.profiles]
     print("| stage | function | " + " | ".join(name for name, _, _ in profiles) + " |")
     print("|---|---|" + "---:|" * len(profiles))
     for fn, label in STAGES:

@@ -8,6 +8,7 @@ Writes ``results/ido/inpaint.md``. Times are medians of 30 runs (wall and CPU).
 
 from __future__ import annotations
 
+import argparse
 import os
 import sys
 import time
@@ -24,6 +25,8 @@ def field(n: int) -> np.ndarray:
 
 
 def main() -> int:
+    argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     rng = np.random.default_rng(0)
     lines = ["# DCT-PLS gap filling: speed and accuracy", "",
              f"Produced by `python {' '.join(sys.argv)}` ({os.cpu_count()} cores, "

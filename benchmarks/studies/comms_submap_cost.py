@@ -14,6 +14,7 @@ writes results/comms/submap_cost.md.
 
 from __future__ import annotations
 
+import argparse
 import math
 from pathlib import Path
 
@@ -61,6 +62,8 @@ def run(codec: str, mode: str, clients: int, mac: str = "csma", seed: int = 1) -
 
 
 def main() -> None:
+    argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     rows = [run(c, m, 1) for c in CODEC_BYTES for m in ("none", "arq", "erasure")]
     rows += [run(c, m, 3, mac) for mac in ("csma", "tdma") for c in CODEC_BYTES for m in ("none", "arq")]
     out = [
