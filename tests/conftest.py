@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import copy
 
+import numpy as np
 import pytest
+
+from cslam_sim.world.terrain.synthetic import fbm_field
 
 SMALL = {
     "name": "small",
@@ -27,3 +30,12 @@ SMALL = {
 def small_scenario() -> dict:
     """Two AUVs with crossing lawnmowers over a 1.6 km fractal seabed, 25 minutes."""
     return copy.deepcopy(SMALL)
+
+
+def punch_holes(z: np.ndarray, resolution_m: float, fraction: float, seed: int) -> np.ndarray:
+    """``z`` with irregular no-data patches covering ``fraction`` of the cells: the top
+    quantile of a smooth seeded random field (blobs ~100-300 m across)."""
+    field = fbm_field(z.shape, resolution_m, 0.9, 300.0, np.random.default_rng(seed))
+    out = np.array(z, dtype=float)
+    out[field > np.quantile(field, 1.0 - fraction)] = np.nan
+    return out

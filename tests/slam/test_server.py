@@ -1,0 +1,84 @@
+"""Server vehicle: navigation headers, odometry chaining across lost submaps."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cslam_sim.codecs.config import build_codec
+from cslam_sim.codecs.base import CodecContext
+from cslam_sim.errors import DecodeError
+from cslam_sim.scenario import load_scenario
+from cslam_sim.sim.engine import Mission
+from cslam_sim.mapping.products.navheader import NAV_HEADER_BYTES, pack_nav, unpack_nav
+from cslam_sim.slam.server import Server
+
+from tests.conftest import SMALL
+
+
+def test_nav_header_round_trip_and_truncation():
+    cov = np.array([[4.0, 0.5, 0.01], [0.5, 9.0, 0.02], [0.01, 0.02, 1e-4]])
+    msg = pack_nav(2, 17, 1234.5, np.array([100.25, -50.5, 0.3]), cov) + b"payload"
+    nav, rest = unpack_nav(msg)
+    assert (nav.vehicle_index, nav.submap_index) == (2, 17) and rest == b"payload"
+    assert np.allclose(nav.anchor_cov, cov, rtol=1e-6) and np.allclose(nav.anchor_dr, [100.25, -50.5, 0.3])
+    with pytest.raises(DecodeError):
+        unpack_nav(msg[: NAV_HEADER_BYTES - 1])
+
+
+@pytest.fixture(scope="module")
+def mission_submaps():
+    data = {**SMALL, "duration_s": 1000, "server": {"frontend": {"kind": "none"}}, "codec": {"kind": "png"}}
+    sc = load_scenario(data)
+    m = Mission(sc)
+    m.run()
+    return sc, m
+
+
+def make_server(sc, m):
+    names = m.vehicle_names
+    return Server(sc.server, build_codec(sc.codec), names, {n: m.tracks[n].dr[0] for n in names},
+                  {n: 0.0 for n in names}, {v.name: v.dr.noise_level for v in sc.vehicles}, m.streams,
+                  owner=sc.server_vehicle)
+
+
+def messages(sc, m, vehicle):
+    codec, ctx = build_codec(sc.codec), CodecContext()
+    vid = m.vehicle_names.index(vehicle)
+    out = []
+    for sm in m.submaps:
+        if sm.vehicle == vehicle:
+            out.append((sm, pack_nav(vid, sm.index, float(sm.ping_times_s[sm.anchor_ping]), sm.anchor_dr,
+                                     sm.anchor_cov) + codec.encode(sm.grid, ctx)))
+    return out
+
+
+def test_lost_submap_keeps_the_chain_connected(mission_submaps):
+    """Dropping submap 1 links 0 -> 2 by odometry; without loop closures the optimum
+    reproduces the DR anchors (odometry composes exactly)."""
+    sc, m = mission_submaps
+    server = make_server(sc, m)
+    msgs = messages(sc, m, "a")
+    assert len(msgs) >= 4
+    for k, (sm, msg) in enumerate(msgs):
+        if k != 1:
+            server.receive_message(msg, float(sm.t_end_s))
+    edges = [(e.i, e.j) for e in server.graph.odometry() if e.vehicle == "a"]
+    # nodes are submap index + 1 (node 0 = the known start pose)
+    assert (0, 1) in edges and (1, 3) in edges and (1, 2) not in edges
+    res = server.graph.optimize()
+    est = server.anchor_estimates()
+    for sm, _ in msgs:
+        if sm.index != 1:
+            assert np.allclose(est[sm.key][:2], sm.anchor_dr[:2], atol=1e-3)
+    assert res.poses  # the optimiser ran on a connected graph
+
+
+def test_corrupted_message_is_counted_not_decoded(mission_submaps):
+    sc, m = mission_submaps
+    server = make_server(sc, m)
+    sm, msg = messages(sc, m, "b")[0]
+    server.receive_message(msg[: NAV_HEADER_BYTES + 10], 10.0)
+    assert server.decode_failures == 1 and not server.entries
+    server.receive_message(msg, 11.0)
+    assert list(server.entries) == [("b", 0)]
