@@ -8,7 +8,16 @@ from typing import Any
 
 import numpy as np
 
-from cslam_sim.experiments.codec_bench.aggregate import series_by_method
+
+def series_by_method(agg: dict[tuple[str, str], dict[str, Any]]) -> dict[str, list[dict[str, Any]]]:
+    """Per method, its aggregated settings sorted by CR (the curves of Fig. 10)."""
+    by: dict[str, list[dict[str, Any]]] = {}
+    for a in agg.values():
+        by.setdefault(a["method"], []).append(a)
+    for v in by.values():
+        v.sort(key=lambda a: a["cr"])
+    return by
+
 
 _PANELS = (("mse", "MSE (m²)", True), ("nmf", "NMF", False), ("fpr", "FPR", False),
            ("fmr", "FMR", False), ("encode_s", "CT (s)", True), ("decode_s", "RT (s)", True))

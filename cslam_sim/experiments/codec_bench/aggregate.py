@@ -1,5 +1,5 @@
 """Aggregation of the compression benchmark's rows: per ``(method, setting)`` means over
-submaps (timings: medians), and the lookups the summary needs."""
+submaps (timings: medians), and the lookup the summary needs."""
 
 from __future__ import annotations
 
@@ -32,16 +32,6 @@ def aggregate(rows: Iterable[dict[str, Any]]) -> dict[tuple[str, str], dict[str,
             agg[m] = float("nan") if v.size == 0 else float(np.median(v) if m in _MEDIAN else np.mean(v))
         out[key] = agg
     return out
-
-
-def series_by_method(agg: dict[tuple[str, str], dict[str, Any]]) -> dict[str, list[dict[str, Any]]]:
-    """Per method, its aggregated settings sorted by CR (the curves of Fig. 10)."""
-    by: dict[str, list[dict[str, Any]]] = {}
-    for a in agg.values():
-        by.setdefault(a["method"], []).append(a)
-    for v in by.values():
-        v.sort(key=lambda a: a["cr"])
-    return by
 
 
 def nearest_cr(agg: dict[tuple[str, str], dict[str, Any]], method: str, cr: float) -> dict[str, Any] | None:
