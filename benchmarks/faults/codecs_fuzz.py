@@ -92,7 +92,7 @@ def write_markdown(path: Path, rows: list[dict], command: str, wall_s: float) ->
         (
             "Bit flips that a codec decodes (the `decoded` count of `bit_flips`) are not "
             "caught by the codec itself; on the channel the modem's CRC-32 drops such frames "
-            "before any decoder sees them (`tests/test_comms_crc_guard.py`)."
+            "before any decoder sees them (`tests/comms/test_crc_guard.py`)."
         ),
         "",
     ]

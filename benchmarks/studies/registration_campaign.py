@@ -1,6 +1,6 @@
 """Front-end registration campaign: success and false-acceptance rates on submap pairs.
 
-The same chain and pair generator as ``tests/test_registration_grids.py`` (TSD features
+The same chain and pair generator as the registration tests (``cslam_sim.testing.registration_pairs``) (TSD features
 with a 5×5 window and suppression radius 2, mutual-nearest-neighbour matching, the
 TEASER-style solver with no initial guess, overlap-MSE verification with refinement) over
 many pairs per terrain kind: same-place pairs (50-70 % overlap, ±30° yaw, ±100 m,

@@ -107,7 +107,7 @@ def feature_table(rows: list[dict], k: int) -> list[str]:
         "",
         "## Feature correspondences of submap pairs",
         "",
-        (f"Submap pairs as in `tests/test_registration_grids.py` (80×80 cells of 5 m, "
+        (f"Submap pairs of `cslam_sim.testing.registration_pairs` (80×80 cells of 5 m, "
          f"50-70 % overlap, ±30° yaw); each source feature matched to its {k} nearest "
          "descriptors; both solvers with a 5 m bound, no refinement or verification. Error "
          "= displacement at the source submap centre; success < 5 m and < 2°."),

@@ -21,7 +21,7 @@ Conventions
 - Covariances are 3×3 in GTSAM's ``Pose2`` tangent ordering ``(x, y, theta)``, expressed
   in the *local* frame (body frame of ``a`` for a between factor's measurement, body
   frame of the node for a prior): GTSAM perturbs poses on the right, ``p ⊕ Exp(ξ)``,
-  ``ξ = [δx, δy, δθ]`` (checked in ``tests/test_backend_graph.py``). Units m², m·rad, rad².
+  ``ξ = [δx, δy, δθ]`` (checked in ``tests/slam/backend/test_graph.py``). Units m², m·rad, rad².
   A landmark observation's covariance is 2×2 in the observing pose's body frame.
 - Robust factors are gated per dimension (:mod:`cslam_sim.slam.backend.config`).
 - GNC restarts every inner LM solve from the values it was given, so repeated calls
