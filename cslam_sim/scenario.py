@@ -34,8 +34,8 @@ from cslam_sim.errors import ConfigError
 from cslam_sim.mapping.submaps import SubmapConfig
 from cslam_sim.sensors.config import MbesConfig, SensorConfig, default_sensors
 from cslam_sim.slam.config import ServerConfig
-from cslam_sim.world.terrain import TerrainConfig
 from cslam_sim.world.plans import plan_waypoints
+from cslam_sim.world.terrain import TerrainConfig
 from cslam_sim.world.vehicles import VehicleConfig
 
 MAX_GRID_CELLS = 4096 * 4096
@@ -109,22 +109,33 @@ class Scenario(BaseModel):
         return self
 
     def _check_products(self) -> None:
-        """One sensor per product kind on a vehicle, and a codec every product accepts."""
+        """Every product kind a sensor feeds is registered and declares its path; one
+        sensor per product kind on a vehicle; the codec fits every kind that takes one."""
         from cslam_sim.codecs.base import CODECS
         from cslam_sim.mapping.products import PRODUCTS
+        from cslam_sim.sensors.base import sensor_products
 
         codec_input = getattr(CODECS.get(self.codec.kind), "input_kind", "grid")
         for k, v in enumerate(self.vehicles):
             products: dict[str, int] = {}
             for j, sensor in enumerate(v.sensors):
-                product = type(sensor).product  # type: ignore[attr-defined]
-                if product in products:
-                    raise ValueError(f"vehicles.{k}.sensors.{j}: a second sensor building {product!r} products "
-                                     f"(sensor {products[product]} builds them already)")
-                products[product] = j
-                if codec_input not in PRODUCTS.get(product).codec_inputs:
-                    raise ValueError(f"codec.kind: {self.codec.kind!r} codes a {codec_input}, which {product!r} "
-                                     f"products (vehicles.{k}.sensors.{j}) cannot be sent as")
+                where = f"vehicles.{k}.sensors.{j}"
+                for product in sensor_products(sensor):
+                    if product not in PRODUCTS:
+                        raise ValueError(f"{where}: sensor kind {sensor.kind!r} feeds product kind {product!r}, "
+                                         f"which is not registered (known: {', '.join(PRODUCTS.kinds())})")
+                    kind = PRODUCTS.get(product)
+                    try:
+                        kind.check()
+                    except ValueError as exc:
+                        raise ValueError(f"{where}: {exc}") from None
+                    if product in products:
+                        raise ValueError(f"{where}: a second sensor building {product!r} products "
+                                         f"(sensor {products[product]} builds them already)")
+                    products[product] = j
+                    if kind.codec_inputs and codec_input not in kind.codec_inputs:
+                        raise ValueError(f"codec.kind: {self.codec.kind!r} codes a {codec_input}, which {product!r} "
+                                         f"products ({where}) cannot be sent as")
 
     @property
     def server_vehicle(self) -> str:

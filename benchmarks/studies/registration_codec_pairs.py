@@ -39,7 +39,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def footprint(sub, truth) -> tuple[float, float, float, float]:
-    p = truth[sub.key].points_true_world
+    p = truth[sub.product_key].points_true_world
     return float(p[:, 0].min()), float(p[:, 0].max()), float(p[:, 1].min()), float(p[:, 1].max())
 
 
@@ -53,8 +53,8 @@ def overlap(a, b, truth) -> float:
 
 def true_relative(src, dst, truth) -> np.ndarray:
     """Pose taking ``src``'s DR-frame points to ``dst``'s DR frame (the registration's)."""
-    cs = se2.compose(truth[src.key].anchor_true, se2.inverse(src.anchor_dr))
-    cd = se2.compose(truth[dst.key].anchor_true, se2.inverse(dst.anchor_dr))
+    cs = se2.compose(truth[src.product_key].anchor_true, se2.inverse(src.anchor_dr))
+    cd = se2.compose(truth[dst.product_key].anchor_true, se2.inverse(dst.anchor_dr))
     return se2.compose(se2.inverse(cd), cs)
 
 

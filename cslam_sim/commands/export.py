@@ -44,14 +44,15 @@ def output_format(out: Path) -> str:
 
 
 def export_store(store_path: str | Path, out: str | Path, *, layer: str = "depth",
-                 mission: str | None = None, resolution_m: float | None = None) -> Path:
-    """Fuse a store and write it to ``out`` (format by extension). ``ConfigError`` for
-    bad input, naming the file or option."""
+                 mission: str | None = None, resolution_m: float | None = None) -> tuple[Path, int]:
+    """Fuse a store's grid products and write them to ``out`` (format by extension);
+    returns the path and how many rows of other products (no depth grid) were skipped.
+    ``ConfigError`` for bad input, naming the file or option."""
     from cslam_sim.io.netcdf import write_netcdf
     from cslam_sim.io.pointcloud import write_ply, write_xyz
     from cslam_sim.io.raster import write_geotiff
-    from cslam_sim.mapping.store import open_store, slope_deg, store_dem
-    from cslam_sim.mapping.store.dem import store_crs
+    from cslam_sim.mapping.store import open_store, slope_deg
+    from cslam_sim.mapping.store.dem import fuse_grids, store_crs
 
     out = Path(out)
     fmt = output_format(out)
@@ -65,7 +66,7 @@ def export_store(store_path: str | Path, out: str | Path, *, layer: str = "depth
             raise ConfigError("--mission", f"{mission!r} is not in {store_path} "
                               f"(missions: {', '.join(store.missions()) or 'none'})")
         try:
-            dem = store_dem(store, mission, resolution_m)
+            dem, skipped = fuse_grids(store, mission, resolution_m)
         except ValueError as exc:
             raise ConfigError(str(store_path), f"nothing to export ({exc})") from None
         crs = store_crs(store)
@@ -81,11 +82,12 @@ def export_store(store_path: str | Path, out: str | Path, *, layer: str = "depth
             write_ply(out, dem, layers)
     except OSError as exc:
         raise ConfigError(str(out), f"cannot write ({exc.strerror or exc})") from None
-    return out
+    return out, skipped
 
 
 def run(args: argparse.Namespace) -> int:
-    out = export_store(args.store, args.out, layer=args.layer, mission=args.mission,
-                       resolution_m=args.resolution)
-    print(f"wrote {out}")
+    out, skipped = export_store(args.store, args.out, layer=args.layer, mission=args.mission,
+                                resolution_m=args.resolution)
+    note = f" ({skipped} rows of other products skipped: no depth grid)" if skipped else ""
+    print(f"wrote {out}{note}")
     return 0

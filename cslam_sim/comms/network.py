@@ -76,6 +76,8 @@ class _Message:
     receivers: tuple[str, ...]
     seq: int
     delivered_to: set[str]
+    tag: tuple[str, int] | None = None
+    """What the message carries, for ``packets.csv`` only: ``(product kind, index)``."""
 
 
 class _ArqState:
@@ -160,8 +162,10 @@ class Network:
         self._subs[node].append(callback)
 
     def send(self, src: str, dst: str | None, payload: bytes, kind: str = "data",
-             droppable_map: bool = False) -> int:
-        """Offer a message (``dst`` None = broadcast); returns its id. Never blocks."""
+             droppable_map: bool = False, tag: tuple[str, int] | None = None) -> int:
+        """Offer a message (``dst`` None = broadcast); returns its id. Never blocks.
+        ``tag`` names what it carries — ``(product kind, index)`` — in ``packets.csv``;
+        nothing on the channel reads it."""
         if src not in self.ids or (dst is not None and dst not in self.ids) or dst == src:
             raise ValueError(f"bad src/dst {src!r} -> {dst!r}")
         if kind not in ("data", "control"):
@@ -170,7 +174,8 @@ class Network:
         receivers = tuple(n for n in self.nodes if n != src) if dst is None else (dst,)
         seq = self._next_seq[src]
         self._next_seq[src] = (seq + 1) & 0xFFFF
-        msg = _Message(len(self._messages), src, dst, bytes(payload), kind, self.env.now, receivers, seq, set())
+        msg = _Message(len(self._messages), src, dst, bytes(payload), kind, self.env.now, receivers, seq, set(),
+                       tag)
         self._messages.append(msg)
         if droppable_map:
             u = float(self._map_rng.random())
@@ -303,11 +308,19 @@ class Network:
 
     # ------------------------------------------------------------------ outputs
     def packet_rows(self) -> list[dict]:
-        """``packets.csv`` rows (docs/outputs.md#packetscsv), deterministic order."""
-        return self.trace.rows()
+        """``packets.csv`` rows (docs/outputs.md#packetscsv), deterministic order; a data
+        frame names the product and index its message carries."""
+        rows = self.trace.rows()
+        for r in rows:
+            tag = self._messages[r["msg_id"]].tag if r["kind"] == "data" else None
+            r["product"], r["index"] = tag if tag is not None else (None, None)
+        return rows
 
     def write_packets_csv(self, path: str) -> None:
-        self.trace.write_csv(path)
+        """Write ``packets.csv`` (:func:`cslam_sim.io.tables.write_packets_csv`)."""
+        from cslam_sim.io.tables import write_packets_csv
+
+        write_packets_csv(path, self.packet_rows())
 
     @property
     def frames_sent(self) -> int:

@@ -1,16 +1,15 @@
-"""``packets.csv`` (docs/outputs.md#packetscsv): one row per frame per intended receiver.
+"""The frames of ``packets.csv`` (docs/outputs.md#packetscsv): one row per frame per
+intended receiver.
 
 Columns ``t_tx_s, t_rx_s, src, dst, msg_id, frame_idx, kind, bytes, range_m, delivered,
-cause``; ``t_rx_s`` empty when not received; ``delivered`` is ``true``/``false``; causes
-``ok, loss, out_of_range, collision, half_duplex, crc, queue_drop``. Rows are kept as
-tuples while the simulation runs and sorted at the end by (t_tx_s, transmission sequence,
-dst) so the order does not depend on when each reception was resolved.
+cause`` (the network adds ``product, index`` from the message a frame belongs to);
+``t_rx_s`` empty when not received; ``delivered`` is ``true``/``false``; causes ``ok, loss,
+out_of_range, collision, half_duplex, crc, queue_drop``. Rows are kept as tuples while the
+simulation runs and sorted at the end by (t_tx_s, transmission sequence, dst) so the order
+does not depend on when each reception was resolved.
 """
 
 from __future__ import annotations
-
-import csv
-from pathlib import Path
 
 COLUMNS = ("t_tx_s", "t_rx_s", "src", "dst", "msg_id", "frame_idx", "kind", "bytes", "range_m", "delivered", "cause")
 CAUSES = ("ok", "loss", "out_of_range", "collision", "half_duplex", "crc", "queue_drop")
@@ -65,25 +64,3 @@ class PacketTrace:
                 }
             )
         return out
-
-    def write_csv(self, path: str | Path) -> None:
-        """Write ``packets.csv`` (floats with 6 decimals, booleans ``true``/``false``)."""
-        with open(path, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(COLUMNS)
-            for r in self.rows():
-                w.writerow(
-                    [
-                        f"{r['t_tx_s']:.6f}",
-                        "" if r["t_rx_s"] is None else f"{r['t_rx_s']:.6f}",
-                        r["src"],
-                        r["dst"],
-                        r["msg_id"],
-                        r["frame_idx"],
-                        r["kind"],
-                        r["bytes"],
-                        f"{r['range_m']:.3f}",
-                        "true" if r["delivered"] else "false",
-                        r["cause"],
-                    ]
-                )

@@ -11,15 +11,21 @@ points) lives in the mission's truth side table (``cslam_sim.core.truth``), not 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
 from cslam_sim.core import se2
 from cslam_sim.core.grid import Grid
+from cslam_sim.core.product import ProductKey
 
 
 @dataclass
 class Submap:
+    """A bathymetric submap: the ``bathy`` product."""
+
+    product: ClassVar[str] = "bathy"
+    """Its product kind (``mapping.products.PRODUCTS``)."""
     vehicle: str
     """Name of the vehicle that made it."""
     index: int
@@ -46,7 +52,13 @@ class Submap:
 
     @property
     def key(self) -> tuple[str, int]:
+        """``(vehicle, index)``: the submap among the server's grid entries."""
         return (self.vehicle, self.index)
+
+    @property
+    def product_key(self) -> ProductKey:
+        """``(vehicle, "bathy", index)``: the key of the truth table and the store."""
+        return (self.vehicle, self.product, self.index)
 
     @property
     def n_pings(self) -> int:

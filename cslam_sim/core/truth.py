@@ -1,16 +1,25 @@
 """Ground truth kept beside the products, never inside them.
 
-A product builder records the true anchor pose and the true-pose points of each product it
-closes in a :class:`TruthTable` keyed like the product (``(vehicle, index)``, as the
-submap store keys a mission's products). Only scoring and the experiment hooks read it, so
-nothing the server computes can use truth by accident.
+A product builder records the truth of each product it closes — the true pose of its
+anchor, and whatever else the product's scoring needs (the true-pose points of a submap,
+the objects a landmark lies on, the true pose of each scan-line) — in a
+:class:`TruthTable` keyed like the product: ``(vehicle, product kind, index)``, as the
+submap store keys a mission's products. Two products of one vehicle (a submap and a
+landmark list, say) therefore never collide. Only scoring and the experiment hooks read
+the table, so nothing the server computes can use truth by accident.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import ItemsView, Iterator
+from dataclasses import dataclass, field
 
 import numpy as np
+
+from cslam_sim.core.product import ProductKey
+
+__all__ = ["ProductKey", "ProductTruth", "TruthTable"]
+
 
 
 @dataclass(frozen=True)
@@ -19,30 +28,45 @@ class ProductTruth:
 
     anchor_true: np.ndarray
     """(3,) true pose of the product's anchor."""
-    points_true_world: np.ndarray
-    """(N, 3) the product's points placed with the true poses (float32)."""
+    points_true_world: np.ndarray | None = None
+    """(N, 3) the product's points placed with the true poses (float32), for the products
+    that hold points (a submap)."""
+    extra: dict = field(default_factory=dict)
+    """Product-specific truth for its own scoring (arrays or plain values)."""
 
 
 class TruthTable:
-    """Side table of ground truth, keyed like the products: ``(vehicle, index)``."""
+    """Side table of ground truth, keyed like the products: ``(vehicle, product, index)``."""
 
     def __init__(self) -> None:
-        self._rows: dict[tuple[str, int], ProductTruth] = {}
+        self._rows: dict[ProductKey, ProductTruth] = {}
 
-    def record(self, key: tuple[str, int], truth: ProductTruth) -> None:
-        self._rows[key] = truth
+    def record(self, key: ProductKey, truth: ProductTruth) -> None:
+        self._rows[_key(key)] = truth
 
-    def __getitem__(self, key: tuple[str, int]) -> ProductTruth:
-        return self._rows[key]
+    def __getitem__(self, key: ProductKey) -> ProductTruth:
+        return self._rows[_key(key)]
 
-    def get(self, key: tuple[str, int]) -> ProductTruth | None:
-        return self._rows.get(key)
+    def get(self, key: ProductKey) -> ProductTruth | None:
+        return self._rows.get(_key(key))
 
     def __contains__(self, key: object) -> bool:
-        return key in self._rows
+        try:
+            return _key(key) in self._rows  # type: ignore[arg-type]
+        except (TypeError, ValueError):
+            return False
 
     def __len__(self) -> int:
         return len(self._rows)
 
-    def items(self):  # noqa: ANN201 - a view of (key, ProductTruth) pairs
+    def items(self) -> ItemsView[ProductKey, ProductTruth]:
         return self._rows.items()
+
+    def of_product(self, product: str) -> Iterator[tuple[ProductKey, ProductTruth]]:
+        """The rows of one product kind, in the order they were recorded."""
+        return ((k, v) for k, v in self._rows.items() if k[1] == product)
+
+
+def _key(key: ProductKey) -> ProductKey:
+    vehicle, product, index = key
+    return (str(vehicle), str(product), int(index))

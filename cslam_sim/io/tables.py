@@ -30,7 +30,7 @@ LOOP_CLOSURE_COLUMNS: tuple[str, ...] = (
 )
 PACKET_COLUMNS: tuple[str, ...] = (
     "t_tx_s", "t_rx_s", "src", "dst", "msg_id", "frame_idx", "kind", "bytes", "range_m",
-    "delivered", "cause",
+    "delivered", "cause", "product", "index",
 )
 PACKET_KINDS = ("data", "control")
 PACKET_CAUSES = ("ok", "loss", "out_of_range", "collision", "half_duplex", "crc", "queue_drop")

@@ -213,7 +213,7 @@ class SubmapBuilder:
             anchor_ping=mid,
             meta={"relative_std_m": self.relative_std_m()},
         )
-        self.truth.record(sm.key, ProductTruth(anchor_true=true[mid].copy(),
+        self.truth.record(sm.product_key, ProductTruth(anchor_true=true[mid].copy(),
                                                points_true_world=pts_true.astype(np.float32)))
         self.count += 1
         self._reset()

@@ -209,19 +209,45 @@ def save_run_figures(
     map_title: str = "fused map (estimate)",
     server_error_map: Grid | None = None,
 ) -> list[Path]:
-    """Write the run's figures into ``out_dir`` and return their paths: ``trajectories.png``
-    (needs ``trajs``), ``map.png`` (``fused_map``), ``map_error.png`` (``error_map``),
-    ``consistency_hist.png`` (``consistency_bins``: label → per-bin errors),
-    ``server_map_error.png`` (``error_map`` beside ``server_error_map`` on one colour scale).
+    """Write the run's figures into ``out_dir`` and return their paths:
+    :func:`save_trajectory_figure` (needs ``trajs``) and :func:`save_map_figures`.
     Figures whose inputs are not given are not written."""
+    written: list[Path] = []
+    if trajs is not None:
+        written += save_trajectory_figure(out_dir, terrain_grid, trajs, loop_closures)
+    written += save_map_figures(out_dir, fused_map=fused_map, error_map=error_map,
+                                consistency_bins=consistency_bins, map_title=map_title,
+                                server_error_map=server_error_map)
+    return written
+
+
+def save_trajectory_figure(out_dir: str | Path, terrain_grid: Grid | None, trajs: Mapping[str, Traj],
+                           loop_closures: Sequence[LoopClosure] | None = None) -> list[Path]:
+    """``trajectories.png``: truth, DR and estimate of every vehicle over the seabed."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    fig, ax = _new_figure(7.0, 6.5)
+    plot_trajectories(ax, terrain_grid, trajs, loop_closures, legend=True)
+    ax.set_title("trajectories: truth, DR, estimate")
+    return [_save(fig, out / "trajectories.png")]
+
+
+def save_map_figures(
+    out_dir: str | Path,
+    *,
+    fused_map: Grid | None = None,
+    error_map: Grid | None = None,
+    consistency_bins: Mapping[str, np.ndarray] | None = None,
+    map_title: str = "fused map (estimate)",
+    server_error_map: Grid | None = None,
+) -> list[Path]:
+    """``map.png`` (``fused_map``), ``map_error.png`` (``error_map``),
+    ``consistency_hist.png`` (``consistency_bins``: label → per-bin errors),
+    ``server_map_error.png`` (``error_map`` beside ``server_error_map`` on one colour scale);
+    those whose inputs are given."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
-    if trajs is not None:
-        fig, ax = _new_figure(7.0, 6.5)
-        plot_trajectories(ax, terrain_grid, trajs, loop_closures, legend=True)
-        ax.set_title("trajectories: truth, DR, estimate")
-        written.append(_save(fig, out / "trajectories.png"))
     if fused_map is not None:
         fig, ax = _new_figure()
         image = plot_map(ax, fused_map, map_title)

@@ -15,8 +15,8 @@ class MbesConfig(PluginConfig):
     """Multibeam echosounder: a fan of beams across track, one ping per interval."""
 
     kind: Literal["mbes"] = "mbes"
-    product: ClassVar[str] = "bathy"
-    """The product kind its pings build (``mapping.products.PRODUCTS``)."""
+    products: ClassVar[tuple[str, ...]] = ("bathy",)
+    """The product kinds its pings build (``mapping.products.PRODUCTS``)."""
     ping_rate_hz: float = Field(1.0, gt=0, le=50, description="Ping rate (Hz).")
     beams: int = Field(256, ge=2, le=4096, description="Number of beams per ping.")
     swath_deg: float = Field(120.0, gt=0, lt=180, description="Full across-track swath angle (deg).")

@@ -21,14 +21,12 @@ map. See docs/terrain.md for the world the beams see.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
 
 import numpy as np
 
-from cslam_sim.sensors.base import SENSORS
+from cslam_sim.sensors.base import SENSORS, MbesPing, World
 from cslam_sim.sensors.config import MbesConfig
 from cslam_sim.world.raycast import Cols, first_crossing
-from cslam_sim.world.terrain import Terrain
 
 DepthFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
@@ -36,24 +34,18 @@ DepthFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
 class Mbes:
     """Ray-casting MBES for one vehicle; draws from its own random stream."""
 
-    product = MbesConfig.product
-    """Its pings build bathymetric submaps (``mapping.products``)."""
-
-    def __init__(self, cfg: MbesConfig, seabed_depth: DepthFn, rng: np.random.Generator,
-                 march_steps: int = 16, refine_steps: int = 5, world: Terrain | None = None
-                 ) -> None:
-        """``seabed_depth`` is the true depth query; a ``Terrain``'s bound ``depth`` (or
-        ``world=``) also gives the MBES that terrain's objects and walls, which are then
-        intersected exactly while the march runs on the bare seabed."""
+    def __init__(self, cfg: MbesConfig, world: World | DepthFn, rng: np.random.Generator,
+                 march_steps: int = 16, refine_steps: int = 5) -> None:
+        """``world`` is the true world (a ``World``: the march runs on its bare seabed and
+        its objects and walls are intersected exactly) or, for an analytic seabed, a plain
+        depth function ``depth(x, y)``."""
         self.cfg = cfg
-        self.seabed_depth = seabed_depth
-        if world is None:
-            owner: Any = getattr(seabed_depth, "__self__", None)
-            world = owner if isinstance(owner, Terrain) else None
-        self.scene = world.scene if world is not None else None
-        self._seabed: DepthFn = seabed_depth
-        if world is not None and self.scene is not None:
-            self._seabed = world.seabed_depth  # the march sees the seabed; objects are exact
+        if isinstance(world, World):
+            self.world: World | None = world
+            self._seabed: DepthFn = world.seabed_depth
+        else:
+            self.world = None
+            self._seabed = world
         self.rng = rng
         half = np.deg2rad(cfg.swath_deg) / 2.0
         self.angles = np.linspace(-half, half, cfg.beams)
@@ -65,11 +57,11 @@ class Mbes:
     def rate_hz(self) -> float:
         return float(self.cfg.ping_rate_hz)
 
-    def measure(self, pose: np.ndarray, vehicle_depth_m: float) -> np.ndarray:
+    def measure(self, pose: np.ndarray, vehicle_depth_m: float) -> MbesPing:
         """The ``Sensor`` interface: one ping (see :meth:`ping`)."""
         return self.ping(pose, vehicle_depth_m)
 
-    def measure_many(self, poses: np.ndarray, vehicle_depths_m: np.ndarray) -> list[np.ndarray]:
+    def measure_many(self, poses: np.ndarray, vehicle_depths_m: np.ndarray) -> list[MbesPing]:
         """The ``Sensor`` batch interface: :meth:`pings`."""
         return self.pings(poses, vehicle_depths_m)
 
@@ -153,16 +145,16 @@ class Mbes:
 
         groups = np.repeat(np.arange(n_pings), beams) if n_pings > 1 else None
         s, stop = first_crossing(gap, s_grid, self.refine_steps, groups=groups)
-        if self.scene is not None:
+        if self.world is not None and self.world.has_objects:
             # objects and walls: exact entry points, kept where nearer than the seabed
             dirs = np.stack([ray_sin * ray_px, ray_sin * ray_py, ray_cos], axis=1)
             origins = np.stack([ray_x, ray_y, ray_d], axis=1)
-            t_obj, _, _ = self.scene.intersect(origins, dirs, np.minimum(stop, s_max))
+            t_obj = self.world.object_range(origins, dirs, np.minimum(stop, s_max))
             s = np.where(t_obj < np.where(np.isfinite(s), s, np.inf), t_obj, s)
         return s.reshape(n_pings, beams)
 
 
 @SENSORS.register("mbes", config=MbesConfig)
-def build_mbes(cfg: MbesConfig, world, rng: np.random.Generator) -> Mbes:
-    """``SENSORS`` factory of the multibeam echosounder (the world's objects and walls too)."""
-    return Mbes(cfg, world.depth, rng, world=world if isinstance(world, Terrain) else None)
+def build_mbes(cfg: MbesConfig, world: World, rng: np.random.Generator) -> Mbes:
+    """``SENSORS`` factory of the multibeam echosounder."""
+    return Mbes(cfg, world, rng)

@@ -1,11 +1,12 @@
 """Clients and the whole CSLAM pipeline of a mission (docs/architecture.md).
 
-Each vehicle's ``Client`` takes the products its vehicle closes, codes them with the
-scenario's codec into the product's network message (for a submap: navigation header +
-codec bytes) and queues it on its modem for the server (or broadcasts it). The server
-vehicle hands its own submaps to its server directly, uncompressed: only what crosses the
-channel is coded. The server processes a message at the simulated time the network
-rebuilt it.
+Each vehicle's ``Client`` takes the products its vehicle closes and dispatches them by
+their kind (``PRODUCTS``): a kind that stays on board is left there; any other is coded
+into its network message by its kind (for a submap: navigation header + the scenario
+codec's bytes; a kind without a grid brings its own encoding) and queued on the modem for
+the server (or broadcast). The server vehicle hands its own products to its server
+uncompressed, through the same ingest: only what crosses the channel is coded. The server
+processes a message at the simulated time the network rebuilt it.
 
 Wall-clock costs are charged to the ping during which they happen, for the real-time
 ratio: encoding to the client's ping that closed the submap, server processing to the
@@ -27,9 +28,9 @@ import numpy as np
 from cslam_sim.codecs.base import CodecContext
 from cslam_sim.codecs.config import build_codec, codec_label
 from cslam_sim.comms import Network
-from cslam_sim.core.submap import Submap
+from cslam_sim.core.product import Product
 from cslam_sim.mapping.bow import vocabulary_sha256
-from cslam_sim.mapping.products.bathy import encode_message
+from cslam_sim.mapping.products import PRODUCTS, MessageContext
 from cslam_sim.mapping.products.navheader import NAV_HEADER_BYTES
 from cslam_sim.mapping.store import (
     META_BOW_VOCABULARY,
@@ -73,26 +74,30 @@ class Client:
         self.name = name
         self.index = index
         self.ctx = CodecContext()
-        self.bytes_sent: list[int] = []
+        self.bytes_sent: list[tuple[str, int]] = []
+        """``(product kind, message bytes)`` of every message offered."""
 
-    def on_product(self, sm: object) -> None:
-        if not isinstance(sm, Submap) or sm.vehicle != self.name:
+    def on_product(self, product: Product) -> None:
+        if product.vehicle != self.name:
             return
+        kind = PRODUCTS.get(product.product)
+        if kind.onboard_only:
+            return  # stays on the vehicle
         p = self.pipeline
-        t_anchor = float(sm.ping_times_s[sm.anchor_ping])
         if self.name in p.servers:
-            # a vehicle fuses its own submaps uncompressed: only what crosses the channel is coded
-            srv = p.servers[self.name]
-            p.charge(self.name, srv.receive_grid(self.name, sm.index, t_anchor, sm.anchor_dr, sm.anchor_cov,
-                                                 sm.grid, float(p.mission.env.now)), "server")
+            # a vehicle fuses its own products uncompressed: only what crosses the channel is coded
+            p.charge(self.name, p.servers[self.name].receive_own(product, self.index, float(p.mission.env.now)),
+                     "server")
         if self.name != p.server_name or p.each_vehicle_slam:
             w0 = time.perf_counter()
-            message = encode_message(sm, p.codec, self.ctx, self.index)
+            message = kind.encode(product, MessageContext(p.codec if kind.codec_inputs else None, self.ctx,
+                                                          self.index))
             p.charge(self.name, time.perf_counter() - w0, "encode")
-            self.bytes_sent.append(len(message))
+            self.bytes_sent.append((kind.name, len(message)))
             broadcast = p.scenario.server.broadcast or p.each_vehicle_slam
             dst = None if broadcast else p.server_name
-            p.network.send(self.name, dst, message, kind="data", droppable_map=True)
+            p.network.send(self.name, dst, message, kind="data", droppable_map=True,
+                           tag=(kind.name, int(product.index)))
 
 
 class CslamPipeline:
@@ -152,7 +157,7 @@ class CslamPipeline:
         self.stage[stage] += wall_s
 
     def deliver(self, vehicle: str, message: bytes) -> None:
-        """Hand a submap message to ``vehicle``'s SLAM solution (the server's, or its own)."""
+        """Hand a product message to ``vehicle``'s SLAM solution (the server's, or its own)."""
         wall = self.servers[vehicle].receive_message(message, float(self.mission.env.now))
         self.charge(vehicle, wall, "server")
 
@@ -178,10 +183,16 @@ class CslamPipeline:
 
     def packet_metrics(self) -> dict:
         out = dict(self.network.summary())
-        sizes = [b for c in self.clients.values() for b in c.bytes_sent]
-        out["submap_message_bytes_mean"] = float(np.mean(sizes)) if sizes else None
+        sent = [s for c in self.clients.values() for s in c.bytes_sent]
+        grid_sizes = [n for kind, n in sent if PRODUCTS.get(kind).codec_inputs]
+        out["submap_message_bytes_mean"] = float(np.mean(grid_sizes)) if grid_sizes else None
         out["nav_header_bytes"] = NAV_HEADER_BYTES
         out["submaps_fused"] = len(self.server.own_entries())
+        by_kind: dict[str, list[int]] = {}
+        for kind, n in sent:
+            by_kind.setdefault(kind, []).append(n)
+        out["message_bytes_mean_by_product"] = {k: float(np.mean(v)) for k, v in sorted(by_kind.items())}
+        out["undecodable"] = self.server.decode_failures
         return out
 
     def ping_extra_wall(self) -> dict[str, np.ndarray]:

@@ -3,7 +3,7 @@
 ``Mission`` owns the SimPy environment, the terrain, each vehicle's precomputed true and
 dead-reckoned track (one step per ``1 / dr.rate_hz`` seconds) and its sensors (the
 ``SENSORS`` registry), each measuring at its own rate from the true pose; every sensor
-feeds the product builder of its product kind (``PRODUCTS``), projected with the DR pose
+feeds one builder per product kind it declares (``PRODUCTS``), projected with the DR pose
 at the measurement time. Closed products are published on ``Mission.product_events``;
 later parts (clients, modems, the server) subscribe to it without touching the vehicle
 code. ``Mission.position(name, t)`` gives any vehicle's true position at any time (the
@@ -36,12 +36,14 @@ from typing import Any
 import numpy as np
 import simpy
 
+from cslam_sim.core.product import Product, product_key
 from cslam_sim.core.rng import RngStreams
 from cslam_sim.core.submap import Submap
 from cslam_sim.core.truth import TruthTable
-from cslam_sim.mapping.products import PRODUCTS, ProductBuilder
+from cslam_sim.mapping.products import PRODUCTS, BuildContext, ProductBuilder
 from cslam_sim.scenario import Scenario
 from cslam_sim.sensors import SENSORS, Sensor
+from cslam_sim.sensors.base import sensor_products
 from cslam_sim.world.terrain import Terrain, build_terrain, resolve_paths
 from cslam_sim.world.vehicles import VehicleTrack, build_track
 
@@ -50,12 +52,12 @@ class ProductEvents:
     """Publish/subscribe of closed products (called at the simulated closing time)."""
 
     def __init__(self) -> None:
-        self._subscribers: list[Callable[[Any], None]] = []
+        self._subscribers: list[Callable[[Product], None]] = []
 
-    def subscribe(self, callback: Callable[[Any], None]) -> None:
+    def subscribe(self, callback: Callable[[Product], None]) -> None:
         self._subscribers.append(callback)
 
-    def publish(self, product: Any) -> None:
+    def publish(self, product: Product) -> None:
         for cb in self._subscribers:
             cb(product)
 
@@ -73,12 +75,12 @@ class PingLog:
 
 @dataclass
 class SensorSlot:
-    """One sensor of one vehicle with the product builder it feeds."""
+    """One sensor of one vehicle with the builder of each product kind it feeds."""
 
     vehicle: str
     kind: str
     sensor: Sensor
-    builder: ProductBuilder
+    builders: tuple[ProductBuilder, ...]
 
 
 def sensor_stream_name(vehicle: str, kind: str, nth: int) -> str:
@@ -90,24 +92,24 @@ def sensor_stream_name(vehicle: str, kind: str, nth: int) -> str:
 @dataclass(frozen=True)
 class Measured:
     """One measurement of a sensor as sensed: its time, the wall seconds its sensing and
-    product building took, and the product it closed (or None)."""
+    product building took, and the products it closed (one per builder at most)."""
 
     t_s: float
     wall_s: float
-    product: Any
+    products: tuple[Product, ...]
 
 
 @dataclass(frozen=True)
 class Sensed:
     """Everything a mission's sensing produced, ready to be replayed: the seabed, the
     tracks, each sensor's measurements in order (``slots``, as ``Mission.sensors``), the
-    product each builder closed at the end (``finals``) and the builders' ground truth of
+    products its builders closed at the end (``finals``) and the builders' ground truth of
     every product they closed."""
 
     terrain: Terrain
     tracks: dict[str, VehicleTrack]
     slots: tuple[tuple[Measured, ...], ...]
-    finals: tuple[Any, ...]
+    finals: tuple[tuple[Product, ...], ...]
     truth: TruthTable
 
 
@@ -192,8 +194,8 @@ class Mission:
         """Ground truth of every closed product (scoring only)."""
         self.tracks: dict[str, VehicleTrack] = {}
         self.sensors: list[SensorSlot] = []
-        self.submaps: list[Submap] = []
-        """The closed bathymetric submaps of every vehicle, in closing order."""
+        self.products: list[Product] = []
+        """Every vehicle's closed products of every kind, in publishing order."""
         self.pings: dict[str, PingLog] = {}
         self.stage_wall_s: dict[str, float] = {"sensing": 0.0, "submapping": 0.0}
         self._sensing_truth = TruthTable()  # the builders' truth of every product they close
@@ -211,8 +213,9 @@ class Mission:
                 seen[cfg.kind] = nth + 1
                 sensor = SENSORS.get(cfg.kind)(cfg, self.terrain,
                                                self.streams.get(sensor_stream_name(vc.name, cfg.kind, nth)))
-                builder = PRODUCTS.get(sensor.product).builder(vc.name, scenario, vc, self._sensing_truth)
-                self.sensors.append(SensorSlot(vc.name, cfg.kind, sensor, builder))
+                ctx = BuildContext(vc.name, cfg, scenario.submaps, vc.dr, self._sensing_truth)
+                builders = tuple(PRODUCTS.get(kind).builder(ctx) for kind in sensor_products(cfg))
+                self.sensors.append(SensorSlot(vc.name, cfg.kind, sensor, builders))
         self.product_events.subscribe(self._collect)
         for k in range(len(self.sensors)):
             self.env.process(self.survey(k))
@@ -226,9 +229,18 @@ class Mission:
     def vehicle_names(self) -> list[str]:
         return list(self.tracks)
 
-    def _collect(self, product: Any) -> None:
-        if isinstance(product, Submap):
-            self.submaps.append(product)
+    def _collect(self, product: Product) -> None:
+        self.products.append(product)
+
+    def products_of(self, kind: str) -> list:
+        """The closed products of one kind, in publishing order."""
+        return [p for p in self.products if p.product == kind]
+
+    @property
+    def submaps(self) -> list[Submap]:
+        """The closed bathymetric submaps of every vehicle, in closing order (the MBES's
+        products: ``products_of("bathy")``)."""
+        return self.products_of("bathy")
 
     # -- sensing ---------------------------------------------------------------------
     def sense(self) -> Sensed:
@@ -252,9 +264,9 @@ class Mission:
         self.sensed = sensed
         return sensed
 
-    def _sense_slot(self, slot: SensorSlot) -> tuple[tuple[Measured, ...], Any]:
+    def _sense_slot(self, slot: SensorSlot) -> tuple[tuple[Measured, ...], tuple[Product, ...]]:
         """One sensor's measurements from the true pose at each measurement time, each
-        added with the DR pose of that time to the product being built."""
+        added with the DR pose of that time to every product being built from it."""
         track = self.tracks[slot.vehicle]
         dt = 1.0 / slot.sensor.rate_hz
         states = track.states_at(measurement_times(track, slot.sensor.rate_hz))
@@ -273,11 +285,13 @@ class Mission:
             sense_s = block_s / len(block)  # each measurement's share
             for (t, true, dr, cov, _), measurement in zip(block, measurements):
                 w1 = time.perf_counter()
-                product = slot.builder.add(t, dr, true, cov, measurement, dt)
+                closed = tuple(p for p in (b.add(t, dr, true, cov, measurement, dt) for b in slot.builders)
+                               if p is not None)
                 w2 = time.perf_counter()
                 self.stage_wall_s["submapping"] += w2 - w1
-                out.append(Measured(float(t), sense_s + w2 - w1, product))
-        return tuple(out), slot.builder.finish(final=True)
+                out.append(Measured(float(t), sense_s + w2 - w1, closed))
+        finals = tuple(p for p in (b.finish(final=True) for b in slot.builders) if p is not None)
+        return tuple(out), finals
 
     # -- processes -------------------------------------------------------------------
     def survey(self, k: int):
@@ -294,16 +308,16 @@ class Mission:
             log.t_s.append(m.t_s)
             log.wall_s.append(m.wall_s)
             log.interval_s.append(dt)
-            if m.product is not None:
-                self._publish(m.product)
-        if sensed.finals[k] is not None:
-            self._publish(sensed.finals[k])
+            for product in m.products:
+                self._publish(product)
+        for product in sensed.finals[k]:
+            self._publish(product)
 
-    def _publish(self, product: Any) -> None:
+    def _publish(self, product: Product) -> None:
         # its truth (if its builder keeps one) enters the mission's table when it is
         # published, as it did when it closed
-        key = getattr(product, "key", None)
-        truth = self.sensed.truth.get(key) if key is not None else None
+        key = product_key(product)
+        truth = self.sensed.truth.get(key)
         if truth is not None:
             self.truth.record(key, truth)
         self.product_events.publish(product)

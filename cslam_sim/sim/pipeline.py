@@ -19,7 +19,7 @@ from cslam_sim.sim.engine import Mission
 from cslam_sim.slam.server import ClosureHook, Server
 
 NO_PACKETS = {"offered": 0, "delivered": 0, "lost": 0, "bytes_delivered": 0, "latency_s": None,
-              "frames_sent": 0, "frames_delivered": 0, "energy_j": 0.0}
+              "frames_sent": 0, "frames_delivered": 0, "energy_j": 0.0, "undecodable": 0}
 
 
 class Pipeline(Protocol):

@@ -22,19 +22,18 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
+from scipy.ndimage import gaussian_filter
 
 from cslam_sim.core import se2
 from cslam_sim.core.grid import Grid
 from cslam_sim.mapping.bow import ShapeBowIndex
-from cslam_sim.mapping.postings import Postings, SqlitePostings
-from scipy.ndimage import gaussian_filter
-
 from cslam_sim.mapping.features import (
     FeatureConfig,
     Features,
     extract_features,
     knn_correspondences,
 )
+from cslam_sim.mapping.postings import Postings, SqlitePostings
 from cslam_sim.slam.config import FRONTENDS, FrontendConfig
 from cslam_sim.slam.ga import GaConfig, register_ga
 from cslam_sim.slam.hypotheses import oriented_poses, rank_hypotheses
@@ -72,6 +71,8 @@ class MapEntry:
     """The grid's ``(width_m, height_m)``, kept when evicted."""
     on_access: Callable[["MapEntry"], None] | None = None
     """Called whenever the grid is used (the server's LRU bookkeeping)."""
+    product: str = "bathy"
+    """The grid product kind it holds."""
 
     def __post_init__(self) -> None:
         if self._grid is not None:
@@ -104,6 +105,17 @@ class MapEntry:
         self.features = None
         self.cache.clear()
 
+    def cell_points(self) -> np.ndarray:
+        """Valid grid cells as points ``[x, y, depth]`` (for ICP; dropped with the grid on
+        eviction)."""
+        if "points" not in self.cache:
+            grid = self.grid
+            xs, ys = grid.cell_centers()
+            xx, yy = np.meshgrid(xs, ys)
+            ok = grid.valid
+            self.cache["points"] = np.column_stack([xx[ok], yy[ok], grid.z[ok]])
+        return self.cache["points"]
+
     @property
     def width_m(self) -> float:
         return self.size_m[0]
@@ -123,15 +135,6 @@ class FrontendView:
     """Current estimate of a stored submap's anchor (DR until first optimised)."""
     rng: Callable[[str], np.random.Generator]
     """The front-end's random stream by name (e.g. ``"frontend/ga"``)."""
-
-    def cell_points(self) -> np.ndarray:
-        """Valid grid cells as points ``[x, y, depth]`` (for ICP)."""
-        if "points" not in self.cache:
-            xs, ys = self.grid.cell_centers()
-            xx, yy = np.meshgrid(xs, ys)
-            ok = self.grid.valid
-            self.cache["points"] = np.column_stack([xx[ok], yy[ok], self.grid.z[ok]])
-        return self.cache["points"]
 
 
 @dataclass

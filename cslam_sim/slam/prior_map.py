@@ -47,7 +47,7 @@ class PriorSubmap:
     """Its stored covariance."""
     bow: dict[int, float] | None
     """The stored BoW histogram when made with this vocabulary, else ``None``."""
-    store_key: tuple[str, str, int]
+    store_key: tuple[str, str, str, int]
 
     @property
     def key(self) -> tuple[str, int]:
@@ -82,14 +82,14 @@ def read_prior_maps(paths: list[str], this_mission: str) -> PriorMap:
         try:
             same_words = store.get_meta(META_BOW_VOCABULARY) == vocab
             out.seabeds[str(path)] = store.get_meta(META_TERRAIN)
-            by_store: dict[tuple[str, str, int], tuple[str, int]] = {}
+            by_store: dict[tuple, tuple[str, int]] = {}
             for mission in store.missions():
                 if mission == this_mission:
                     raise ConfigError("server.prior_map", f"{path}: holds this very mission ({mission!r})")
                 anchors = store.anchors(mission)
                 for store_key in store.keys(mission):
                     sm = store.get(store_key)
-                    if sm.product != "bathy":
+                    if not sm.has_depth_grid:  # landmarks, scans, mosaics: no depth to close loops on
                         continue
                     pose, cov, _version = anchors[store_key]
                     prior = PriorSubmap(f"{mission}/{sm.vehicle}", sm.idx, sm.grid, float(sm.t_anchor_s),

@@ -1,12 +1,19 @@
 """The server vehicle (ID(O) paper §VII, Fig. 7; docs/backend.md, docs/registration.md).
 
-On each submap — its own, or one rebuilt by the network from a client's message — the
-server decodes the grid (only from the bytes that crossed the channel), adds the submap's
-anchor node to the pose graph with odometry from the previous *received* submap of that
-vehicle (``DR_j ⊖ DR_i`` from the navigation headers, covariance from the DR model over
-the elapsed interval), asks the front-end for candidates, registers and verifies them,
-adds accepted loop closures and re-optimises with GNC-TLS. Node 0 of every vehicle is
-its known initial pose (GNSS at the surface), with a tight prior.
+Every product reaches the server one way: a message rebuilt by the network from a
+client's bytes is decoded by its product kind (the navigation header's first byte names
+the kind; ``PRODUCTS``), the server vehicle's own products are handed over uncompressed
+(:meth:`Server.receive_own`), and both go through the kind's ``ingest``, which works
+through the :class:`Server`'s narrow ``IngestView`` (``mapping.products.base``): a pose
+node for the product's anchor in its vehicle's chain, with odometry from that vehicle's
+previous *received* product (``DR_j ⊖ DR_i`` from the navigation headers, covariance from
+the DR model over the elapsed interval); for a grid product (a bathymetric submap) the
+grid in the server's map, the front-end's candidates registered and verified, accepted
+loop closures added and the graph re-optimised with GNC-TLS; landmark and scan-line nodes
+and their factors for the products that have them; and the store row. Node 0 of every
+vehicle is its known initial pose (GNSS at the surface), with a tight prior. A message
+whose product kind is unknown, or whose bytes do not decode, is counted (``undecodable``)
+and dropped with a warning — never decoded as another kind.
 
 The server sees only bytes and navigation headers — never the mission or its truth. The
 front-end gets a narrow :class:`~cslam_sim.slam.loop_closure.FrontendView`; experiments
@@ -19,6 +26,7 @@ from __future__ import annotations
 import bisect
 import contextlib
 import time
+import warnings
 from collections import OrderedDict
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -27,9 +35,11 @@ import numpy as np
 
 from cslam_sim.codecs.base import CodecContext
 from cslam_sim.core import se2
+from cslam_sim.core.product import ProductKey
 from cslam_sim.core.rng import RngStreams
 from cslam_sim.errors import DecodeError
-from cslam_sim.mapping.products.bathy import decode_message
+from cslam_sim.mapping.products import PRODUCTS, MessageContext, Received, kind_of_wire_id
+from cslam_sim.mapping.products.navheader import NavHeader, product_type_of
 from cslam_sim.mapping.store import Constraint, MemoryStore, StoredSubmap, SubmapStore
 from cslam_sim.slam.backend import PoseGraph
 from cslam_sim.slam.config import ServerConfig
@@ -38,6 +48,17 @@ from cslam_sim.slam.prior_map import PRIOR_KEY_CHARS, PriorMap, read_prior_maps
 from cslam_sim.slam.trajectory import interpolate_trajectory
 from cslam_sim.slam.verify import relative_pose_covariance
 from cslam_sim.world.dr import relative_dr_covariance
+
+
+@dataclass(frozen=True)
+class Anchor:
+    """A product's anchor node in its vehicle's chain, from its navigation header."""
+
+    node: int
+    t_anchor_s: float
+    anchor_dr: np.ndarray
+    anchor_cov: np.ndarray
+
 
 PRIOR_COV = np.diag([0.5**2, 0.5**2, np.deg2rad(0.5) ** 2])
 """Initial pose prior: GNSS fix and compass at the surface."""
@@ -63,7 +84,8 @@ the measurement to use and may refuse the attempt (``attempt.accepted = False``)
 
 
 class Server:
-    """Receives submaps, detects loop closures and keeps the fused pose graph."""
+    """Receives products, detects loop closures and keeps the fused pose graph; the
+    ``IngestView`` a product kind's ingest works through."""
 
     def __init__(self, cfg: ServerConfig, codec, vehicles: list[str], start_poses: dict[str, np.ndarray],
                  start_times: dict[str, float], noise_levels: dict[str, float], streams: RngStreams,
@@ -73,17 +95,19 @@ class Server:
         self.owner = owner
         self.closure_hook = closure_hook
         self.store: SubmapStore = store if store is not None else MemoryStore()
-        """Every submap the server holds, by key and footprint (docs/store.md)."""
+        """Every product the server holds, by key and footprint (docs/store.md)."""
         self.mission = mission
         """This mission's name in the store."""
         self.codec_label = codec_label or str(getattr(codec, "label", "") or "unknown")
         """Label of the payloads' codec in the store."""
         self._stored: set[tuple[str, int]] = set()
-        """This mission's entries already written to the store."""
+        """This mission's grid entries already written to the store."""
+        self._stored_products: set[ProductKey] = set()
+        """This mission's products already written to the store."""
         self._lru: OrderedDict[tuple[str, int], MapEntry] = OrderedDict()
         """Entries whose grid is in memory, least recently used first (``cache_submaps``)."""
-        self.prior_keys: dict[tuple[str, int], tuple[str, str, int]] = {}
-        """Entries loaded from prior maps -> their store key ``(mission, vehicle, idx)``."""
+        self.prior_keys: dict[tuple[str, int], tuple] = {}
+        """Entries loaded from prior maps -> their store key."""
         self._prior_chars: dict[str, str] = {}
         """Prior vehicle (``mission/vehicle``) -> its key character in the graph."""
         self.codec = codec
@@ -96,19 +120,36 @@ class Server:
         # a server bounding its grid cache keeps its BoW posting lists on disk too
         self.frontend = make_frontend(self.cfg.frontend, index_on_disk=self.cfg.cache_submaps is not None)
         self.entries: dict[tuple[str, int], MapEntry] = {}
+        """The grids of the server's map (this mission's bathymetric submaps and the prior
+        maps'), keyed ``(vehicle, index)``: what the front-end closes loops on."""
+        self.anchors: dict[ProductKey, Anchor] = {}
+        """This mission's products with an anchor node, in the order they were ingested."""
+        self._node_key: dict[tuple[str, int], ProductKey] = {}
         self.last: dict[str, tuple[int, np.ndarray, float]] = {}
         self.records: list[LoopClosureRecord] = []
         self.decode_failures = 0
+        """Messages whose bytes did not decode, or whose product kind is unknown."""
+        self.unknown_products: dict[int, int] = {}
+        """Messages of an unknown product type, by type."""
         self.optimizations = 0
         self.wall: dict[str, float] = {"decode": 0.0, "frontend": 0.0, "backend": 0.0}
         self.cpu_s = 0.0
-        """Process CPU seconds spent receiving submaps (decode, front-end, back-end, store):
+        """Process CPU seconds spent receiving products (decode, front-end, back-end, store):
         the server's compute cost, unlike the wall times not inflated by other processes."""
         self._receiving = False
         self.frontend_wall_per_submap: list[tuple[float, float]] = []
         self._estimate: dict[tuple[str, int], np.ndarray] = {}
         self._estimated_indices: dict[str, list[int]] = {}
         """Per vehicle, the sorted submap indices that have an optimised estimate."""
+        self._anchor_estimate: dict[ProductKey, np.ndarray] = {}
+        """The optimised anchor of every product without a grid entry."""
+        self._ingested: list[str] = []
+        """Product kinds ingested so far, in first-ingest order (their hooks run in it)."""
+        self._state: dict[str, dict] = {}
+        self._landmarks = 0
+        self._in_hooks = False
+        self.t_s = 0.0
+        """Simulated time of the delivery being ingested."""
         for k, name in enumerate(self.vehicles):
             self.graph.add_vehicle(name, KEY_CHARS[k], start_poses[name], PRIOR_COV)
             self.last[name] = (0, np.asarray(start_poses[name], dtype=float), float(start_times[name]))
@@ -146,9 +187,18 @@ class Server:
 
     # -- receiving ---------------------------------------------------------------------
     def receive_message(self, message: bytes, t_s: float) -> float:
-        """Process one submap message; returns the wall time it took (s)."""
+        """Process one product message; returns the wall time it took (s)."""
         with self._cpu_timer():
             return self._receive_message(message, t_s)
+
+    def receive_own(self, product, vehicle_index: int, t_s: float) -> float:  # noqa: ANN001 - any Product
+        """Ingest one of the server vehicle's own products, uncompressed (the same ingest as
+        a received one); returns the wall time it took (s)."""
+        with self._cpu_timer():
+            w0 = time.perf_counter()
+            kind = PRODUCTS.get(product.product)
+            self._ingest(kind, kind.own(product, vehicle_index), product.vehicle, t_s)
+            return time.perf_counter() - w0
 
     @contextlib.contextmanager
     def _cpu_timer(self) -> Iterator[None]:
@@ -167,45 +217,119 @@ class Server:
     def _receive_message(self, message: bytes, t_s: float) -> float:
         w0 = time.perf_counter()
         try:
-            nav, payload, grid = decode_message(message, self.codec, self.ctx)
-            if nav.vehicle_index >= len(self.vehicles):
-                raise DecodeError(f"unknown vehicle index {nav.vehicle_index}")
+            wire_id = product_type_of(message)
+            kind = kind_of_wire_id(wire_id)
+            if kind is None:
+                self.unknown_products[wire_id] = self.unknown_products.get(wire_id, 0) + 1
+                warnings.warn(f"server {self.owner}: dropped a message of unknown product type {wire_id} "
+                              "(counted in packets.undecodable; no registered product kind has that wire id)",
+                              stacklevel=2)
+                raise DecodeError(f"unknown product type {wire_id}")
+            rx = kind.decode(message, self._message_context(kind))
+            if rx.nav.vehicle_index >= len(self.vehicles):
+                raise DecodeError(f"unknown vehicle index {rx.nav.vehicle_index}")
         except DecodeError:
             self.decode_failures += 1
             return time.perf_counter() - w0
         self.wall["decode"] += time.perf_counter() - w0
-        vehicle = self.vehicles[nav.vehicle_index]
-        self.receive_grid(vehicle, nav.submap_index, nav.t_anchor_s, nav.anchor_dr, nav.anchor_cov, grid, t_s,
-                          payload=payload)
+        self._ingest(kind, rx, self.vehicles[rx.nav.vehicle_index], t_s)
         return time.perf_counter() - w0
 
-    def receive_grid(self, vehicle: str, index: int, t_anchor_s: float, anchor_dr: np.ndarray,
-                     anchor_cov: np.ndarray, grid, t_s: float, payload: bytes | None = None) -> float:
-        """Fuse one submap grid (a decoded message, or the owner's own uncompressed
-        submap); returns the wall time it took (s)."""
-        with self._cpu_timer():
-            return self._receive_grid(vehicle, index, t_anchor_s, anchor_dr, anchor_cov, grid, t_s, payload)
+    def _message_context(self, kind) -> MessageContext:  # noqa: ANN001 - a ProductKind
+        return MessageContext(self.codec if kind.codec_inputs else None, self.ctx)
 
-    def _receive_grid(self, vehicle: str, index: int, t_anchor_s: float, anchor_dr: np.ndarray,
-                      anchor_cov: np.ndarray, grid, t_s: float, payload: bytes | None) -> float:  # noqa: ANN001
-        w0 = time.perf_counter()
-        key = (vehicle, index)
-        if key in self.entries:  # a duplicate (e.g. broadcast echo): ignore
-            return time.perf_counter() - w0
-        entry = MapEntry(key, index + 1, grid, np.asarray(anchor_dr, dtype=float),
-                         np.asarray(anchor_cov, dtype=float), float(t_anchor_s))
-        self._hold(entry, (self.mission, vehicle, index))
-        self._add_node(entry)
-        bow = self._close_loops(entry, t_s)
-        self.store.put(StoredSubmap(
-            mission=self.mission, vehicle=vehicle, idx=index, product="bathy",
-            codec=self.codec_label if payload is not None else "raw", payload=payload, grid=grid,
-            t_anchor_s=float(t_anchor_s), anchor_dr=entry.anchor_dr, anchor_dr_cov=entry.anchor_cov,
-            anchor=self.current_anchor(entry), anchor_cov=entry.anchor_cov, bow=bow,
-            extra={"node": entry.node}))
-        self._stored.add(key)
-        self._enforce_cache()
-        return time.perf_counter() - w0
+    def _ingest(self, kind, rx: Received, vehicle: str, t_s: float) -> None:  # noqa: ANN001 - a ProductKind
+        self.t_s = float(t_s)
+        if kind.name not in self._ingested:
+            self._ingested.append(kind.name)
+        kind.ingest(rx, vehicle, self)
+
+    # -- the ingest view (``mapping.products.base.IngestView``) ------------------------
+    def add_anchor(self, vehicle: str, product: str, index: int, nav: NavHeader) -> int | None:
+        key = (vehicle, product, int(index))
+        if key in self.anchors:
+            return None
+        node = PRODUCTS.get(product).node_offset + int(index) + 1
+        anchor = Anchor(node, float(nav.t_anchor_s), np.asarray(nav.anchor_dr, dtype=float),
+                        np.asarray(nav.anchor_cov, dtype=float))
+        self.anchors[key] = anchor
+        self._node_key[(vehicle, node)] = key
+        self._add_node(vehicle, anchor)
+        return node
+
+    def estimate(self, vehicle: str, product: str, index: int) -> np.ndarray:
+        entry = self.entries.get((vehicle, int(index)))
+        if entry is not None and entry.product == product:
+            return self.current_anchor(entry)
+        key = (vehicle, product, int(index))
+        est = self._anchor_estimate.get(key)
+        return est if est is not None else self._predict_anchor(vehicle, self.anchors[key])
+
+    def _predict_anchor(self, vehicle: str, anchor: Anchor) -> np.ndarray:
+        """A product's DR anchor moved by the correction of its vehicle's latest optimised
+        anchor (any product) before it in time."""
+        best = None
+        for key, other in self.anchors.items():
+            if key[0] != vehicle or other.t_anchor_s > anchor.t_anchor_s or other is anchor:
+                continue
+            est = self._anchor_estimate.get(key)
+            if est is None and (vehicle, key[2]) in self._estimate and key[1] == "bathy":
+                est = self._estimate[(vehicle, key[2])]
+            if est is not None and (best is None or other.t_anchor_s >= best[0].t_anchor_s):
+                best = (other, est)
+        if best is None:
+            return anchor.anchor_dr
+        corr = se2.compose(best[1], se2.inverse(best[0].anchor_dr))
+        return se2.compose(corr, anchor.anchor_dr)
+
+    def hold_grid(self, vehicle: str, index: int, node: int, grid, nav: NavHeader) -> MapEntry:  # noqa: ANN001
+        key = (vehicle, int(index))
+        product = self._node_key[(vehicle, node)][1]
+        entry = MapEntry(key, node, grid, np.asarray(nav.anchor_dr, dtype=float),
+                         np.asarray(nav.anchor_cov, dtype=float), float(nav.t_anchor_s), product=product)
+        self._hold(entry, (self.mission, vehicle, product, int(index)))
+        return entry
+
+    def close_loops(self, entry: MapEntry) -> dict[int, float] | None:
+        return self._close_loops(entry, self.t_s)
+
+    def add_landmark(self, xy_world: np.ndarray) -> int:
+        landmark = self._landmarks
+        self._landmarks += 1
+        self.graph.add_landmark(landmark, xy_world)
+        return landmark
+
+    def add_landmark_observation(self, node, landmark: int, xy: np.ndarray, cov: np.ndarray,  # noqa: ANN001
+                                 known_inlier: bool = False) -> int:
+        return self.graph.add_landmark_observation(node, landmark, xy, cov, known_inlier)
+
+    def add_scanline(self, vehicle: str, index: int, initial: np.ndarray):  # noqa: ANN201 - a NodeLabel
+        return self.graph.add_scanline(vehicle, index, initial)
+
+    def add_between(self, a, b, delta: np.ndarray, cov: np.ndarray, known_inlier: bool = True) -> int:  # noqa: ANN001
+        return self.graph.add_pose_between(a, b, delta, cov, known_inlier)
+
+    def node(self, vehicle: str, index: int) -> tuple[str, int]:
+        return (vehicle, int(index))
+
+    def pose(self, node) -> np.ndarray:  # noqa: ANN001 - a NodeLabel
+        return self.graph.estimate(node)
+
+    def landmark(self, landmark: int) -> np.ndarray:
+        return self.graph.estimate(int(landmark))
+
+    def state(self, product: str) -> dict:
+        return self._state.setdefault(product, {})
+
+    def put_product(self, sm: StoredSubmap) -> None:
+        """The view's ``store``: one product row (and for a held grid, its eviction is
+        allowed from now on)."""
+        self.store.put(sm)
+        self._stored_products.add((sm.vehicle, sm.product, int(sm.idx)))
+        entry = self.entries.get((sm.vehicle, int(sm.idx)))
+        if sm.grid is not None and entry is not None and entry.product == sm.product:
+            self._stored.add(entry.key)
+            self._enforce_cache()
 
     # -- prior maps ----------------------------------------------------------------------
     def _add_prior_map(self, prior: PriorMap) -> None:
@@ -228,7 +352,7 @@ class Server:
                                          self.entries[key].anchor_cov)
 
     # -- the grid cache ------------------------------------------------------------------
-    def _hold(self, entry: MapEntry, store_key: tuple[str, str, int] | None) -> None:
+    def _hold(self, entry: MapEntry, store_key: tuple | None) -> None:
         """Keep ``entry`` in the server's map. With a ``store_key`` its grid may be evicted
         and reloads from the store; without one (a prior map's) it stays in memory."""
         self.entries[entry.key] = entry
@@ -264,21 +388,20 @@ class Server:
         """How many decoded grids are in memory now."""
         return sum(1 for e in self.entries.values() if e.in_memory)
 
-    def _add_node(self, entry: MapEntry) -> None:
+    def _add_node(self, veh: str, anchor: Anchor) -> None:
         w0 = time.perf_counter()
-        veh = entry.vehicle
         prev_node, prev_dr, prev_t = self.last[veh]
-        self.graph.add_node(veh, entry.node, entry.anchor_dr)
-        delta = se2.between(prev_dr, entry.anchor_dr)
+        self.graph.add_node(veh, anchor.node, anchor.anchor_dr)
+        delta = se2.between(prev_dr, anchor.anchor_dr)
         if prev_node == 0:
             # from the known start: the header's cumulative DR covariance, in the start frame
             rot = np.eye(3)
             rot[:2, :2] = se2.rot2(prev_dr[2]).T
-            cov = rot @ entry.anchor_cov @ rot.T + np.diag([1e-4, 1e-4, 1e-8])
+            cov = rot @ anchor.anchor_cov @ rot.T + np.diag([1e-4, 1e-4, 1e-8])
         else:
-            cov = relative_dr_covariance(delta, max(entry.t_anchor_s - prev_t, 1.0), self.noise[veh])
-        self.graph.add_odometry(veh, prev_node, entry.node, delta, cov)
-        self.last[veh] = (entry.node, entry.anchor_dr, entry.t_anchor_s)
+            cov = relative_dr_covariance(delta, max(abs(anchor.t_anchor_s - prev_t), 1.0), self.noise[veh])
+        self.graph.add_odometry(veh, prev_node, anchor.node, delta, cov)
+        self.last[veh] = (anchor.node, anchor.anchor_dr, anchor.t_anchor_s)
         self.wall["backend"] += time.perf_counter() - w0
 
     def _close_loops(self, entry: MapEntry, t_s: float) -> dict[int, float] | None:
@@ -328,45 +451,76 @@ class Server:
         prior_vehicle = {char: veh for veh, char in self._prior_chars.items()}
         for (veh, node), pose in res.poses.items():
             if veh in self.vehicles and node > 0:
-                self._estimate[(veh, node - 1)] = np.asarray(pose)
+                key = self._node_key.get((veh, node))
+                if key is None:
+                    continue
+                entry = self.entries.get((veh, key[2]))
+                if entry is not None and entry.product == key[1] and entry.node == node:
+                    self._estimate[(veh, key[2])] = np.asarray(pose)
+                else:
+                    self._anchor_estimate[key] = np.asarray(pose)
             elif veh in prior_vehicle:
                 self._estimate[(prior_vehicle[veh], node)] = np.asarray(pose)
         self._estimated_indices = {}
         for veh, idx in sorted(self._estimate):
             self._estimated_indices.setdefault(veh, []).append(idx)
         # the submap being received is stored after its loop closures: it gets its anchor then
-        self.store.update_anchors({
-            (self.mission, key[0], key[1]): (pose, self.entries[key].anchor_cov)
-            for key, pose in self._estimate.items() if key in self._stored})
+        update = {(self.mission, key[0], self.entries[key].product, key[1]): (pose, self.entries[key].anchor_cov)
+                  for key, pose in self._estimate.items() if key in self._stored}
+        update.update({(self.mission, *key): (pose, self.anchors[key].anchor_cov)
+                       for key, pose in self._anchor_estimate.items() if key in self._stored_products})
+        self.store.update_anchors(update)
+        self._after_optimize()
+
+    def _after_optimize(self) -> None:
+        """Each ingested kind's after-optimisation hook (a hook may optimise again; hooks
+        do not run inside hooks)."""
+        if self._in_hooks:
+            return
+        self._in_hooks = True
+        try:
+            for name in self._ingested:
+                hook = PRODUCTS.get(name).after_optimize
+                if hook is not None:
+                    hook(self)
+        finally:
+            self._in_hooks = False
 
     def finish(self) -> None:
         """End of mission: final anchors with their marginal covariances and the graph's
-        constraints between this mission's submaps go to the store."""
-        anchors = self.anchor_estimates()
+        constraints between this mission's products go to the store."""
+        poses = self.graph.poses()
         update = {}
-        for key, pose in anchors.items():
-            entry = self.entries[key]
+        for key, anchor in self.anchors.items():
+            if key not in self._stored_products:
+                continue
+            vehicle = key[0]
             try:
-                cov = self.graph.marginal_covariance(key[0], entry.node)
+                cov = self.graph.marginal_covariance(vehicle, anchor.node)
             except RuntimeError:  # GTSAM's on an ill-conditioned graph: keep the DR covariance
-                cov = entry.anchor_cov
-            update[(self.mission, key[0], key[1])] = (pose, cov)
+                cov = anchor.anchor_cov
+            update[(self.mission, *key)] = (np.asarray(poses[(vehicle, anchor.node)]), cov)
         if update:
             self.store.update_anchors(update)
         self.store.put_constraints(self._constraints())
 
     def _constraints(self) -> list[Constraint]:
-        """Odometry between received submaps and the accepted loop closures (GNC weight ≥ 0.5)
-        among this mission's submaps, as store constraints."""
+        """Odometry between received products and the accepted loop closures (GNC weight
+        ≥ 0.5) among this mission's submaps, as store constraints."""
         m = self.mission
-        out = [Constraint((m, e.vehicle, e.i - 1), (m, e.vehicle, e.j - 1), "odometry", e.delta, e.cov)
-               for e in self.graph.odometry() if e.i > 0]
+        out = []
+        for e in self.graph.odometry():
+            a, b = self._node_key.get((e.vehicle, e.i)), self._node_key.get((e.vehicle, e.j))
+            if a is not None and b is not None:
+                out.append(Constraint((m, *a), (m, *b), "odometry", e.delta, e.cov))
         weights = self.lc_weights()
         by_id = {lc.lc_id: lc for lc in self.graph.loop_closures()}
         for r in self.records:
             if r.lc_id is None or r.a in self.prior_keys or weights.get(r.lc_id, 1.0) < 0.5:
                 continue
-            out.append(Constraint((m, r.a[0], r.a[1]), (m, r.b[0], r.b[1]), "loop", r.z, by_id[r.lc_id].cov))
+            a, b = self.entries[r.a], self.entries[r.b]
+            out.append(Constraint((m, r.a[0], a.product, r.a[1]), (m, r.b[0], b.product, r.b[1]), "loop",
+                                  r.z, by_id[r.lc_id].cov))
         return out
 
     # -- results ---------------------------------------------------------------------
@@ -375,23 +529,28 @@ class Server:
         return dict(res.lc_weights) if res is not None else {}
 
     def own_entries(self) -> dict[tuple[str, int], MapEntry]:
-        """This mission's submaps (without those loaded from prior maps)."""
+        """This mission's grids (without those loaded from prior maps)."""
         return {k: e for k, e in self.entries.items() if k not in self.prior_keys}
 
     def anchor_estimates(self) -> dict[tuple[str, int], np.ndarray]:
-        """Final estimate of every received submap's anchor (this mission's)."""
+        """Final estimate of every received submap's anchor (this mission's grids)."""
         poses = self.graph.poses()
         return {key: np.asarray(poses[(key[0], e.node)]) for key, e in self.own_entries().items()}
 
+    def product_estimates(self) -> dict[ProductKey, np.ndarray]:
+        """Final estimate of every ingested product's anchor, any kind."""
+        poses = self.graph.poses()
+        return {key: np.asarray(poses[(key[0], a.node)]) for key, a in self.anchors.items()}
+
     def trajectory(self, vehicle: str, t_s: np.ndarray, dr: np.ndarray, start_pose: np.ndarray,
                    start_t: float) -> np.ndarray:
-        """Every ping's estimated pose, interpolating the SE(2) correction between the
-        vehicle's received anchors (and its known start)."""
+        """Every DR step's estimated pose, interpolating the SE(2) correction between the
+        vehicle's received anchors of every product (and its known start)."""
         poses = self.graph.poses()
-        items = sorted((e.t_anchor_s, e) for e in self.entries.values() if e.vehicle == vehicle)
-        t_a = [start_t] + [t for t, _ in items]
-        dr_a = [start_pose] + [e.anchor_dr for _, e in items]
-        est_a = [poses[(vehicle, 0)]] + [poses[(vehicle, e.node)] for _, e in items]
+        items = sorted((a.t_anchor_s, a.node, a) for k, a in self.anchors.items() if k[0] == vehicle)
+        t_a = [start_t] + [t for t, _, _ in items]
+        dr_a = [start_pose] + [a.anchor_dr for _, _, a in items]
+        est_a = [poses[(vehicle, 0)]] + [poses[(vehicle, a.node)] for _, _, a in items]
         t_a = np.asarray(t_a)
         keep = np.concatenate([[True], np.diff(t_a) > 0])
         return interpolate_trajectory(t_a[keep], np.asarray(dr_a)[keep], np.asarray(est_a)[keep], t_s, dr)

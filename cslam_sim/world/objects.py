@@ -133,6 +133,23 @@ class Scene:
                 out[idx] = top
         return out
 
+    def top_backscatter(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Over 1-D points: the depth of the shallowest object or wall surface (+inf where
+        there is none) and that surface's backscatter (NaN where there is none)."""
+        x = np.asarray(x, dtype=float).ravel()
+        y = np.asarray(y, dtype=float).ravel()
+        top = np.full(x.shape, np.inf)
+        back = np.full(x.shape, np.nan)
+        box = self.bbox
+        for p in range(self.size):
+            idx = np.flatnonzero((x >= box[p, 0]) & (x <= box[p, 1]) & (y >= box[p, 2]) & (y <= box[p, 3]))
+            if idx.size:
+                d = self._piece_top(p, x[idx], y[idx])
+                better = d < top[idx]
+                top[idx[better]] = d[better]
+                back[idx[better]] = self.backscatter[p]
+        return top, back
+
     def apply_depth(self, x: np.ndarray, y: np.ndarray, seabed: np.ndarray) -> np.ndarray:
         """The world's depth: ``min(seabed, object tops)`` (NaN where the seabed is NaN)."""
         return np.minimum(seabed, self.top_depth(x, y).reshape(np.shape(seabed)))

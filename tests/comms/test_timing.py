@@ -9,7 +9,8 @@ import pytest
 from cslam_sim.comms import CommsConfig, Network, frame_airtime_s
 from cslam_sim.comms.helpers import build_network
 from cslam_sim.comms.link import LINK_HEADER_BYTES
-from cslam_sim.comms.trace import CAUSES, COLUMNS
+from cslam_sim.comms.trace import CAUSES
+from cslam_sim.io.tables import PACKET_COLUMNS as COLUMNS
 
 PERFECT = {"channel": {"kind": "protocol", "p_detection": 1.0, "p_decoding": 1.0}}
 PAPER_LINK = {"a": (0.0, 0.0, -500.0), "b": (7000.0, 0.0, -500.0)}
@@ -111,7 +112,8 @@ def test_out_of_range_and_detected_zone():
 def test_packet_rows_and_csv_follow_contract(tmp_path):
     env, net = build_network({}, {"a": (0, 0, 0), "b": (2000, 0, 0), "c": (0, 3000, 0)}, seed=3)
     for i in range(20):
-        net.send("a" if i % 2 else "b", None if i % 3 == 0 else "c", bytes(100 + 37 * i))
+        net.send("a" if i % 2 else "b", None if i % 3 == 0 else "c", bytes(100 + 37 * i),
+                 tag=("bathy", i) if i % 4 else None)
     env.run(until=5000)
     rows = net.packet_rows()
     assert rows and all(tuple(r) == COLUMNS for r in rows)
@@ -119,6 +121,10 @@ def test_packet_rows_and_csv_follow_contract(tmp_path):
     assert all(r["delivered"] == (r["cause"] == "ok") for r in rows)
     assert all((r["t_rx_s"] is None) != r["delivered"] for r in rows)
     assert [r["t_tx_s"] for r in rows] == sorted(r["t_tx_s"] for r in rows)
+    # a data frame names the product and index of the message it belongs to (none untagged)
+    for r in rows:
+        tagged = r["kind"] == "data" and r["msg_id"] % 4 != 0
+        assert (r["product"], r["index"]) == (("bathy", r["msg_id"]) if tagged else (None, None))
     path = tmp_path / "packets.csv"
     net.write_packets_csv(path)
     with open(path) as fh:

@@ -23,7 +23,7 @@ from cslam_sim.io.tables import (
 EXPECTED_TRAJ = ("vehicle, t_s, x_true_m, y_true_m, yaw_true_rad, x_dr_m, y_dr_m, "
                  "yaw_dr_rad, x_est_m, y_est_m, yaw_est_rad")
 EXPECTED_PACKETS = ("t_tx_s, t_rx_s, src, dst, msg_id, frame_idx, kind, bytes, range_m, "
-                    "delivered, cause")
+                    "delivered, cause, product, index")
 EXPECTED_LC = ("t_s, vehicle_a, submap_a, vehicle_b, submap_b, kind, score, accepted, dx_m, "
                "dy_m, dyaw_rad, true_dx_m, true_dy_m, true_dyaw_rad, true_inlier, gnc_weight")
 
@@ -76,10 +76,11 @@ def test_trajectories_est_empty_where_no_estimate(tmp_path: Path) -> None:
 
 def test_rows_as_dicts_or_sequences_and_validation(tmp_path: Path) -> None:
     row = dict(t_tx_s=1.5, t_rx_s=None, src="auv1", dst="auv2", msg_id=3, frame_idx=0,
-               kind="data", bytes=120, range_m=812.25, delivered=False, cause="loss")
+               kind="data", bytes=120, range_m=812.25, delivered=False, cause="loss", product="bathy",
+               index=4)
     write_packets_csv(tmp_path / "p.csv", [row, list(row.values())])
     lines = (tmp_path / "p.csv").read_text().splitlines()
-    assert lines[1] == "1.5,,auv1,auv2,3,0,data,120,812.25,false,loss" == lines[2]
+    assert lines[1] == "1.5,,auv1,auv2,3,0,data,120,812.25,false,loss,bathy,4" == lines[2]
     with pytest.raises(ValueError, match="cause"):
         write_packets_csv(tmp_path / "p.csv", [{**row, "cause": "gremlins"}])
     with pytest.raises(ValueError, match="unknown columns"):

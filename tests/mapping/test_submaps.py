@@ -35,7 +35,7 @@ def test_count_criterion_and_anchor_frame():
         # moving by the identity correction changes nothing; by a pure shift, shifts all points
         moved = s.points_world(se2.compose(np.array([10.0, -5.0, 0.0]), s.anchor_dr))
         assert np.allclose(moved[:, :2] - world[:, :2], [10.0, -5.0])
-        true_pts = m.truth[s.key].points_true_world
+        true_pts = m.truth[s.product_key].points_true_world
         assert true_pts.shape == world.shape
     # consecutive submaps: time spans tile the mission
     assert all(b.t_start_s == a.t_end_s + 1.0 for a, b in zip(subs, subs[1:]))
@@ -119,4 +119,4 @@ def test_rerender_with_dr_pings_reproduces_the_dr_map():
     tr = m.tracks[sm.vehicle]
     k = np.searchsorted(tr.t_s, sm.ping_times_s)
     assert np.allclose(rerender(sm, tr.dr[k]), sm.points_world(), atol=1e-9)
-    assert np.allclose(rerender(sm, tr.true[k]), m.truth[sm.key].points_true_world, atol=1e-3)
+    assert np.allclose(rerender(sm, tr.true[k]), m.truth[sm.product_key].points_true_world, atol=1e-3)

@@ -75,7 +75,7 @@ def test_memory_bound_estimates_cover_the_real_grids(small_scenario):
     mission.run()
     assert mission.submaps
     assert max(sm.grid.z.size for sm in mission.submaps) <= sub_cells
-    pts = [mission.truth[sm.key].points_true_world for sm in mission.submaps]
+    pts = [mission.truth[sm.product_key].points_true_world for sm in mission.submaps]
     xs = [p[:, 0] for p in pts]
     ys = [p[:, 1] for p in pts]
     r = sc.submaps.resolution_m

@@ -39,7 +39,7 @@ def test_network_losses_leave_the_server_consistent(small_scenario):
     m = res.metrics
     pk = m["packets"]
     assert 0 < pk["delivered"] < pk["offered"]
-    own = sum(1 for o in res.extras["submap_outlines"] if o["vehicle"] == "a")
+    own = sum(1 for o in res.products["bathy"]["submap_outlines"] if o["vehicle"] == "a")
     # the server fuses its own submaps and exactly the messages that arrived whole
     assert pk["submaps_fused"] == own + pk["delivered"]
     assert m["loop_closures"]["decode_failures"] == 0

@@ -16,7 +16,6 @@ from cslam_sim.sim.engine import Mission, sensing_key
 from tests.scenarios.conftest import TINY
 
 
-
 def _scenario(**changes):  # noqa: ANN003, ANN202 - top-level scenario keys
     data = {**TINY, "vehicles": [dict(v) for v in TINY["vehicles"]], **changes}
     return scenario_from_dict(data)
@@ -106,7 +105,7 @@ def test_shared_products_are_read_only_and_published_in_the_same_order():
     with pytest.raises(ValueError, match="read-only"):
         sm.points_anchor[0, 0] = 0.0
     with pytest.raises(ValueError, match="read-only"):
-        again.truth[sm.key].points_true_world[0, 0] = 0.0
+        again.truth[sm.product_key].points_true_world[0, 0] = 0.0
     with pytest.raises(ValueError, match="read-only"):
         next(iter(again.tracks.values())).dr[0, 0] = 0.0
     # every measurement is logged as when sensed, with the sensing's own wall times
@@ -122,8 +121,8 @@ def test_a_sweep_runs_the_runs_that_sense_alike_one_after_another(tmp_path):
     import pandas as pd
     import yaml
 
-    from cslam_sim.experiments.sweep.runner import run_sweep, sensing_order
     from cslam_sim.experiments.sweep.plan import plan_sweep
+    from cslam_sim.experiments.sweep.runner import run_sweep, sensing_order
 
     path = tmp_path / "s.yaml"
     path.write_text(yaml.safe_dump({

@@ -17,7 +17,7 @@ SHORT = ["duration_s=900", "comms.channel.kind=ideal"]
 
 def test_each_receive_is_timed_once(monkeypatch):
     """With a clock that advances one second per reading, the account equals the number
-    of submaps the server received (messages and its own grids, duplicates included)."""
+    of products the server received (messages and its own products, duplicates included)."""
     ticks = iter(range(10**6))
     calls = {"n": 0}
     fake = types.SimpleNamespace(perf_counter=time.perf_counter, process_time=lambda: float(next(ticks)))
@@ -25,7 +25,7 @@ def test_each_receive_is_timed_once(monkeypatch):
     mission = Mission(load_scenario("scenarios/default.yaml", SHORT, seed=1))
     pipeline = attach_pipeline(mission)
     srv = pipeline.server
-    for name in ("receive_message", "receive_grid"):
+    for name in ("receive_message", "receive_own"):
         orig = getattr(srv, name)
 
         def counted(*a, _orig=orig, **k):

@@ -11,7 +11,6 @@ import pytest
 from cslam_sim.codecs.base import CODECS
 from cslam_sim.experiments.run.mission import run_scenario
 from cslam_sim.scenario import load_scenario
-
 from tests.conftest import SMALL
 
 
@@ -33,7 +32,7 @@ def test_server_map_holds_every_submap_and_scores_near_the_renavigation(honest):
     assert sm["map_coverage"] > 0.9
     # PNG at 0.1 m steps restores the grids closely: its map error is near the re-navigated map's
     assert sm["map_error_m"] < 2.0 * honest.metrics["map_error_m"] + 0.5
-    assert honest.dems["server"].shape == honest.dems["est"].shape
+    assert honest.products["bathy"]["dems"]["server"].shape == honest.products["bathy"]["dems"]["est"].shape
 
 
 def test_a_destroying_codec_ruins_the_server_map_only(honest, monkeypatch):
@@ -54,7 +53,7 @@ def test_a_destroying_codec_ruins_the_server_map_only(honest, monkeypatch):
     monkeypatch.setitem(CODECS._items, "png", Flattening)
     ruined = run_scenario(_scenario())
     # the re-navigation uses the vehicles' own soundings: without loop closures nothing changes
-    assert np.array_equal(ruined.dems["est"].z, honest.dems["est"].z, equal_nan=True)
+    assert np.array_equal(ruined.products["bathy"]["dems"]["est"].z, honest.products["bathy"]["dems"]["est"].z, equal_nan=True)
     assert ruined.metrics["map_error_m"] == honest.metrics["map_error_m"]
     # the server map is built from what the server decoded (its own submaps stay exact)
     assert ruined.metrics["server_map"]["map_error_m"] > 5.0 * honest.metrics["server_map"]["map_error_m"]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+from pathlib import Path
 
 import pytest
 
@@ -10,7 +11,8 @@ from cslam_sim.experiments.run.mission import run_scenario
 from cslam_sim.mapping.store import open_store
 from cslam_sim.mapping.store.sqlite import side_files
 from cslam_sim.scenario import load_scenario
-
+from cslam_sim.sim.engine import Mission
+from cslam_sim.sim.pipeline import attach_pipeline
 from tests.conftest import SMALL
 
 
@@ -123,3 +125,25 @@ def test_validate_refuses_a_missing_prior_map(tmp_path, capsys):
     assert main(["validate", str(scenario)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and str(tmp_path / "maps" / "last_week.sqlite") in err[0]  # relative to the scenario file
+
+
+def test_a_format_1_store_loads_as_a_prior_map():
+    """The store a run of the bathymetry-only release wrote (tests/data/store_v1) is read
+    as a prior map: its 16 submaps and 17 constraints in the server's graph, and loop
+    closures against it on the same seabed."""
+    import yaml
+
+    fixture = Path(__file__).parents[1] / "data" / "store_v1"
+    today = yaml.safe_load((fixture / "scenario.yaml").read_text())
+    today.update(name="today", seed=2)
+    for v in today["vehicles"]:
+        v["dr"] = {"noise_level": 0.1}
+    today["server"] = {**today["server"], "prior_map": str(fixture / "map.sqlite")}
+    mission = Mission(load_scenario(today))
+    pipeline = attach_pipeline(mission)
+    server = pipeline.server
+    assert len(server.prior_keys) == 16
+    assert {k[:3] for k in server.prior_keys.values()} == {("v1fixture/seed1", "a", "bathy"), ("v1fixture/seed1", "b", "bathy")}
+    mission.run()
+    rows = [r for r in server.records if r.accepted and r.a in server.prior_keys]
+    assert rows, "no loop closure against the format-1 prior map"

@@ -5,6 +5,7 @@ truth stays out of the products."""
 from __future__ import annotations
 
 import copy
+import types
 from typing import ClassVar, Literal
 
 import numpy as np
@@ -20,7 +21,6 @@ from cslam_sim.scenario import load_scenario
 from cslam_sim.sensors import SENSORS
 from cslam_sim.sim.engine import Mission
 from cslam_sim.world.dr import DrConfig, dead_reckon
-
 from tests.conftest import SMALL
 
 
@@ -110,7 +110,7 @@ def test_truth_lives_in_the_side_table_not_in_the_products():
     assert products and all(isinstance(p, Submap) for p in products)
     for sm in products:
         assert not hasattr(sm, "anchor_true") and "points_true_world" not in sm.meta
-        truth = m.truth[sm.key]
+        truth = m.truth[sm.product_key]
         assert truth.points_true_world.shape == sm.points_anchor.shape
         # the true anchor differs from DR (the vehicle drifts) but is the pose of the same ping
         assert np.hypot(*(truth.anchor_true[:2] - sm.anchor_dr[:2])) < 50.0
@@ -118,7 +118,7 @@ def test_truth_lives_in_the_side_table_not_in_the_products():
 
 def test_a_product_kind_registered_in_a_test_closes_by_its_own_rule():
     """A product kind is a builder with its own closing rule: here a depth profile that
-    closes every 30 measurements; the mission publishes it and records its truth."""
+    closes every 30 measurements and stays on board; the mission publishes it."""
 
     class Profile:
         def __init__(self, vehicle: str, truth) -> None:  # noqa: ANN001
@@ -131,7 +131,8 @@ def test_a_product_kind_registered_in_a_test_closes_by_its_own_rule():
         def finish(self, final: bool = False):  # noqa: ANN201
             if not self.rows:
                 return None
-            out = {"kind": "test_profile", "vehicle": self.vehicle, "index": self.count, "rows": self.rows}
+            out = types.SimpleNamespace(product="test_profile", vehicle=self.vehicle, index=self.count,
+                                        rows=self.rows)
             self.count, self.rows = self.count + 1, []
             return out
 
@@ -143,19 +144,21 @@ def test_a_product_kind_registered_in_a_test_closes_by_its_own_rule():
         product = "test_profile"
 
     PRODUCTS.register("test_profile")(ProductKind(
-        name="test_profile", builder=lambda vehicle, scenario, vc, truth: Profile(vehicle, truth),
-        codec_inputs=("grid",), encode_message=lambda *a: b"", decode_message=lambda *a: None))
+        name="test_profile", builder=lambda ctx: Profile(ctx.vehicle, ctx.truth), onboard_only=True))
     SENSORS.register("test_profiler", config=ProfilerConfig)(Profiler)
     sc = load_scenario(_with_sensors([{"kind": "mbes"}, {"kind": "test_profiler", "ping_rate_hz": 1.0}]))
     m = Mission(sc)
     seen: list = []
     m.product_events.subscribe(seen.append)
     m.run()
-    profiles = [p for p in seen if isinstance(p, dict)]
-    last = {p["vehicle"]: p["index"] for p in profiles}
-    closed = [p for p in profiles if p["index"] < last[p["vehicle"]]]  # all but the final partial ones
-    assert closed and all(len(p["rows"]) == 30 for p in closed)
+    profiles = [p for p in seen if p.product == "test_profile"]
+    last = {p.vehicle: p.index for p in profiles}
+    closed = [p for p in profiles if p.index < last[p.vehicle]]  # all but the final partial ones
+    assert closed and all(len(p.rows) == 30 for p in closed)
     assert m.submaps  # the MBES beside it still builds its submaps
+    # an on-board product never crosses the channel: every message sent is a submap
+    result = run_scenario(sc)
+    assert set(result.metrics["packets"]["message_bytes_mean_by_product"]) == {"bathy"}
 
 
 @pytest.mark.parametrize("rate_hz", [0.5, 1.0, 4.0])

@@ -1,13 +1,16 @@
 """Whole missions over the world's special cases: a seabed half of no-data cells, and the shipped objects scenario."""
 
 from __future__ import annotations
+
 import math
+
 import numpy as np
 import pytest
+
+from cslam_sim.io.raster import write_geotiff
 from cslam_sim.scenario import load_scenario
 from cslam_sim.sensors.mbes import Mbes
 from cslam_sim.world.terrain import build_terrain
-from cslam_sim.io.raster import write_geotiff
 from tests.conftest import punch_holes
 
 
@@ -45,7 +48,7 @@ def test_mission_over_a_half_no_data_grid_runs_and_scores(tmp_path):
     for key in ("map_error_m", "dr_map_error_m", "truepose_map_error_m", "map_coverage"):
         assert m[key] is not None and math.isfinite(m[key]), key
     assert m["truepose_map_error_m"] < 0.5
-    true_dem = result.dems["true"]
+    true_dem = result.products["bathy"]["dems"]["true"]
     covered = np.isfinite(true_dem.z)
     xs, ys = true_dem.cell_centers()
     xx, yy = np.meshgrid(xs, ys)
@@ -71,12 +74,12 @@ def test_shipped_objects_scenario_wires_the_objects_into_the_mission():
     mbes_list = [s for s in sensors if isinstance(s, Mbes)]
     assert len(mbes_list) == 2
     for sensor in mbes_list:
-        assert sensor.scene is terrain.scene
+        assert sensor.world is terrain  # the objects come with the world it was given
     box = terrain.scene.objects[0]
     assert box.kind == "box"
     sensor = mbes_list[0]
     cfg = sensor.cfg.model_copy(update={"range_noise_frac": 0.0, "dropout_prob": 0.0})
-    mbes = Mbes(cfg, terrain.depth, np.random.default_rng(0))
+    mbes = Mbes(cfg, terrain, np.random.default_rng(0))
     pts = mbes.ping(np.array([box.x_m, box.y_m, 0.0]), box.base_depth_m - 20.0)
     nadir = pts[np.argmin(np.abs(pts[:, 1]))]
     assert nadir[2] == pytest.approx(box.top_depth_m, abs=1e-6)

@@ -50,8 +50,8 @@ def test_a_block_of_pings_equals_single_pings_bit_for_bit(world):
                                 np.random.default_rng(3))
     poses, depths = _track(150, 7)
     cfg = MbesConfig(beams=64, dropout_prob=0.1)
-    single = Mbes(cfg, terrain.depth, np.random.default_rng(11), world=terrain)
-    batched = Mbes(cfg, terrain.depth, np.random.default_rng(11), world=terrain)
+    single = Mbes(cfg, terrain, np.random.default_rng(11))
+    batched = Mbes(cfg, terrain, np.random.default_rng(11))
     one = [single.ping(p, d) for p, d in zip(poses, depths)]
     many = batched.pings(poses[:70], depths[:70]) + batched.pings(poses[70:], depths[70:])
     assert len(one) == len(many) == len(poses)

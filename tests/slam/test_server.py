@@ -5,22 +5,22 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cslam_sim.codecs.config import build_codec
 from cslam_sim.codecs.base import CodecContext
+from cslam_sim.codecs.config import build_codec
 from cslam_sim.errors import DecodeError
+from cslam_sim.mapping.products.navheader import NAV_HEADER_BYTES, pack_nav, unpack_nav
 from cslam_sim.scenario import load_scenario
 from cslam_sim.sim.engine import Mission
-from cslam_sim.mapping.products.navheader import NAV_HEADER_BYTES, pack_nav, unpack_nav
 from cslam_sim.slam.server import Server
-
 from tests.conftest import SMALL
 
 
 def test_nav_header_round_trip_and_truncation():
     cov = np.array([[4.0, 0.5, 0.01], [0.5, 9.0, 0.02], [0.01, 0.02, 1e-4]])
-    msg = pack_nav(2, 17, 1234.5, np.array([100.25, -50.5, 0.3]), cov) + b"payload"
+    msg = pack_nav(0, 2, 17, 1234.5, np.array([100.25, -50.5, 0.3]), cov) + b"payload"
     nav, rest = unpack_nav(msg)
-    assert (nav.vehicle_index, nav.submap_index) == (2, 17) and rest == b"payload"
+    assert (nav.product_type, nav.vehicle_index, nav.index) == (0, 2, 17) and rest == b"payload"
+    assert msg[0] == 0x01  # a submap's first byte is the header version alone, as before product types
     assert np.allclose(nav.anchor_cov, cov, rtol=1e-6) and np.allclose(nav.anchor_dr, [100.25, -50.5, 0.3])
     with pytest.raises(DecodeError):
         unpack_nav(msg[: NAV_HEADER_BYTES - 1])
@@ -48,7 +48,7 @@ def messages(sc, m, vehicle):
     out = []
     for sm in m.submaps:
         if sm.vehicle == vehicle:
-            out.append((sm, pack_nav(vid, sm.index, float(sm.ping_times_s[sm.anchor_ping]), sm.anchor_dr,
+            out.append((sm, pack_nav(0, vid, sm.index, float(sm.ping_times_s[sm.anchor_ping]), sm.anchor_dr,
                                      sm.anchor_cov) + codec.encode(sm.grid, ctx)))
     return out
 
@@ -82,3 +82,42 @@ def test_corrupted_message_is_counted_not_decoded(mission_submaps):
     assert server.decode_failures == 1 and not server.entries
     server.receive_message(msg, 11.0)
     assert list(server.entries) == [("b", 0)]
+
+
+def test_a_message_of_an_unknown_product_type_is_counted_lost_with_a_warning(mission_submaps):
+    """The header's product type (high nibble of byte 0) names a kind no one registered:
+    the message is dropped and counted, never decoded as a submap."""
+    sc, m = mission_submaps
+    server = make_server(sc, m)
+    sm, msg = messages(sc, m, "b")[0]
+    foreign = bytes([(9 << 4) | (msg[0] & 0x0F)]) + msg[1:]
+    with pytest.warns(UserWarning, match="unknown product type 9"):
+        server.receive_message(foreign, 10.0)
+    assert server.decode_failures == 1 and server.unknown_products == {9: 1}
+    assert not server.entries and not server.anchors and len(server.store) == 0
+    server.receive_message(msg, 11.0)  # the same bytes with product type 0: a submap
+    assert list(server.entries) == [("b", 0)] and server.decode_failures == 1
+
+
+@pytest.mark.parametrize("frontend", ["ttt", "ga", "icp", "none"])
+def test_every_frontend_runs_through_the_server(mission_submaps, frontend):
+    """Every registered front-end kind registers real submaps through the server (the ICP
+    one used to fail at its first registration)."""
+    from cslam_sim.slam.config import FRONTENDS, ServerConfig
+
+    assert frontend in FRONTENDS
+    sc, m = mission_submaps
+    cfg = ServerConfig.model_validate({**sc.server.model_dump(), "frontend": {"kind": frontend}})
+    names = m.vehicle_names
+    server = Server(cfg, build_codec(sc.codec), names, {n: m.tracks[n].dr[0] for n in names},
+                    {n: 0.0 for n in names}, {v.name: v.dr.noise_level for v in sc.vehicles}, m.streams,
+                    owner=sc.server_vehicle)
+    sent = sorted(((float(sm.t_end_s), msg) for v in names for sm, msg in messages(sc, m, v)),
+                  key=lambda t: t[0])
+    for t, msg in sent:
+        server.receive_message(msg, t)
+    assert len(server.entries) == len(sent) and server.decode_failures == 0
+    if frontend != "none":
+        assert server.records, f"{frontend}: no candidate was ever registered"
+    server.finish()
+    assert len(server.store) == len(sent)

@@ -25,7 +25,7 @@ def _terrain(objects=(), walls=(), **over):
 
 def _ideal_mbes(terrain, beams=101, swath_deg=90.0):
     cfg = MbesConfig(range_noise_frac=0.0, dropout_prob=0.0, beams=beams, swath_deg=swath_deg)
-    return Mbes(cfg, terrain.depth, np.random.default_rng(0))
+    return Mbes(cfg, terrain, np.random.default_rng(0))
 
 
 def _world_points(pose, pts):

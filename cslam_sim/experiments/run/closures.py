@@ -11,11 +11,17 @@ from __future__ import annotations
 import numpy as np
 
 from cslam_sim.core import se2
-from cslam_sim.core.truth import TruthTable
+from cslam_sim.core.truth import ProductTruth, TruthTable
 from cslam_sim.slam.server import Server
 
 NO_LOOP_CLOSURES = {"candidates": 0, "intra": 0, "inter": 0, "inliers": 0, "inlier_rate": None,
                     "gnc_rejected": 0}
+
+
+def _truth_of(server: Server, truth: TruthTable, key: tuple[str, int]) -> ProductTruth | None:
+    """The truth of one of the server's grid entries (``None`` for a prior map's)."""
+    entry = server.entries.get(key)
+    return None if entry is None else truth.get((key[0], entry.product, key[1]))
 
 
 def loop_closure_rows(server: Server | None, truth: TruthTable, resolution_m: float) -> list[dict]:
@@ -25,7 +31,7 @@ def loop_closure_rows(server: Server | None, truth: TruthTable, resolution_m: fl
     weights = server.lc_weights()
     rows = []
     for r in server.records:
-        ta, tb = truth.get(r.a), truth.get(r.b)
+        ta, tb = _truth_of(server, truth, r.a), _truth_of(server, truth, r.b)
         # a prior map's submaps have no truth in this mission's table
         true_z = se2.between(ta.anchor_true, tb.anchor_true) if ta and tb else np.full(3, np.nan)
         inlier = None
@@ -48,14 +54,14 @@ def _num(v: float) -> float | None:
     return None if not np.isfinite(v) else float(v)
 
 
-def loop_closure_segments(rows: list[dict], truth: TruthTable) -> list[dict]:
+def loop_closure_segments(rows: list[dict], server: Server | None, truth: TruthTable) -> list[dict]:
     """Accepted closures as segments between the true anchors (for the trajectory figure)."""
     segs = []
     for row in rows:
-        if not row["accepted"] or row["true_inlier"] is None:
+        if not row["accepted"] or row["true_inlier"] is None or server is None:
             continue
-        a = truth[(row["vehicle_a"], row["submap_a"])].anchor_true
-        b = truth[(row["vehicle_b"], row["submap_b"])].anchor_true
+        a = _truth_of(server, truth, (row["vehicle_a"], row["submap_a"])).anchor_true
+        b = _truth_of(server, truth, (row["vehicle_b"], row["submap_b"])).anchor_true
         segs.append({"xa": a[0], "ya": a[1], "xb": b[0], "yb": b[1], "accepted": True,
                      "true_inlier": bool(row["true_inlier"])})
     return segs

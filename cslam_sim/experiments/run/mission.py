@@ -21,23 +21,16 @@ from cslam_sim.experiments.run.closures import (
     loop_closure_rows,
     loop_closure_segments,
 )
+from cslam_sim.experiments.run.products import PRODUCT_RUNS, ProductScore, ScoringInput
 from cslam_sim.experiments.run.result import RunResult, VehicleTrajectory
 from cslam_sim.experiments.run.robustness import false_closure_hook
 from cslam_sim.experiments.run.score_cache import ScoreCache
-from cslam_sim.experiments.run.scoring import (
-    MapScores,
-    ServerMapScores,
-    place_submaps,
-    score_maps,
-    score_server_map,
-    server_map_cloud,
-    trajectory_scores,
-)
+from cslam_sim.experiments.run.scoring import trajectory_scores
 from cslam_sim.mapping.store import SqliteStore
-from cslam_sim.metrics.cbee import cbee_by_pose_set, cbee_of_stream
 from cslam_sim.metrics.loop_closures import inlier_rates_at
 from cslam_sim.metrics.trajectory import mean_errors_over_fleet, position_rmse
 from cslam_sim.scenario import Scenario
+from cslam_sim.sensors.base import sensor_products
 from cslam_sim.sim.engine import Mission
 from cslam_sim.sim.pipeline import attach_pipeline
 
@@ -100,18 +93,35 @@ def _run_and_score(scenario: Scenario, mission: Mission, pipeline, hooks: dict, 
 class _Scored:
     """What scoring a finished mission against its truth gives (``_score``)."""
 
-    maps: MapScores
-    """The fused maps with the true, DR and estimated poses."""
     ate_m: float
     dr_ate_m: float
-    server_map: ServerMapScores
     closure_rows: list[dict]
     closure_metrics: dict
-    cbee: dict
-    server_cbee: float | None
     graph_g2o: str | None
+    products: dict[str, ProductScore]
+    """Each product kind's part of the metrics and the data its writer needs."""
     cache_hits: int
     """Scores the sweep's cache supplied (0 without one)."""
+
+
+METRICS_ORDER = ("scenario", "seed", "codec", "submaps", "ate_m", "dr_ate_m", "consistency_error_m",
+                 "dr_consistency_error_m", "truepose_consistency_error_m", "consistency_cbee_m",
+                 "dr_consistency_cbee_m", "truepose_consistency_cbee_m", "mean_position_error_m",
+                 "dr_mean_position_error_m", "map_error_m", "dr_map_error_m", "truepose_map_error_m",
+                 "map_coverage", "loop_closures", "packets", "server_map")
+"""The documented order of ``metrics.json``'s leading keys (docs/outputs.md): the run's own
+and its products' keys in the layout users know; other keys of the products follow, then
+``sim_time_s`` and ``timing``."""
+
+
+def scored_kinds(scenario: Scenario) -> list[str]:
+    """The product kinds the scenario's sensors feed, in the order they first name them
+    (each is scored by its ``PRODUCT_RUNS`` entry, when it has one)."""
+    kinds: dict[str, None] = {}
+    for vc in scenario.vehicles:
+        for cfg in vc.sensors:
+            kinds.update(dict.fromkeys(sensor_products(cfg)))
+    return [k for k in kinds if k in PRODUCT_RUNS]
 
 
 def _trajectories(mission: Mission, pipeline) -> dict[str, VehicleTrajectory]:
@@ -124,29 +134,21 @@ def _trajectories(mission: Mission, pipeline) -> dict[str, VehicleTrajectory]:
 
 def _score(scenario: Scenario, mission: Mission, pipeline, trajs: dict[str, VehicleTrajectory],
            hooks: dict, score_cache: ScoreCache | None) -> _Scored:
-    """Maps placed with the three pose sets, the trajectories, the server's own map and its
-    loop closures, scored against the truth side table."""
+    """The trajectories, the server's loop closures and every product kind, scored against
+    the truth side table."""
     server = pipeline.servers.get(scenario.server_vehicle)
-    est_anchor = pipeline.anchor_estimates()
-    est_pings = {n: (tr.t_s, tr.est) for n, tr in trajs.items() if tr.est is not None}
-    clouds = place_submaps(mission.submaps, mission.truth, est_anchor, est_pings)
-    scores = score_maps(clouds, scenario.submaps.resolution_m, mission.terrain.depth)
     ate, dr_ate = trajectory_scores(trajs)
-    entries = server.own_entries() if server is not None else {}
-    server_cloud = server_map_cloud(entries, server.anchor_estimates() if server is not None else {})
-    server_map = score_server_map(server_cloud, len(entries), scores.dems["true"], mission.terrain.depth)
+    hits0 = score_cache.hits if score_cache is not None else 0
+    si = ScoringInput(scenario, mission, pipeline, trajs, score_cache)
+    products = {kind: PRODUCT_RUNS.get(kind).score(si) for kind in scored_kinds(scenario)}
     lc_rows = loop_closure_rows(server, mission.truth, scenario.submaps.resolution_m)
     hook = hooks.get(scenario.server_vehicle)
     lc_metrics = loop_closure_metrics(lc_rows, server, injected_false=hook.injected if hook else 0,
                                       own_solution_ate_m=_own_solutions(mission, pipeline)
                                       if scenario.server.each_vehicle_slam else None)
     graph_g2o = _g2o_text(server) if server is not None else None
-    memo = score_cache.memo if score_cache is not None else None
-    hits0 = score_cache.hits if score_cache is not None else 0
-    cbee = cbee_by_pose_set(clouds, scenario.seed, memo=memo)
-    server_cbee = cbee_of_stream(server_cloud, scenario.seed, "metrics/cbee/server", memo=memo)
     hits = score_cache.hits - hits0 if score_cache is not None else 0
-    return _Scored(scores, ate, dr_ate, server_map, lc_rows, lc_metrics, cbee, server_cbee, graph_g2o, hits)
+    return _Scored(ate, dr_ate, lc_rows, lc_metrics, graph_g2o, products, hits)
 
 
 def _realtime_ratio(mission: Mission, pipeline) -> float | None:
@@ -164,37 +166,24 @@ def _realtime_ratio(mission: Mission, pipeline) -> float | None:
 
 def _metrics(scenario: Scenario, mission: Mission, pipeline, trajs: dict[str, VehicleTrajectory],
              scored: _Scored, timing: dict) -> dict:
-    """``metrics.json`` (docs/outputs.md)."""
-    scores, server_map = scored.maps, scored.server_map
-    cons = scores.consistency
-    metrics = {
+    """``metrics.json`` (docs/outputs.md): the run's keys and every product kind's, in the
+    documented order (``METRICS_ORDER``)."""
+    parts = {
         "scenario": scenario.name,
         "seed": scenario.seed,
         "codec": codec_label(scenario.codec),
-        "submaps": len(mission.submaps),
         "ate_m": scored.ate_m,
         "dr_ate_m": scored.dr_ate_m,
-        "consistency_error_m": cons["est"].error_m,
-        "dr_consistency_error_m": cons["dr"].error_m,
-        "truepose_consistency_error_m": cons["true"].error_m,
-        **scored.cbee,
         **mean_errors_over_fleet(trajs),
-        "map_error_m": scores.map_error_m["est"],
-        "dr_map_error_m": scores.map_error_m["dr"],
-        "truepose_map_error_m": scores.map_error_m["true"],
-        "map_coverage": scores.coverage["est"],
         "loop_closures": scored.closure_metrics,
         "packets": pipeline.packet_metrics(),
-        "server_map": {
-            "submaps": server_map.submaps,
-            "map_error_m": server_map.map_error_m,
-            "consistency_error_m": server_map.consistency_error_m,
-            "map_coverage": server_map.map_coverage,
-            "consistency_cbee_m": scored.server_cbee,
-        },
-        "sim_time_s": mission.end_time_s,
-        "timing": timing,
     }
+    for score in scored.products.values():
+        parts.update(score.metrics)
+    metrics = {k: parts.pop(k) for k in METRICS_ORDER if k in parts}
+    metrics.update(parts)
+    metrics["sim_time_s"] = mission.end_time_s
+    metrics["timing"] = timing
     metrics["loop_closures"]["inlier_rate_at"] = inlier_rates_at(scored.closure_rows,
                                                                  scenario.submaps.resolution_m)
     return metrics
@@ -202,26 +191,22 @@ def _metrics(scenario: Scenario, mission: Mission, pipeline, trajs: dict[str, Ve
 
 def _result(scenario: Scenario, mission: Mission, pipeline, trajs: dict[str, VehicleTrajectory],
             scored: _Scored, metrics: dict) -> RunResult:
-    """The run's plain-data result: metrics, trajectories, maps and tables."""
-    scores, server_map = scored.maps, scored.server_map
-    cons = scores.consistency
+    """The run's plain-data result: metrics, trajectories, tables and each product kind's
+    data for its files."""
+    server = pipeline.servers.get(scenario.server_vehicle)
     return RunResult(
         scenario_name=scenario.name,
         seed=scenario.seed,
         scenario=scenario.model_dump(mode="json"),
         metrics=metrics,
         trajectories=trajs,
-        dems={**scores.dems, "server": server_map.dem},
-        consistency_maps={k: v.grid() for k, v in cons.items()},
-        consistency_bins={k: v.bin_errors_m for k, v in cons.items()},
         terrain=mission.terrain.grid,
         terrain_geo=dict(getattr(mission.terrain, "geo", {}) or {}),
         packet_rows=pipeline.packet_rows(),
         loop_closure_rows=scored.closure_rows,
-        loop_closure_segments=loop_closure_segments(scored.closure_rows, mission.truth),
-        extras={"error_grids": {**scores.error_grids, "server": server_map.error}, "coverage": scores.coverage,
-                "submap_outlines": [_outline(sm) for sm in mission.submaps],
-                "graph_g2o": scored.graph_g2o},
+        loop_closure_segments=loop_closure_segments(scored.closure_rows, server, mission.truth),
+        products={kind: score.data for kind, score in scored.products.items()},
+        extras={"graph_g2o": scored.graph_g2o},
     )
 
 
@@ -233,10 +218,15 @@ def _g2o_text(server) -> str:
     """The server's final pose graph in g2o text (written as graph.g2o)."""
     import tempfile
 
+    from cslam_sim.mapping.products import PRODUCTS
     from cslam_sim.slam.backend.g2o import write_g2o
 
+    offsets = sorted({(PRODUCTS.get(k[1]).node_offset, k[1]) for k in server.anchors
+                      if PRODUCTS.get(k[1]).node_offset > 0})
+    notes = G2O_NOTES + [f"anchor nodes of {kind} products are numbered {offset} + index + 1"
+                         for offset, kind in offsets]
     with tempfile.TemporaryDirectory() as tmp:
-        path = write_g2o(server.graph, Path(tmp) / "graph.g2o", notes=G2O_NOTES)
+        path = write_g2o(server.graph, Path(tmp) / "graph.g2o", notes=notes)
         return Path(path).read_text()
 
 
@@ -248,8 +238,3 @@ def _own_solutions(mission: Mission, pipeline) -> dict[str, float]:
         est = srv.trajectory(owner, tr.t_s, tr.dr, tr.dr[0], float(tr.t_s[0]))
         out[owner] = position_rmse(tr.true[:, :2], est[:, :2])
     return out
-
-
-def _outline(sm) -> dict:
-    x0, x1, y0, y1 = sm.grid.extent
-    return {"vehicle": sm.vehicle, "index": sm.index, "extent": [x0, x1, y0, y1]}

@@ -34,9 +34,9 @@ import numpy as np
 from cslam_sim import __version__
 from cslam_sim.errors import ConfigError
 from cslam_sim.experiments.run.identity import environment, scenario_hash
+from cslam_sim.experiments.run.products import PRODUCT_RUNS
 from cslam_sim.experiments.run.result import RunResult
 from cslam_sim.io.jsonsafe import write_json
-from cslam_sim.io.raster import write_geotiff
 from cslam_sim.io.tables import (
     trajectory_columns,
     write_loop_closures_csv,
@@ -221,8 +221,10 @@ def run_manifest(result: RunResult, files: list[str]) -> dict:
 def save_run(result: RunResult, out_dir: str | Path, figures: bool = True,
              progress: Progress | None = None) -> list[Path]:
     """Write metrics.json, trajectories.csv, tum/*.tum, packets.csv, loop_closures.csv,
-    map.tif, (optionally) figures, and finally ``run.json`` listing every file of the
-    folder. ``progress(name)`` is called before each step. Returns the written paths."""
+    graph.g2o, (optionally) the trajectory figure, each product kind's files (its
+    ``PRODUCT_RUNS`` writer: map.tif and the map figures for the submaps), and finally
+    ``run.json`` listing every file of the folder. ``progress(name)`` is called before
+    each step. Returns the written paths."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     say = progress or (lambda _name: None)
@@ -246,31 +248,24 @@ def save_run(result: RunResult, out_dir: str | Path, figures: bool = True,
     write_packets_csv(out / "packets.csv", result.packet_rows)
     write_loop_closures_csv(out / "loop_closures.csv", result.loop_closure_rows)
     written += [out / "packets.csv", out / "loop_closures.csv"]
-    say("map.tif")
-    write_geotiff(out / "map.tif", result.dems["est"], result.terrain_geo)
-    written.append(out / "map.tif")
     if result.extras.get("graph_g2o"):
         (out / "graph.g2o").write_text(result.extras["graph_g2o"])
         written.append(out / "graph.g2o")
-    if "server" in result.dems:
-        write_geotiff(out / "server_map.tif", result.dems["server"], result.terrain_geo)
-        written.append(out / "server_map.tif")
     if figures:
         say("figures")
-        from cslam_sim.plots.run import save_run_figures
+        from cslam_sim.plots.run import save_trajectory_figure
 
         trajs = {name: {"true": tr.true[:, :2], "dr": tr.dr[:, :2],
                         "est": None if tr.est is None else tr.est[:, :2]}
                  for name, tr in result.trajectories.items()}
         lcs = [((s["xa"], s["ya"]), (s["xb"], s["yb"]), bool(s["accepted"]), bool(s["true_inlier"]))
                for s in result.loop_closure_segments]
-        bins = {label: result.consistency_bins[key]
-                for key, label in (("true", "true poses"), ("dr", "DR"), ("est", "estimate"))}
-        written += save_run_figures(
-            out, terrain_grid=result.terrain, trajs=trajs, loop_closures=lcs,
-            fused_map=result.dems["est"], error_map=result.extras["error_grids"]["est"],
-            server_error_map=result.extras["error_grids"].get("server"),
-            consistency_bins=bins)
+        written += save_trajectory_figure(out, result.terrain, trajs, lcs)
+    for kind, data in result.products.items():
+        writer = PRODUCT_RUNS.get(kind).write if kind in PRODUCT_RUNS else None
+        if writer is not None:
+            say(f"{kind} files")
+            written += writer(result, data, out, figures)
     say(RUN_JSON)
     files = [p.relative_to(out).as_posix() for p in sorted(out.rglob("*"))
              if p.is_file() and p.name != RUN_JSON]

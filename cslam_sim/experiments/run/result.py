@@ -30,13 +30,12 @@ class RunResult:
     """The validated scenario as plain data (``Scenario.model_dump(mode='json')``)."""
     metrics: dict
     trajectories: dict[str, VehicleTrajectory]
-    dems: dict[str, Grid]
-    """Fused DEMs by pose set: ``est``, ``dr``, ``true``."""
-    consistency_maps: dict[str, Grid]
-    consistency_bins: dict[str, np.ndarray]
     terrain: Grid
     terrain_geo: dict
     packet_rows: list[dict] = field(default_factory=list)
     loop_closure_rows: list[dict] = field(default_factory=list)
     loop_closure_segments: list[dict] = field(default_factory=list)
+    products: dict[str, dict[str, Any]] = field(default_factory=dict)
+    """Per product kind, the plain data its scoring made for its files (the bathymetric
+    submaps': ``dems``, ``consistency_maps``, ``consistency_bins``, ``error_grids``, ...)."""
     extras: dict[str, Any] = field(default_factory=dict)

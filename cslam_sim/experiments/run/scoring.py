@@ -82,7 +82,7 @@ def place_submaps(
         n = len(sm.points_anchor)
         ids.append(np.full(n, sid, dtype=np.int64))
         out["dr"].append(sm.points_world())
-        out["true"].append(np.asarray(truth[sm.key].points_true_world, dtype=float))
+        out["true"].append(np.asarray(truth[sm.product_key].points_true_world, dtype=float))
         if est_pings is not None and sm.vehicle in est_pings:
             t_s, poses = est_pings[sm.vehicle]
             k = np.clip(np.searchsorted(t_s, sm.ping_times_s - 1e-6), 0, len(t_s) - 1)

@@ -1,7 +1,18 @@
 """Products as plug-ins (``PRODUCTS`` registry): what vehicles build from their sensors'
-measurements and send. Importing this package registers every built-in kind (``bathy``)."""
+measurements and the path each kind takes. Importing this package registers every built-in
+kind (``bathy``)."""
 
 from cslam_sim.mapping.products import bathy  # noqa: F401  (registers "bathy")
-from cslam_sim.mapping.products.base import PRODUCTS, ProductBuilder, ProductKind
+from cslam_sim.mapping.products.base import (
+    PRODUCTS,
+    BuildContext,
+    IngestView,
+    MessageContext,
+    ProductBuilder,
+    ProductKind,
+    Received,
+    kind_of_wire_id,
+)
 
-__all__ = ["PRODUCTS", "ProductBuilder", "ProductKind"]
+__all__ = ["PRODUCTS", "BuildContext", "IngestView", "MessageContext", "ProductBuilder", "ProductKind",
+           "Received", "kind_of_wire_id"]

@@ -1,15 +1,18 @@
 """The submap store's data types and interface (docs/store.md).
 
-What the server holds about every submap it knows — received over the network or made
-by itself — keyed by ``(mission, vehicle, idx)`` and indexed by footprint, so that
-submaps can be stored and loaded by the vehicle's position in one global frame and
+What the server holds about every product it knows — received over the network or made
+by itself — keyed by ``(mission, vehicle, product, idx)`` and indexed by footprint, so
+that submaps can be stored and loaded by the vehicle's position in one global frame and
 reused across runs (the multi-submap navigation-map paper, §3.3 "multi-submap
 management": submaps stored to disk and reloaded when the vehicle comes near them).
 
-- ``StoredSubmap``: one submap as stored: the bytes received (``payload``), the decoded
-  grid (axis-aligned in the DR frame at creation), the navigation header (anchor time,
-  DR anchor pose and covariance), the current anchor estimate with its covariance and a
-  ``version`` bumped at every update, the Shape-BoW histogram and small metadata.
+- ``StoredSubmap``: one product as stored: the bytes received (``payload``), the decoded
+  grid of a grid product (axis-aligned in the DR frame at creation) or the decoded
+  ``content`` of one without a grid (its kind's own bytes: landmarks, scan lines), the
+  navigation header (anchor time, DR anchor pose and covariance), the current anchor
+  estimate with its covariance and a ``version`` bumped at every update, the Shape-BoW
+  histogram and small metadata. A key of three parts ``(mission, vehicle, idx)`` names a
+  bathymetric submap, as in format 1.
 - ``Constraint``: a pose-graph edge between two stored submaps (odometry or loop).
 - ``SubmapStore``: the protocol both back-ends (``MemoryStore``, ``SqliteStore``) follow.
 
@@ -21,6 +24,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from dataclasses import dataclass, field
 from typing import Any, Protocol, runtime_checkable
 
@@ -29,17 +33,20 @@ import numpy as np
 from cslam_sim.core import se2
 from cslam_sim.core.grid import Grid
 
-FORMAT_VERSION = 1
-"""Version of the on-disk layout; a reader refuses files with a newer one."""
+FORMAT_VERSION = 2
+"""Version of the on-disk layout; a reader refuses files with a newer one and reads format 1
+(the bathymetry-only store, keyed ``(mission, vehicle, idx)``) read-only."""
 
-SubmapKey = tuple[str, str, int]
-"""``(mission, vehicle, idx)``."""
+SubmapKey = tuple[str, str, str, int]
+"""``(mission, vehicle, product, idx)``."""
 
 Bounds = tuple[float, float, float, float]
 """``(x_min, x_max, y_min, y_max)`` in metres."""
 
-PRODUCTS = ("bathy", "sidescan", "mss_scan")
-"""Product kinds a stored submap may carry."""
+PRODUCT_NAME = re.compile(r"[a-z][a-z0-9_]{0,31}")
+"""What a product kind's name looks like (the ``PRODUCTS`` registry's keys)."""
+LEGACY_PRODUCT = "bathy"
+"""The product a three-part key (and every format-1 row) names."""
 
 CONSTRAINT_KINDS = ("odometry", "loop")
 
@@ -53,6 +60,10 @@ META_TERRAIN = "terrain_sha256"
 GRID_DTYPES = (np.dtype(np.float32), np.dtype(np.float64))
 
 
+DEPTH_PRODUCT = "bathy"
+"""The product kind whose stored grid is depth (positive down, m)."""
+
+
 @dataclass
 class StoredSubmap:
     """One submap as the server holds it."""
@@ -61,14 +72,15 @@ class StoredSubmap:
     vehicle: str
     idx: int
     product: str
-    """``bathy`` (later ``sidescan``, ``mss_scan``)."""
+    """The product kind (``bathy``, ``landmarks``, ``mss_scan``, ...)."""
     codec: str
-    """Codec label of the payload (``raw`` for the server's own submaps)."""
+    """Codec label of the payload (``raw`` for the server's own products; the kind's name
+    for a product that takes no codec)."""
     payload: bytes | None
-    """The bytes exactly as received; ``None`` for the server's own submaps."""
-    grid: Grid
+    """The bytes exactly as received; ``None`` for the server's own products."""
+    grid: Grid | None
     """The decoded grid, axis-aligned in the DR frame at creation (float32 or float64,
-    NaN = no data; the dtype is kept)."""
+    NaN = no data; the dtype is kept); ``None`` for a product without a grid."""
     t_anchor_s: float
     """Simulated time of the anchor ping (navigation header)."""
     anchor_dr: np.ndarray
@@ -85,14 +97,28 @@ class StoredSubmap:
     """Sparse Shape-BoW histogram (word -> weight), or ``None``."""
     extra: dict = field(default_factory=dict)
     """Small JSON-able metadata (e.g. ``{"node": 3}``)."""
+    content: bytes | None = None
+    """A product without a grid: its decoded content in its kind's own encoding."""
+    footprint: Bounds | None = None
+    """A product without a grid: its footprint in the DR frame (where its content lies)."""
 
     @property
     def key(self) -> SubmapKey:
-        return (self.mission, self.vehicle, int(self.idx))
+        return (self.mission, self.vehicle, self.product, int(self.idx))
+
+    @property
+    def has_depth_grid(self) -> bool:
+        """A bathymetric submap's depth grid: what DEMs fuse and prior maps close loops on
+        (a mosaic's grid holds backscatter, landmarks and scans hold none)."""
+        return self.product == DEPTH_PRODUCT and self.grid is not None
 
     @property
     def bounds(self) -> Bounds:
-        """The footprint: the grid's cell-edge extent where it was stored (DR frame)."""
+        """The footprint where it was stored (DR frame): the grid's cell-edge extent, or
+        the ``footprint`` of a product without a grid."""
+        if self.grid is None:
+            assert self.footprint is not None
+            return tuple(float(v) for v in self.footprint)  # type: ignore[return-value]
         return tuple(float(v) for v in self.grid.extent)  # type: ignore[return-value]
 
     @property
@@ -134,8 +160,8 @@ class SubmapStore(Protocol):
 
     def __len__(self) -> int: ...
 
-    def keys(self, mission: str | None = None) -> list[SubmapKey]:
-        """All keys (of one mission), sorted."""
+    def keys(self, mission: str | None = None, product: str | None = None) -> list[SubmapKey]:
+        """All keys (of one mission, of one product kind), sorted."""
 
     def missions(self) -> list[str]:
         """Mission names, sorted."""
@@ -171,12 +197,16 @@ class SubmapStore(Protocol):
 # -- validation and shared helpers ---------------------------------------------------------
 
 def as_key(key: object) -> SubmapKey:
-    """Normalise a key to ``(str, str, int)``; ``KeyError`` if it cannot be one."""
+    """Normalise a key to ``(mission, vehicle, product, idx)``; a three-part key
+    ``(mission, vehicle, idx)`` names a bathymetric submap. ``KeyError`` if it cannot be
+    one."""
     try:
         parts: tuple[Any, ...] = tuple(key)  # type: ignore[arg-type]
-        if len(parts) != 3 or isinstance(parts[2], bool) or int(parts[2]) != parts[2]:
+        if len(parts) == 3:
+            parts = (parts[0], parts[1], LEGACY_PRODUCT, parts[2])
+        if len(parts) != 4 or isinstance(parts[3], bool) or int(parts[3]) != parts[3]:
             raise ValueError
-        return (str(parts[0]), str(parts[1]), int(parts[2]))
+        return (str(parts[0]), str(parts[1]), str(parts[2]), int(parts[3]))
     except (TypeError, ValueError):
         raise KeyError(key) from None
 
@@ -199,40 +229,58 @@ def check_submap(sm: StoredSubmap) -> StoredSubmap:
     """A validated deep copy of ``sm`` (what a store keeps): numpy fields as float64
     arrays, the grid's z copied with its dtype, ``extra`` passed through JSON (so both
     back-ends return the same), ``bow`` as ``{int: float}``. ``ValueError`` if invalid."""
-    if not isinstance(sm.grid, Grid):
-        raise TypeError(f"submap {sm.key}: grid must be a Grid")
-    z = np.asarray(sm.grid.z)
-    if z.dtype.newbyteorder("=") not in GRID_DTYPES:
-        raise ValueError(f"submap {sm.key}: grid dtype must be float32 or float64, got {z.dtype}")
-    res = float(sm.grid.resolution_m)
-    x0, y0 = float(sm.grid.x0), float(sm.grid.y0)
-    if not (math.isfinite(x0) and math.isfinite(y0) and math.isfinite(res)):
-        raise ValueError(f"submap {sm.key}: grid origin and resolution must be finite")
-    if sm.product not in PRODUCTS:
-        raise ValueError(f"submap {sm.key}: product must be one of {PRODUCTS}, got {sm.product!r}")
+    label = sm.key if isinstance(sm.product, str) else (sm.mission, sm.vehicle, sm.idx)
+    grid = None
+    if sm.grid is not None:
+        if not isinstance(sm.grid, Grid):
+            raise TypeError(f"submap {label}: grid must be a Grid")
+        z = np.asarray(sm.grid.z)
+        if z.dtype.newbyteorder("=") not in GRID_DTYPES:
+            raise ValueError(f"submap {label}: grid dtype must be float32 or float64, got {z.dtype}")
+        res = float(sm.grid.resolution_m)
+        x0, y0 = float(sm.grid.x0), float(sm.grid.y0)
+        if not (math.isfinite(x0) and math.isfinite(y0) and math.isfinite(res)):
+            raise ValueError(f"submap {label}: grid origin and resolution must be finite")
+        z_native = np.array(z, dtype=z.dtype.newbyteorder("="), order="C", copy=True)
+        grid = Grid(z=z_native, x0=x0, y0=y0, resolution_m=res)
+    footprint = None
+    if grid is None:
+        if sm.footprint is None:
+            raise ValueError(f"submap {label}: a product without a grid needs a footprint")
+        footprint = tuple(float(v) for v in sm.footprint)
+        if len(footprint) != 4 or not all(math.isfinite(v) for v in footprint) \
+                or footprint[0] > footprint[1] or footprint[2] > footprint[3]:
+            raise ValueError(f"submap {label}: footprint must be finite x_min <= x_max, y_min <= y_max")
+        if sm.content is None and sm.payload is None:
+            raise ValueError(f"submap {label}: a product without a grid needs its content or payload")
+    if not isinstance(sm.product, str) or not PRODUCT_NAME.fullmatch(sm.product):
+        raise ValueError(f"submap {label}: product must be a product kind's name, got {sm.product!r}")
     if not isinstance(sm.codec, str) or not sm.codec:
-        raise ValueError(f"submap {sm.key}: codec must be a non-empty label")
-    if sm.payload is not None and not isinstance(sm.payload, (bytes, bytearray, memoryview)):
-        raise ValueError(f"submap {sm.key}: payload must be bytes or None")
+        raise ValueError(f"submap {label}: codec must be a non-empty label")
+    for name in ("payload", "content"):
+        value = getattr(sm, name)
+        if value is not None and not isinstance(value, (bytes, bytearray, memoryview)):
+            raise ValueError(f"submap {label}: {name} must be bytes or None")
     if not math.isfinite(float(sm.t_anchor_s)):
-        raise ValueError(f"submap {sm.key}: t_anchor_s must be finite")
+        raise ValueError(f"submap {label}: t_anchor_s must be finite")
     try:
         extra = json.loads(json.dumps(sm.extra, sort_keys=True, allow_nan=False))
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"submap {sm.key}: extra must be JSON-able ({exc})") from None
+        raise ValueError(f"submap {label}: extra must be JSON-able ({exc})") from None
     bow = None if sm.bow is None else {int(w): float(v) for w, v in sorted(sm.bow.items())}
-    key = as_key((sm.mission, sm.vehicle, sm.idx))
-    z_native = np.array(z, dtype=z.dtype.newbyteorder("="), order="C", copy=True)
+    key = as_key((sm.mission, sm.vehicle, sm.product, sm.idx))
     return StoredSubmap(
-        mission=key[0], vehicle=key[1], idx=key[2], product=sm.product, codec=sm.codec,
+        mission=key[0], vehicle=key[1], idx=key[3], product=key[2], codec=sm.codec,
         payload=None if sm.payload is None else bytes(sm.payload),
-        grid=Grid(z=z_native, x0=x0, y0=y0, resolution_m=res),
+        grid=grid,
         t_anchor_s=float(sm.t_anchor_s),
         anchor_dr=pose3(sm.anchor_dr, "anchor_dr"),
         anchor_dr_cov=cov3(sm.anchor_dr_cov, "anchor_dr_cov"),
         anchor=pose3(sm.anchor, "anchor"),
         anchor_cov=cov3(sm.anchor_cov, "anchor_cov"),
         version=int(sm.version), bow=bow, extra=extra,
+        content=None if sm.content is None else bytes(sm.content),
+        footprint=footprint,  # type: ignore[arg-type]
     )
 
 

@@ -25,8 +25,8 @@ import numpy as np
 
 from cslam_sim.core import se2
 from cslam_sim.core.grid import Grid
-from cslam_sim.mapping.store.base import StoredSubmap, SubmapKey, SubmapStore, correction
 from cslam_sim.mapping.gridding import idw_grid
+from cslam_sim.mapping.store.base import StoredSubmap, SubmapKey, SubmapStore, correction
 
 COVER_RADIUS_CELLS = 0.71
 """IDW radius in stored cells: just over √2/2, the covering radius of a unit square
@@ -53,28 +53,38 @@ def submap_cloud(sm: StoredSubmap) -> np.ndarray:
 def store_dem(store: SubmapStore, mission: str | None = None,
               resolution_m: float | None = None, keys: list[SubmapKey] | None = None) -> Grid:
     """Fuse the store's ``bathy`` submaps (of ``mission``, or just ``keys``) at their
-    anchor estimates into one DEM (depth positive down, NaN = no data).
+    anchor estimates into one DEM (depth positive down, NaN = no data): :func:`fuse_grids`
+    without the count of rows left out."""
+    return fuse_grids(store, mission, resolution_m, keys)[0]
 
-    ``resolution_m`` defaults to the finest stored resolution. ``ValueError`` if there
-    is no bathymetry cell to fuse."""
+
+def fuse_grids(store: SubmapStore, mission: str | None = None, resolution_m: float | None = None,
+               keys: list[SubmapKey] | None = None) -> tuple[Grid, int]:
+    """``(DEM, skipped)``: the depth grids (``bathy`` rows) fused at their anchor
+    estimates, and how many rows of other products (landmarks, scans, mosaics: no depth
+    grid) were left out. ``resolution_m`` defaults to the finest stored resolution.
+    ``ValueError`` if there is no bathymetry cell to fuse."""
     if resolution_m is not None and not (math.isfinite(resolution_m) and resolution_m > 0):
         raise ValueError(f"resolution must be > 0, got {resolution_m}")
     chosen = store.keys(mission) if keys is None else list(keys)
     clouds: list[np.ndarray] = []
     spacings: list[float] = []
+    skipped = 0
     for key in chosen:
         sm = store.get(key)
-        if sm.product != "bathy":
+        if not sm.has_depth_grid:
+            skipped += 1
             continue
         pts = submap_cloud(sm)
         if len(pts):
             clouds.append(pts)
             spacings.append(float(sm.grid.resolution_m))
     if not clouds:
-        raise ValueError("no bathymetry cells to fuse")
+        raise ValueError("no bathymetry cells to fuse"
+                         + (f" ({skipped} rows of other products skipped)" if skipped else ""))
     r_out = float(resolution_m) if resolution_m is not None else min(spacings)
     radius = COVER_RADIUS_CELLS * max(1.0, max(spacings) / r_out)
-    return idw_grid(np.vstack(clouds), r_out, radius_cells=radius)
+    return idw_grid(np.vstack(clouds), r_out, radius_cells=radius), skipped
 
 
 def slope_deg(dem: Grid) -> Grid:

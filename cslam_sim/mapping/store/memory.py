@@ -30,7 +30,7 @@ from cslam_sim.mapping.store.base import (
 
 def _copy(sm: StoredSubmap) -> StoredSubmap:
     return replace(
-        sm, grid=sm.grid.with_z(sm.grid.z.copy()), anchor_dr=sm.anchor_dr.copy(),
+        sm, grid=None if sm.grid is None else sm.grid.with_z(sm.grid.z.copy()), anchor_dr=sm.anchor_dr.copy(),
         anchor_dr_cov=sm.anchor_dr_cov.copy(), anchor=sm.anchor.copy(),
         anchor_cov=sm.anchor_cov.copy(), bow=None if sm.bow is None else dict(sm.bow),
         extra=copy.deepcopy(sm.extra),
@@ -69,8 +69,9 @@ class MemoryStore:
     def __len__(self) -> int:
         return len(self._submaps)
 
-    def keys(self, mission: str | None = None) -> list[SubmapKey]:
-        return sorted(k for k in self._submaps if mission is None or k[0] == mission)
+    def keys(self, mission: str | None = None, product: str | None = None) -> list[SubmapKey]:
+        return sorted(k for k in self._submaps
+                      if (mission is None or k[0] == mission) and (product is None or k[2] == product))
 
     def missions(self) -> list[str]:
         return sorted({k[0] for k in self._submaps})

@@ -1,20 +1,26 @@
 """``SqliteStore``: the submap store in one SQLite file (``map.sqlite``; docs/store.md).
 
-Standard-library ``sqlite3`` only. Layout (``FORMAT_VERSION`` 1):
+Standard-library ``sqlite3`` only. Layout (``FORMAT_VERSION`` 2):
 
 - ``meta(key, value)``: ``format_version``, ``created_by``, ``spatial_index`` (``rtree``
   or ``columns``) and whatever the caller sets (e.g. ``bow_vocabulary_sha256``, ``crs``);
-- ``submaps``: one row per submap: key, product, codec, the payload as received (NULL for
-  the server's own), the decoded grid (shape, dtype, origin, resolution and the raw
-  little-endian bytes of ``z``, so NaN and dtype survive bit for bit), the navigation
-  header (anchor time, DR pose, 9 DR covariance values), the footprint bounds, the BoW
-  histogram (packed word ids and weights), ``extra`` as JSON and a CRC-32 of the row's
-  blobs (checked on every read);
-- ``anchors``: the current estimate per submap (pose, 9 covariance values, ``version``,
+- ``submaps``: one row per product, unique by ``(mission, vehicle, product, idx)``: key,
+  codec, the payload as received (NULL for the server's own), the decoded grid of a grid
+  product (shape, dtype, origin, resolution and the raw little-endian bytes of ``z``, so
+  NaN and dtype survive bit for bit; all NULL for a product without a grid), the decoded
+  ``content`` of a product without a grid (its kind's own bytes), the navigation header
+  (anchor time, DR pose, 9 DR covariance values), the footprint bounds, the BoW histogram
+  (packed word ids and weights), ``extra`` as JSON and a CRC-32 of the row's blobs
+  (checked on every read);
+- ``anchors``: the current estimate per product (pose, 9 covariance values, ``version``,
   placed footprint), rewritten in one transaction per optimisation;
-- ``constraints``: pose-graph edges, one per ``(a, b, kind)``;
+- ``constraints``: pose-graph edges between products, one per ``(a, b, kind)``;
 - ``footprints`` / ``placed_footprints``: R*Tree indexes of the stored and the placed
   footprints (indexed bound columns when this SQLite lacks the R*Tree module).
+
+Format 1 (the bathymetry-only store of the first release: no product in the unique key
+of ``anchors`` and ``constraints``, no ``content``, every grid column NOT NULL) opens
+read-only, every row a ``bathy`` product; writing to one is refused.
 
 Integrity: WAL with ``synchronous=NORMAL`` while writing and one transaction per call,
 so a killed writer's file opens at its last commit; ``close()`` checkpoints the log back
@@ -58,6 +64,8 @@ from cslam_sim.mapping.store.base import (
 SQLITE_MAGIC = b"SQLite format 3\x00"
 SIDE_SUFFIXES = ("-wal", "-shm", "-journal")
 TABLES = ("meta", "submaps", "anchors", "constraints")
+LEGACY_FORMAT = 1
+"""The bathymetry-only layout, read but not written."""
 
 
 def _cov_cols(prefix: str) -> list[str]:
@@ -76,27 +84,27 @@ CREATE TABLE submaps (
     t_anchor_s REAL NOT NULL, dr_x REAL NOT NULL, dr_y REAL NOT NULL, dr_yaw REAL NOT NULL,
     {", ".join(c + " REAL NOT NULL" for c in DR_COV)},
     x_min REAL NOT NULL, x_max REAL NOT NULL, y_min REAL NOT NULL, y_max REAL NOT NULL,
-    grid_rows INTEGER NOT NULL, grid_cols INTEGER NOT NULL, grid_dtype TEXT NOT NULL,
-    grid_x0 REAL NOT NULL, grid_y0 REAL NOT NULL, grid_resolution_m REAL NOT NULL,
+    grid_rows INTEGER, grid_cols INTEGER, grid_dtype TEXT,
+    grid_x0 REAL, grid_y0 REAL, grid_resolution_m REAL,
     extra TEXT NOT NULL, crc32 INTEGER NOT NULL,
-    payload BLOB, bow_words BLOB, bow_weights BLOB, grid_z BLOB NOT NULL,
-    UNIQUE (mission, vehicle, idx)
+    payload BLOB, content BLOB, bow_words BLOB, bow_weights BLOB, grid_z BLOB,
+    UNIQUE (mission, vehicle, product, idx)
 );
 CREATE TABLE anchors (
     id INTEGER PRIMARY KEY,
-    mission TEXT NOT NULL, vehicle TEXT NOT NULL, idx INTEGER NOT NULL,
+    mission TEXT NOT NULL, vehicle TEXT NOT NULL, product TEXT NOT NULL, idx INTEGER NOT NULL,
     x REAL NOT NULL, y REAL NOT NULL, yaw REAL NOT NULL,
     {", ".join(c + " REAL NOT NULL" for c in COV)},
     version INTEGER NOT NULL,
     px_min REAL NOT NULL, px_max REAL NOT NULL, py_min REAL NOT NULL, py_max REAL NOT NULL,
-    UNIQUE (mission, vehicle, idx)
+    UNIQUE (mission, vehicle, product, idx)
 );
 CREATE TABLE constraints (
-    a_mission TEXT NOT NULL, a_vehicle TEXT NOT NULL, a_idx INTEGER NOT NULL,
-    b_mission TEXT NOT NULL, b_vehicle TEXT NOT NULL, b_idx INTEGER NOT NULL,
+    a_mission TEXT NOT NULL, a_vehicle TEXT NOT NULL, a_product TEXT NOT NULL, a_idx INTEGER NOT NULL,
+    b_mission TEXT NOT NULL, b_vehicle TEXT NOT NULL, b_product TEXT NOT NULL, b_idx INTEGER NOT NULL,
     kind TEXT NOT NULL, zx REAL NOT NULL, zy REAL NOT NULL, zyaw REAL NOT NULL,
     {", ".join(c + " REAL NOT NULL" for c in COV)},
-    PRIMARY KEY (a_mission, a_vehicle, a_idx, b_mission, b_vehicle, b_idx, kind)
+    PRIMARY KEY (a_mission, a_vehicle, a_product, a_idx, b_mission, b_vehicle, b_product, b_idx, kind)
 );
 """
 RTREE_SCHEMA = """
@@ -111,24 +119,33 @@ CREATE INDEX anchors_px_min ON anchors (px_min);
 SUBMAP_COLS = ["id", "mission", "vehicle", "idx", "product", "codec", "t_anchor_s", "dr_x",
                "dr_y", "dr_yaw", *DR_COV, "x_min", "x_max", "y_min", "y_max", "grid_rows",
                "grid_cols", "grid_dtype", "grid_x0", "grid_y0", "grid_resolution_m", "extra",
-               "crc32", "payload", "bow_words", "bow_weights", "grid_z"]
+               "crc32", "payload", "content", "bow_words", "bow_weights", "grid_z"]
 """Small columns first: SQLite reads a row's fields in order, so the blobs (overflow
 pages) at the end are not touched by queries of the header or bounds."""
-ANCHOR_COLS = ["id", "mission", "vehicle", "idx", "x", "y", "yaw", *COV, "version",
+ANCHOR_COLS = ["id", "mission", "vehicle", "product", "idx", "x", "y", "yaw", *COV, "version",
                "px_min", "px_max", "py_min", "py_max"]
-CONSTRAINT_COLS = ["a_mission", "a_vehicle", "a_idx", "b_mission", "b_vehicle", "b_idx", "kind",
-                   "zx", "zy", "zyaw", *COV]
+CONSTRAINT_COLS = ["a_mission", "a_vehicle", "a_product", "a_idx", "b_mission", "b_vehicle",
+                   "b_product", "b_idx", "kind", "zx", "zy", "zyaw", *COV]
+LEGACY_CONSTRAINT_COLS = ["a_mission", "a_vehicle", "'bathy'", "a_idx", "b_mission", "b_vehicle",
+                          "'bathy'", "b_idx", "kind", "zx", "zy", "zyaw", *COV]
+"""Format 1's constraint columns, read as format 2's (every product a submap)."""
 _INSERT_SUBMAP = (f"INSERT INTO submaps ({', '.join(SUBMAP_COLS)}) "
                   f"VALUES ({', '.join('?' * len(SUBMAP_COLS))})")
 _INSERT_ANCHOR = (f"INSERT INTO anchors ({', '.join(ANCHOR_COLS)}) "
                   f"VALUES ({', '.join('?' * len(ANCHOR_COLS))})")
 _UPSERT_CONSTRAINT = (f"INSERT OR REPLACE INTO constraints ({', '.join(CONSTRAINT_COLS)}) "
                       f"VALUES ({', '.join('?' * len(CONSTRAINT_COLS))})")
-_SELECT_SUBMAP = (f"SELECT {', '.join('s.' + c for c in SUBMAP_COLS)}, a.x, a.y, a.yaw, "
-                  f"{', '.join('a.' + c for c in COV)}, a.version "
-                  "FROM submaps s JOIN anchors a ON a.id = s.id "
-                  "WHERE s.mission = ? AND s.vehicle = ? AND s.idx = ?")
-_KEY_WHERE = "mission = ? AND vehicle = ? AND idx = ?"
+_KEY_WHERE = "mission = ? AND vehicle = ? AND product = ? AND idx = ?"
+
+
+def _select_submap(format_version: int) -> str:
+    """The row of one product with its anchor; format 1 has no ``content`` column."""
+    cols = [("NULL" if (c == "content" and format_version == LEGACY_FORMAT) else "s." + c)
+            for c in SUBMAP_COLS]
+    return (f"SELECT {', '.join(cols)}, a.x, a.y, a.yaw, "
+            f"{', '.join('a.' + c for c in COV)}, a.version "
+            "FROM submaps s JOIN anchors a ON a.id = s.id "
+            "WHERE s.mission = ? AND s.vehicle = ? AND s.product = ? AND s.idx = ?")
 
 
 def _row_crc(*parts: bytes | str | None) -> int:
@@ -174,6 +191,8 @@ class SqliteStore:
         self.mode = mode
         self.writable = mode != "r"
         self._con: sqlite3.Connection | None = None
+        self.format_version = FORMAT_VERSION
+        """The file's layout version (1: the bathymetry-only store, read-only)."""
         try:
             if mode == "w" or (mode == "a" and not self.path.exists()):
                 self._create()
@@ -182,7 +201,11 @@ class SqliteStore:
                 if mode == "r":
                     _fold_log(self.path)
                 self._con = _connect(self.path, read_only=mode == "r")
-                _check_contents(self._con, self.path)
+                self.format_version = _check_contents(self._con, self.path)
+                if self.writable and self.format_version < FORMAT_VERSION:
+                    raise ConfigError(str(self.path), f"format_version {self.format_version} (the "
+                                      "bathymetry-only store) is read, not extended: open it "
+                                      "read-only, or copy it into a new store (copy_store)")
                 if self.writable:
                     self._start_wal()
             self._rtree = self._has_rtree()
@@ -281,9 +304,8 @@ class SqliteStore:
 
     # -- submaps ---------------------------------------------------------------------------
     def put(self, sm: StoredSubmap) -> None:
-        """Insert or replace one submap and its anchor row: one transaction."""
+        """Insert or replace one product and its anchor row: one transaction."""
         s = check_submap(sm)
-        z = s.grid.z
         bounds = s.bounds
         placed = placed_bounds(bounds, s.anchor_dr, s.anchor)
         if s.bow is None:
@@ -291,9 +313,17 @@ class SqliteStore:
         else:
             words = np.fromiter(s.bow.keys(), dtype="<i8", count=len(s.bow)).tobytes()
             weights = np.fromiter(s.bow.values(), dtype="<f8", count=len(s.bow)).tobytes()
-        z_bytes = z.astype(z.dtype.newbyteorder("<"), copy=False).tobytes()
+        grid_cols: dict[str, object] = dict.fromkeys(
+            ("grid_rows", "grid_cols", "grid_dtype", "grid_x0", "grid_y0", "grid_resolution_m"))
+        z_bytes = None
+        if s.grid is not None:
+            z = s.grid.z
+            z_bytes = z.astype(z.dtype.newbyteorder("<"), copy=False).tobytes()
+            grid_cols = {"grid_rows": z.shape[0], "grid_cols": z.shape[1],
+                         "grid_dtype": z.dtype.newbyteorder("<").str, "grid_x0": s.grid.x0,
+                         "grid_y0": s.grid.y0, "grid_resolution_m": s.grid.resolution_m}
         extra = json.dumps(s.extra, sort_keys=True)
-        crc = _row_crc(z_bytes, s.payload, words, weights, extra)
+        crc = _row_crc(z_bytes, s.payload, words, weights, extra, s.content)
         with self._transaction() as con:
             self._delete(con, s.key)
             row = {
@@ -302,10 +332,8 @@ class SqliteStore:
                 "dr_x": s.anchor_dr[0], "dr_y": s.anchor_dr[1], "dr_yaw": s.anchor_dr[2],
                 **dict(zip(DR_COV, s.anchor_dr_cov.ravel().tolist())),
                 **dict(zip(("x_min", "x_max", "y_min", "y_max"), bounds)),
-                "grid_rows": z.shape[0], "grid_cols": z.shape[1],
-                "grid_dtype": z.dtype.newbyteorder("<").str, "grid_x0": s.grid.x0,
-                "grid_y0": s.grid.y0, "grid_resolution_m": s.grid.resolution_m, "extra": extra,
-                "crc32": crc, "payload": s.payload, "bow_words": words, "bow_weights": weights,
+                **grid_cols, "extra": extra, "crc32": crc, "payload": s.payload,
+                "content": s.content, "bow_words": words, "bow_weights": weights,
                 "grid_z": z_bytes,
             }
             cur = con.execute(_INSERT_SUBMAP, [float(row[c]) if isinstance(row[c], np.floating)
@@ -327,7 +355,7 @@ class SqliteStore:
 
     def get(self, key: SubmapKey) -> StoredSubmap:
         k = as_key(key)
-        row = self._require().execute(_SELECT_SUBMAP, k).fetchone()
+        row = self._require().execute(_select_submap(self.format_version), k).fetchone()
         if row is None:
             raise KeyError(key)
         return self._decode(row)
@@ -336,18 +364,22 @@ class SqliteStore:
         n = len(SUBMAP_COLS)
         s = dict(zip(SUBMAP_COLS, row[:n]))
         a = row[n:]
-        key = (s["mission"], s["vehicle"], s["idx"])
+        key = (s["mission"], s["vehicle"], s["product"], s["idx"])
         try:
-            if _row_crc(s["grid_z"], s["payload"], s["bow_words"], s["bow_weights"],
-                        s["extra"]) != s["crc32"]:
+            parts = [s["grid_z"], s["payload"], s["bow_words"], s["bow_weights"], s["extra"]]
+            if self.format_version > LEGACY_FORMAT:
+                parts.append(s["content"])
+            if _row_crc(*parts) != s["crc32"]:
                 raise ValueError("checksum mismatch")
-            dtype = np.dtype(s["grid_dtype"])
-            rows, cols = int(s["grid_rows"]), int(s["grid_cols"])
-            if dtype.newbyteorder("=") not in GRID_DTYPES or len(s["grid_z"]) != rows * cols * dtype.itemsize:
-                raise ValueError("grid bytes do not match its shape and dtype")
-            z = np.frombuffer(s["grid_z"], dtype=dtype).astype(dtype.newbyteorder("="))
-            grid = Grid(z=z.reshape(rows, cols), x0=s["grid_x0"], y0=s["grid_y0"],
-                        resolution_m=s["grid_resolution_m"])
+            grid = None
+            if s["grid_z"] is not None:
+                dtype = np.dtype(s["grid_dtype"])
+                rows, cols = int(s["grid_rows"]), int(s["grid_cols"])
+                if dtype.newbyteorder("=") not in GRID_DTYPES or len(s["grid_z"]) != rows * cols * dtype.itemsize:
+                    raise ValueError("grid bytes do not match its shape and dtype")
+                z = np.frombuffer(s["grid_z"], dtype=dtype).astype(dtype.newbyteorder("="))
+                grid = Grid(z=z.reshape(rows, cols), x0=s["grid_x0"], y0=s["grid_y0"],
+                            resolution_m=s["grid_resolution_m"])
             bow = None
             if s["bow_words"] is not None:
                 words = np.frombuffer(s["bow_words"], dtype="<i8")
@@ -366,6 +398,9 @@ class SqliteStore:
             anchor_dr_cov=np.array([s[c] for c in DR_COV], dtype=float).reshape(3, 3),
             anchor=np.array(a[:3], dtype=float), anchor_cov=np.array(a[3:12], dtype=float).reshape(3, 3),
             version=int(a[12]), bow=bow, extra=extra,
+            content=None if s["content"] is None else bytes(s["content"]),
+            footprint=None if grid is not None else (float(s["x_min"]), float(s["x_max"]),
+                                                     float(s["y_min"]), float(s["y_max"])),
         )
 
     def __contains__(self, key: object) -> bool:
@@ -378,14 +413,14 @@ class SqliteStore:
     def __len__(self) -> int:
         return int(self._require().execute("SELECT COUNT(*) FROM submaps").fetchone()[0])
 
-    def keys(self, mission: str | None = None) -> list[SubmapKey]:
-        con = self._require()
-        if mission is None:
-            rows = con.execute("SELECT mission, vehicle, idx FROM submaps").fetchall()
-        else:
-            rows = con.execute("SELECT mission, vehicle, idx FROM submaps WHERE mission = ?",
-                               (mission,)).fetchall()
-        return sorted((m, v, int(i)) for m, v, i in rows)
+    def keys(self, mission: str | None = None, product: str | None = None) -> list[SubmapKey]:
+        sql, params = "SELECT mission, vehicle, product, idx FROM submaps", []
+        where = [(c, v) for c, v in (("mission", mission), ("product", product)) if v is not None]
+        if where:
+            sql += " WHERE " + " AND ".join(f"{c} = ?" for c, _ in where)
+            params = [v for _, v in where]
+        rows = self._require().execute(sql, params).fetchall()
+        return sorted((m, v, p, int(i)) for m, v, p, i in rows)
 
     def missions(self) -> list[str]:
         return sorted(r[0] for r in self._require().execute("SELECT DISTINCT mission FROM submaps"))
@@ -400,7 +435,8 @@ class SqliteStore:
                               if placed else ("submaps", ("x_min", "x_max", "y_min", "y_max"), "footprints"))
         exact = (f"t.{cols[0]} <= :x1 AND t.{cols[1]} >= :x0 AND "
                  f"t.{cols[2]} <= :y1 AND t.{cols[3]} >= :y0")
-        sql = f"SELECT t.mission, t.vehicle, t.idx FROM {table} t"
+        # the key from the submaps row (format 1's anchors have no product column)
+        sql = f"SELECT s.mission, s.vehicle, s.product, s.idx FROM {table} t JOIN submaps s ON s.id = t.id"
         if self._rtree:
             sql += (f" JOIN {index} r ON r.id = t.id WHERE r.x_min <= :x1 AND r.x_max >= :x0 "
                     f"AND r.y_min <= :y1 AND r.y_max >= :y0 AND {exact}")
@@ -408,9 +444,9 @@ class SqliteStore:
             sql += f" WHERE {exact}"
         params: dict[str, object] = {"x0": bx0, "x1": bx1, "y0": by0, "y1": by1}
         if mission is not None:
-            sql += " AND t.mission = :mission"
+            sql += " AND s.mission = :mission"
             params["mission"] = mission
-        return sorted((m, v, int(i)) for m, v, i in self._require().execute(sql, params))
+        return sorted((m, v, p, int(i)) for m, v, p, i in self._require().execute(sql, params))
 
     # -- anchors ---------------------------------------------------------------------------
     def update_anchors(self, anchors: dict[SubmapKey, tuple[np.ndarray, np.ndarray]]) -> None:
@@ -437,13 +473,14 @@ class SqliteStore:
                                 "y_max = ? WHERE id = ?", rtree_rows)
 
     def anchors(self, mission: str | None = None) -> dict[SubmapKey, tuple[np.ndarray, np.ndarray, int]]:
-        sql = f"SELECT mission, vehicle, idx, x, y, yaw, {', '.join(COV)}, version FROM anchors"
+        sql = (f"SELECT s.mission, s.vehicle, s.product, s.idx, a.x, a.y, a.yaw, "
+               f"{', '.join('a.' + c for c in COV)}, a.version FROM anchors a JOIN submaps s ON s.id = a.id")
         rows = (self._require().execute(sql).fetchall() if mission is None else
-                self._require().execute(sql + " WHERE mission = ?", (mission,)).fetchall())
+                self._require().execute(sql + " WHERE s.mission = ?", (mission,)).fetchall())
         out = {}
-        for r in sorted(rows, key=lambda r: (r[0], r[1], r[2])):
-            out[(r[0], r[1], int(r[2]))] = (np.array(r[3:6], dtype=float),
-                                            np.array(r[6:15], dtype=float).reshape(3, 3), int(r[15]))
+        for r in sorted(rows, key=lambda r: (r[0], r[1], r[2], r[3])):
+            out[(r[0], r[1], r[2], int(r[3]))] = (np.array(r[4:7], dtype=float),
+                                                  np.array(r[7:16], dtype=float).reshape(3, 3), int(r[16]))
         return out
 
     # -- constraints -----------------------------------------------------------------------
@@ -454,12 +491,13 @@ class SqliteStore:
                 (*c.a, *c.b, c.kind, *c.z.tolist(), *c.cov.ravel().tolist()) for c in checked])
 
     def constraints(self, mission: str | None = None) -> list[Constraint]:
-        sql = f"SELECT {', '.join(CONSTRAINT_COLS)} FROM constraints"
+        cols = CONSTRAINT_COLS if self.format_version > LEGACY_FORMAT else LEGACY_CONSTRAINT_COLS
+        sql = f"SELECT {', '.join(cols)} FROM constraints"
         con = self._require()
         rows = (con.execute(sql).fetchall() if mission is None else
                 con.execute(sql + " WHERE a_mission = ? OR b_mission = ?", (mission, mission)).fetchall())
-        out = [Constraint(a=(r[0], r[1], int(r[2])), b=(r[3], r[4], int(r[5])), kind=r[6],
-                          z=np.array(r[7:10], dtype=float), cov=np.array(r[10:19], dtype=float).reshape(3, 3))
+        out = [Constraint(a=(r[0], r[1], r[2], int(r[3])), b=(r[4], r[5], r[6], int(r[7])), kind=r[8],
+                          z=np.array(r[9:12], dtype=float), cov=np.array(r[12:21], dtype=float).reshape(3, 3))
                for r in rows]
         return sorted(out, key=lambda c: c.key)
 
@@ -546,8 +584,9 @@ def _fold_log(path: Path) -> None:
         con.close()
 
 
-def _check_contents(con: sqlite3.Connection, path: Path) -> None:
-    """SQLite-level checks: structural integrity, our tables, a readable format version."""
+def _check_contents(con: sqlite3.Connection, path: Path) -> int:
+    """SQLite-level checks: structural integrity, our tables, a readable format version
+    (which it returns)."""
     try:
         result = [r[0] for r in con.execute("PRAGMA quick_check").fetchall()]
     except sqlite3.DatabaseError as exc:
@@ -572,3 +611,4 @@ def _check_contents(con: sqlite3.Connection, path: Path) -> None:
     missing = [t for t in TABLES if t not in names]
     if missing:
         raise ConfigError(str(path), f"not a complete submap store (missing tables {', '.join(missing)})")
+    return version

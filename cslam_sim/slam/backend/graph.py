@@ -199,10 +199,11 @@ class PoseGraph:
     def add_odometry(
         self, vehicle: str, i: int, j: int, delta: np.ndarray, cov: np.ndarray
     ) -> None:
-        """Odometry ``DR_j ⊖ DR_i`` between two received submaps of one vehicle (``i < j``;
-        ``j - i > 1`` when submaps in between were lost)."""
-        if not i < j:
-            raise ConfigError("odometry", f"need i < j, got {i}, {j}")
+        """Odometry ``DR_j ⊖ DR_i`` between two consecutively received anchors of one
+        vehicle (``j - i > 1`` when submaps in between were lost; the anchors of other
+        product kinds are numbered apart, so ``j < i`` too when one arrives after)."""
+        if i == j:
+            raise ConfigError("odometry", f"need two different nodes, got {i} twice")
         ka, kb = self._key((vehicle, i)), self._key((vehicle, j))
         factor = gtsam.BetweenFactorPose2(ka, kb, to_pose2(delta), gaussian(cov, "odometry.cov"))
         self._add_factor(factor, inlier=self.cfg.known_inliers_odometry)
@@ -385,6 +386,12 @@ class PoseGraph:
             for k, n in self._nodes.items()
             if n.kind != "landmark"
         }
+
+    def estimate(self, label: NodeLabel | int) -> np.ndarray:
+        """Latest estimate of one pose node or landmark (its initial value if never
+        optimised): one entry of :meth:`poses` or :meth:`landmarks` without building them."""
+        k = self._key(label)
+        return self._estimate.get(k, self._nodes[k].dr).copy()
 
     def landmarks(self) -> dict[int, np.ndarray]:
         """Latest estimate of every landmark (initial position if never optimised)."""

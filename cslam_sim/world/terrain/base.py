@@ -21,7 +21,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
@@ -31,6 +31,9 @@ from cslam_sim.core.registry import Registry
 from cslam_sim.errors import ConfigError
 
 from ..objects import Scene, build_scene
+
+if TYPE_CHECKING:
+    from ..raycast import RayHits
 
 TerrainBuilder = Callable[[Any, np.random.Generator, Path | None], "Terrain"]
 TERRAINS: Registry[TerrainBuilder] = Registry("terrain")
@@ -102,6 +105,47 @@ class Terrain:
         if min(z.shape) < 2:
             return z
         return np.pad(z, 1, mode="reflect", reflect_type="odd")
+
+    # -- what the sonars ask (the ``World`` protocol of ``cslam_sim.sensors.base``) ------------
+    def cast_rays(self, origins: np.ndarray, directions: np.ndarray, max_range_m: float | np.ndarray,
+                  *, step_m: float | None = None, refine_steps: int = 8) -> RayHits:
+        """First hits of rays on the seabed, objects and walls
+        (:func:`cslam_sim.world.raycast.cast_rays`)."""
+        from cslam_sim.world.raycast import cast_rays
+
+        return cast_rays(self, origins, directions, max_range_m, step_m=step_m, refine_steps=refine_steps)
+
+    @property
+    def has_objects(self) -> bool:
+        """Whether objects or walls stand on the seabed."""
+        return self.scene is not None
+
+    def object_range(self, origins_depth: np.ndarray, dirs_depth: np.ndarray, t_max: np.ndarray) -> np.ndarray:
+        """Range along each ray to the first object or wall within ``t_max`` (+inf: none);
+        rays as ``[x, y, depth]`` origins and unit directions (depth positive down). Only
+        the range: which object was hit stays with the truth."""
+        n = len(np.asarray(origins_depth).reshape(-1, 3))
+        if self.scene is None:
+            return np.full(n, np.inf)
+        return self.scene.intersect(origins_depth, dirs_depth, t_max)[0]
+
+    def backscatter(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Reflectivity 0..1 of the surface at the top at points: an object's or wall's
+        where one stands, else the seabed's (its per-cell ``backscatter`` layer when the
+        terrain has one, else ``seabed_backscatter``); NaN outside the grid."""
+        x_arr, y_arr = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        shape = x_arr.shape
+        xf, yf = x_arr.ravel(), y_arr.ravel()
+        layer = self.layers.get("backscatter")
+        if layer is not None:
+            out = _sample_bilinear(layer, xf, yf, np.ascontiguousarray(layer.z, dtype=float).ravel())
+        else:
+            out = np.where(self.in_extent(xf, yf), float(self.seabed_backscatter), np.nan)
+        if self.scene is not None:
+            top, back = self.scene.top_backscatter(xf, yf)
+            on_object = top < self.seabed_depth(xf, yf)
+            out = np.where(on_object, back, out)
+        return out.reshape(shape)
 
     def contains(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """True where a point is inside the extent and its (bilinear) depth is finite."""

@@ -16,7 +16,6 @@ import numpy as np
 import pytest
 import tifffile
 from scipy.io import netcdf_file
-from cslam_sim.testing.stored_submaps import make_submap
 
 from cslam_sim.cli import main
 from cslam_sim.core.grid import Grid
@@ -24,6 +23,7 @@ from cslam_sim.io.netcdf import read_netcdf
 from cslam_sim.io.pointcloud import read_ply
 from cslam_sim.mapping.store import SqliteStore, open_store, slope_deg, store_dem
 from cslam_sim.mapping.store.sqlite import side_files
+from cslam_sim.testing.stored_submaps import make_submap
 
 ROOT = Path(__file__).resolve().parents[3]
 
@@ -70,7 +70,7 @@ def test_killed_writer_store_opens_at_last_commit_and_exports(tmp_path, capsys):
         n = len(store)
         # every reported put committed; at most the one in flight after the last report
         assert committed <= n <= committed + 1
-        assert store.keys() == [("m1", "auv0", k) for k in range(n)]
+        assert store.keys() == [("m1", "auv0", "bathy", k) for k in range(n)]
         rng = np.random.default_rng(0)
         for k in range(n):
             want = make_submap(rng, idx=k, x0=400.0 * k)

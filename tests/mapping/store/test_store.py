@@ -7,7 +7,6 @@ import sqlite3
 
 import numpy as np
 import pytest
-from cslam_sim.testing.stored_submaps import make_submap
 
 from cslam_sim.core.grid import Grid
 from cslam_sim.mapping.store import (
@@ -20,6 +19,7 @@ from cslam_sim.mapping.store import (
 from cslam_sim.mapping.store import sqlite as sqlite_backend
 from cslam_sim.mapping.store.base import overlaps
 from cslam_sim.mapping.store.sqlite import side_files
+from cslam_sim.testing.stored_submaps import make_submap
 
 
 @pytest.fixture(params=["memory", "sqlite", "sqlite-no-rtree"])
@@ -108,15 +108,15 @@ def test_put_replaces_a_key_and_its_footprint(store):
     store.put(make_submap(rng, x0=5000.0))
     assert len(store) == 1
     assert store.query_box(0, 10, 0, 10) == []
-    assert store.query_box(5000, 5010, 0, 10) == [("m1", "auv0", 0)]
+    assert store.query_box(5000, 5010, 0, 10) == [("m1", "auv0", "bathy", 0)]
 
 
 def test_keys_and_missions_are_sorted_and_filtered(store):
     rng = np.random.default_rng(6)
     for m, v, i in [("m2", "b", 1), ("m1", "b", 0), ("m1", "a", 10), ("m1", "a", 2)]:
         store.put(make_submap(rng, mission=m, vehicle=v, idx=i, shape=(4, 4)))
-    assert store.keys() == [("m1", "a", 2), ("m1", "a", 10), ("m1", "b", 0), ("m2", "b", 1)]
-    assert store.keys("m2") == [("m2", "b", 1)]
+    assert store.keys() == [("m1", "a", "bathy", 2), ("m1", "a", "bathy", 10), ("m1", "b", "bathy", 0), ("m2", "b", "bathy", 1)]
+    assert store.keys("m2") == [("m2", "b", "bathy", 1)]
     assert store.missions() == ["m1", "m2"]
 
 
@@ -148,7 +148,7 @@ def test_box_query_is_exact_below_single_precision(store):
     store.put(make_submap(rng, idx=0, shape=(1, 1), x0=1000.1 - 5.0, resolution_m=5.0))
     x_max = 1000.1
     assert store.query_box(x_max + 1e-8, x_max + 10, -100, 100) == []
-    assert store.query_box(x_max, x_max + 10, -100, 100) == [("m1", "auv0", 0)]
+    assert store.query_box(x_max, x_max + 10, -100, 100) == [("m1", "auv0", "bathy", 0)]
 
 
 def test_placed_box_query_follows_the_anchor_estimate(store):
@@ -367,3 +367,28 @@ def test_copy_store_memory_to_file_keeps_everything(tmp_path):
         assert r.get_meta("bow_vocabulary_sha256") == "c" * 64
         assert r.meta_keys() == ["bow_vocabulary_sha256", "created_by", "format_version",
                                  "spatial_index"]
+
+
+def test_a_format_1_store_opens_read_only_with_four_part_keys():
+    """A store of the bathymetry-only release: keys gain the product (``bathy``), its
+    grids and constraints read as written, and writing to it is refused (a copy would be
+    converted, never the file in place)."""
+    from pathlib import Path
+
+    from cslam_sim.errors import ConfigError
+    from cslam_sim.mapping.store import open_store
+
+    path = Path(__file__).parents[2] / "data" / "store_v1" / "map.sqlite"
+    with open_store(path) as store:
+        assert store.format_version == 1 and len(store) == 16
+        keys = store.keys()
+        assert {k[2] for k in keys} == {"bathy"} and {k[1] for k in keys} == {"a", "b"}
+        assert store.keys(product="landmarks") == []
+        sm = store.get(keys[0])
+        assert sm.grid is not None and sm.content is None and np.isfinite(sm.grid.z).any()
+        assert store.get(("v1fixture/seed1", "a", 0)).key == ("v1fixture/seed1", "a", "bathy", 0)  # old 3-part keys still work
+        cons = store.constraints()
+        assert len(cons) == 17 and all(len(c.a) == 4 and c.a[2] == "bathy" for c in cons)
+        assert sum(c.kind == "loop" for c in cons) == 3
+    with pytest.raises(ConfigError, match="format_version 1"):
+        open_store(path, "a")

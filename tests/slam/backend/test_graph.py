@@ -11,7 +11,6 @@ from pydantic import ValidationError
 from cslam_sim.core import se2
 from cslam_sim.errors import ConfigError
 from cslam_sim.slam.backend import BackendConfig, LoopClosureFactor, PoseGraph
-
 from tests.slam.backend.conftest import LC_COV, ODO_COV, TIGHT, square_loop  # noqa: E402
 
 
@@ -247,7 +246,7 @@ def test_bad_graph_input_raises_config_error() -> None:
         pg.add_node("a", 0, np.zeros(3))  # node 0 exists (prior node)
     pg.add_node("a", 1, np.ones(3))
     with pytest.raises(ConfigError):
-        pg.add_odometry("a", 1, 0, np.zeros(3), ODO_COV)
+        pg.add_odometry("a", 1, 1, np.zeros(3), ODO_COV)  # one node twice
     with pytest.raises(ConfigError):
         pg.add_loop_closure("a", 0, "a", 1, np.zeros(3), -np.eye(3))
     with pytest.raises(ConfigError):

@@ -5,7 +5,6 @@ scores against the cells that have data."""
 
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
 
@@ -34,7 +33,7 @@ def test_beams_landing_in_a_hole_return_nothing_but_rays_pass_over_it():
     reach the data on both sides."""
     t = _flat_with_strip(1040.0, 1080.0)
     cfg = MbesConfig(range_noise_frac=0.0, dropout_prob=0.0, beams=201, swath_deg=120)
-    m = Mbes(cfg, t.depth, np.random.default_rng(0))
+    m = Mbes(cfg, t, np.random.default_rng(0))
     pose = np.array([1000.0, 1000.0, np.pi / 2])  # heading north: starboard is +x
     s = m.slant_ranges(pose, 40.0)  # 60 m altitude: the swath spans x 896..1104
     x_land = pose[0] - s * np.sin(m.angles)  # port is -x

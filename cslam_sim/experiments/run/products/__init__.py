@@ -1,0 +1,12 @@
+"""Each product kind's scoring and run-folder files (``PRODUCT_RUNS``). Importing this
+package registers every built-in kind's (``bathy``)."""
+
+from cslam_sim.experiments.run.products import bathy  # noqa: F401  (registers "bathy")
+from cslam_sim.experiments.run.products.base import (
+    PRODUCT_RUNS,
+    ProductRun,
+    ProductScore,
+    ScoringInput,
+)
+
+__all__ = ["PRODUCT_RUNS", "ProductRun", "ProductScore", "ScoringInput"]
