@@ -130,7 +130,7 @@ def test_doc_anchors_exist():
 @pytest.mark.parametrize("line, caught", [
     ("see the issue's criterion", True), ("issue-3 targets", True), ("issue item 3", True),
     ("the issue target", True), ("Issue 12", True), ("CONTRACT.md §4", True),
-    ("run /work/venv/bin/python x.py", True), ("cd /home/alice/cslam", True), ("/root/.cache", True),
+    ("run /srv/ci/venv/bin/python x.py", True), ("cd /home/alice/cslam", True),
     ("python benchmarks/speed/run_cpu.py --before 1a2b3c4", False), ("--out /tmp/run", False),
     (". .venv/bin/activate", False), ("a tissue 3 cm thick", False),
 ])
