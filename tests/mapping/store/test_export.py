@@ -306,3 +306,26 @@ def test_tif_export_uses_the_stored_crs(one_submap_store, tmp_path, capsys):
     with tifffile.TiffFile(tmp_path / "utm.tif") as tif:
         tie = tif.pages.first.tags[33922].value
     assert tie[3:5] == (500000.0 + sm.grid.x0, 4000000.0 + sm.grid.y0 + sm.grid.height_m)
+
+
+def test_export_fuses_the_depth_grids_and_counts_the_rows_it_skipped(tmp_path, capsys):
+    """A v2 store with products beside the submaps: a landmark row (no grid) and a mosaic
+    (a grid, but of backscatter) are left out of the DEM, and the command says so."""
+    import dataclasses
+
+    rng = np.random.default_rng(11)
+    sm = make_submap(rng, shape=(10, 10))
+    marks = dataclasses.replace(make_submap(rng), product="landmarks", codec="landmarks", grid=None,
+                                content=np.arange(6, dtype="<f4").tobytes(), footprint=(0.0, 40.0, 0.0, 40.0))
+    mosaic = dataclasses.replace(make_submap(rng, shape=(10, 10), x0=3000.0), product="mosaic")
+    path = tmp_path / "m.sqlite"
+    with SqliteStore(path, "w") as s:
+        for row in (sm, marks, mosaic):
+            s.put(row)
+        assert s.get(marks.key).content == marks.content and s.get(marks.key).grid is None
+        assert store_dem(s).extent == sm.grid.extent  # the mosaic at x = 3000 m is not depth
+    assert main(["export", str(path), "--out", str(tmp_path / "dem.xyz")]) == 0
+    out = capsys.readouterr().out
+    assert "2 rows of other products skipped" in out
+    lines = (tmp_path / "dem.xyz").read_text().splitlines()
+    assert len(lines) == int(np.isfinite(sm.grid.z).sum())
