@@ -2,8 +2,8 @@
 with loop closures, the fused map, its error map, and the consistency-error histogram.
 
 Two layers, as in GTSAM's plotting examples: ``plot_*(ax, ...)`` draws on a given
-matplotlib axes and returns the main artist; ``save_run_figures`` makes the figures,
-writes the PNGs and closes them. The non-interactive Agg backend is used for saving, so
+matplotlib axes and returns the main artist; ``save_trajectory_figure`` and
+``save_map_figures`` make the figures, write the PNGs and close them. The non-interactive Agg backend is used for saving, so
 nothing here needs a display. Maps are drawn with ``origin="lower"`` and their cell-edge
 extent, because ``Grid`` rows run north (docs/outputs.md#frames-and-units): north is up in
 every figure.
@@ -195,30 +195,6 @@ def _new_figure(width_in: float = 7.0, height_in: float = 6.0) -> tuple[Figure, 
 def _save(fig: Figure, path: Path) -> Path:
     fig.savefig(path, dpi=fig.dpi, bbox_inches="tight", pad_inches=0.1)
     return path
-
-
-def save_run_figures(
-    out_dir: str | Path,
-    *,
-    terrain_grid: Grid | None = None,
-    trajs: Mapping[str, Traj] | None = None,
-    loop_closures: Sequence[LoopClosure] | None = None,
-    fused_map: Grid | None = None,
-    error_map: Grid | None = None,
-    consistency_bins: Mapping[str, np.ndarray] | None = None,
-    map_title: str = "fused map (estimate)",
-    server_error_map: Grid | None = None,
-) -> list[Path]:
-    """Write the run's figures into ``out_dir`` and return their paths:
-    :func:`save_trajectory_figure` (needs ``trajs``) and :func:`save_map_figures`.
-    Figures whose inputs are not given are not written."""
-    written: list[Path] = []
-    if trajs is not None:
-        written += save_trajectory_figure(out_dir, terrain_grid, trajs, loop_closures)
-    written += save_map_figures(out_dir, fused_map=fused_map, error_map=error_map,
-                                consistency_bins=consistency_bins, map_title=map_title,
-                                server_error_map=server_error_map)
-    return written
 
 
 def save_trajectory_figure(out_dir: str | Path, terrain_grid: Grid | None, trajs: Mapping[str, Traj],

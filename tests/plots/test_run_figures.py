@@ -9,7 +9,7 @@ from matplotlib.figure import Figure
 
 from cslam_sim.core.grid import Grid
 from cslam_sim.metrics.consistency import consistency_bins
-from cslam_sim.plots.run import plot_map, plot_trajectories, save_run_figures
+from cslam_sim.plots.run import plot_map, plot_trajectories, save_map_figures, save_trajectory_figure
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -35,10 +35,9 @@ def _inputs():
 
 def test_save_run_figures_writes_nonempty_pngs(tmp_path: Path) -> None:
     terrain, trajs, lcs, res, err = _inputs()
-    paths = save_run_figures(
-        tmp_path, terrain_grid=terrain, trajs=trajs, loop_closures=lcs, fused_map=terrain,
-        error_map=err, consistency_bins={"estimate": res.bin_errors_m,
-                                         "DR": res.bin_errors_m * 2, "empty": np.zeros(0)},
+    paths = save_trajectory_figure(tmp_path, terrain, trajs, lcs) + save_map_figures(
+        tmp_path, fused_map=terrain, error_map=err,
+        consistency_bins={"estimate": res.bin_errors_m, "DR": res.bin_errors_m * 2, "empty": np.zeros(0)},
     )
     names = sorted(p.name for p in paths)
     assert names == ["consistency_hist.png", "map.png", "map_error.png", "trajectories.png"]
@@ -49,7 +48,7 @@ def test_save_run_figures_writes_nonempty_pngs(tmp_path: Path) -> None:
 
 def test_only_figures_with_inputs_are_written(tmp_path: Path) -> None:
     terrain, *_ = _inputs()
-    paths = save_run_figures(tmp_path, fused_map=terrain)
+    paths = save_map_figures(tmp_path, fused_map=terrain)
     assert [p.name for p in paths] == ["map.png"]
     assert not (tmp_path / "trajectories.png").exists()
 
