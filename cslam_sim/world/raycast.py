@@ -26,14 +26,27 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
 from .objects import HIT_NONE, HIT_OBJECT, HIT_SEABED, HIT_WALL
 
 if TYPE_CHECKING:
-    from .terrain.base import Terrain
+    from cslam_sim.core.grid import Grid
+
+    from .objects import Scene
+
+
+class RaySurface(Protocol):
+    """What the ray query reads of a world (a ``Terrain`` is one): its bare seabed, the
+    grid it lives on, the seabed's reflectivity and the objects and walls standing on it."""
+
+    grid: Grid
+    seabed_backscatter: float
+    scene: Scene | None
+
+    def seabed_depth(self, x: np.ndarray, y: np.ndarray) -> np.ndarray: ...
 
 __all__ = ["HIT_NONE", "HIT_OBJECT", "HIT_SEABED", "HIT_WALL", "RayHits", "cast_rays",
            "first_crossing"]
@@ -179,7 +192,7 @@ def _bisect(gap: GapFn, lo: np.ndarray, hi: np.ndarray, steps: int, nan_is_above
 
 
 def cast_rays(
-    terrain: Terrain,
+    terrain: RaySurface,
     origins: np.ndarray,
     directions: np.ndarray,
     max_range_m: float | np.ndarray,
@@ -255,7 +268,7 @@ def cast_rays(
                    backscatter=backscatter, kind=kind, index=index)
 
 
-def _seabed_normal(terrain: Terrain, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+def _seabed_normal(terrain: RaySurface, x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """Upward unit normal (ENU) of the seabed surface ``z = -depth(x, y)`` from central
     differences over half a cell; vertical where a neighbour is no-data."""
     h = 0.5 * float(terrain.grid.resolution_m)
