@@ -348,8 +348,12 @@ def score_lines(si) -> ProductScore:  # noqa: ANN001
 
 
 # -- registration ------------------------------------------------------------------------
-@pytest.fixture(autouse=True)
-def test_kinds():
+TEST_KINDS = ((SENSORS, "test_marker"), (SENSORS, "test_liner"), (PRODUCTS, "test_marks"),
+              (PRODUCTS, "test_lines"), (PRODUCT_RUNS, "test_marks"), (PRODUCT_RUNS, "test_lines"))
+
+
+def register_test_kinds() -> None:
+    """The two sensors, their product kinds and the kinds' scoring and writers."""
     SENSORS.register("test_marker", config=MarkerConfig)(Marker)
     SENSORS.register("test_liner", config=LinerConfig)(Liner)
     PRODUCTS.register("test_marks")(ProductKind(
@@ -361,12 +365,19 @@ def test_kinds():
         node_offset=200_000))
     PRODUCT_RUNS.register("test_marks")(ProductRun("test_marks", score_marks, write_rows("test_marks")))
     PRODUCT_RUNS.register("test_lines")(ProductRun("test_lines", score_lines, write_rows("test_lines")))
-    yield
-    for registry, kind in ((SENSORS, "test_marker"), (SENSORS, "test_liner"), (PRODUCTS, "test_marks"),
-                           (PRODUCTS, "test_lines"), (PRODUCT_RUNS, "test_marks"), (PRODUCT_RUNS, "test_lines"),
-                           (PRODUCTS, "test_silent")):
+
+
+def unregister_test_kinds() -> None:
+    for registry, kind in (*TEST_KINDS, (PRODUCTS, "test_silent")):
         if kind in registry:
             registry.unregister(kind)
+
+
+@pytest.fixture(autouse=True)
+def _test_kinds():
+    register_test_kinds()
+    yield
+    unregister_test_kinds()
 
 
 def scenario(sensors: list[dict], **extra) -> dict:
