@@ -7,7 +7,8 @@ own process, pinned to one thread (OMP/OpenBLAS/MKL = 1), from the earlier commi
 (a temporary ``git worktree``) and from this checkout, alternating, so both see the same
 machine load. CPU time is the child's user + system time (``resource.getrusage``).
 Every pair's ``metrics.json`` is compared with the wall-clock timing removed: the table
-says whether they are identical. Writes results/speed/run_cpu.md (or ``--out``).
+says whether they are identical. The report gives the ratio of the totals and the median
+of the pairs' ratios. Writes results/speed/run_cpu.md (or ``--out``).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import argparse
 import json
 import os
 import resource
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -97,7 +99,11 @@ def main(argv: list[str] | None = None) -> int:
     ]
     lines += [f"| {s} | {r} | {cb:.1f} | {ca:.1f} | {ca / cb:.2f} | {wb:.1f} | {wa:.1f} | {'yes' if ok else 'NO'} |"
               for s, r, cb, ca, wb, wa, ok in rows]
-    lines += ["", f"All runs: {total_b:.1f} s before, {total_a:.1f} s after: **{total_a / total_b:.2f}x**.", ""]
+    ratios = sorted(r[3] / r[2] for r in rows)
+    median = statistics.median(ratios)
+    lines += ["", f"All runs: {total_b:.1f} s before, {total_a:.1f} s after: **{total_a / total_b:.2f}x**; "
+              f"median of the {len(rows)} pairs' ratios **{median:.3f}x** (range {ratios[0]:.3f}–{ratios[-1]:.3f}).",
+              ""]
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text("\n".join(lines))
     print(f"wrote {args.out}")
