@@ -2,8 +2,10 @@
 (ID(O) paper eq. 19/22).
 
 A vehicle follows its plan's waypoints at constant speed with a turn-rate limit
-(line-of-sight guidance with a look-ahead of two turning radii), one step per ping
-interval. It holds either a constant depth or a constant altitude over the true seabed
+(line-of-sight guidance with a look-ahead of two turning radii), one step per DR
+interval. A holonomic plan (``gantry``: the MSS paper's pool gantry, section VI) is flown
+instead at a constant heading along the straight segments, through sharp corners
+(``simulate_holonomic_track``). It holds either a constant depth or a constant altitude over the true seabed
 (low-pass filtered, as a real vehicle's depth controller would; objects on the seabed
 count, as they would for an altimeter). Over a no-data hole of the seabed grid an
 altitude-keeping vehicle has no altitude and holds the depth it had when it entered the
@@ -34,7 +36,7 @@ class VehicleConfig(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     name: str = Field(description="Unique vehicle name (used in outputs).")
-    plan: PlanConfig = Field(description="Survey plan (kind: lawnmower | waypoints | circle).")  # type: ignore[valid-type]
+    plan: PlanConfig = Field(description="Survey plan (kind: lawnmower | waypoints | circle | gantry).")  # type: ignore[valid-type]
     speed_mps: float = Field(1.5, gt=0, description="Constant speed through water (m/s).")
     altitude_m: float | None = Field(
         None, gt=0, description="Constant altitude over the seabed (m). Exclusive with depth_m."
@@ -143,6 +145,25 @@ def simulate_true_track(
     return np.array(poses)
 
 
+def simulate_holonomic_track(
+    waypoints: np.ndarray, speed_mps: float, heading_rad: float, dt_s: float, max_steps: int
+) -> np.ndarray:
+    """True poses at ``dt_s`` steps moving along the straight segments between
+    ``waypoints`` at ``speed_mps`` with the constant ``heading_rad`` (a gantry: no turn,
+    corners passed exactly); stops at the last step that does not pass the last waypoint,
+    or after ``max_steps``."""
+    wps = np.asarray(waypoints, dtype=float)
+    seg = np.hypot(*np.diff(wps, axis=0).T)
+    keep = np.concatenate([[True], seg > 0])  # repeated points add no segment
+    wps, seg = wps[keep], seg[seg > 0]
+    along = np.concatenate([[0.0], np.cumsum(seg)])
+    steps = min(int(np.floor(along[-1] / (speed_mps * dt_s) + 1e-9)) + 1, max_steps)
+    s = speed_mps * dt_s * np.arange(steps)
+    x = np.interp(s, along, wps[:, 0])
+    y = np.interp(s, along, wps[:, 1])
+    return np.column_stack([x, y, np.full(steps, float(se2.wrap_angle(heading_rad)))])
+
+
 def depth_profile(
     xy: np.ndarray,
     seabed_depth: Callable[[np.ndarray, np.ndarray], np.ndarray],
@@ -226,7 +247,11 @@ def build_track(
             "is outside the terrain's grid (no-data holes inside the grid are allowed)"
         )
     steps = int(np.floor(max(duration_s - cfg.start_time_s, 0.0) / dt_s)) + 1
-    true = simulate_true_track(wps, cfg.speed_mps, cfg.turn_rate_deg_s, dt_s, steps)
+    if getattr(cfg.plan, "holonomic", False):
+        heading = np.deg2rad(float(cfg.plan.heading_deg))  # type: ignore[attr-defined]
+        true = simulate_holonomic_track(wps, cfg.speed_mps, heading, dt_s, steps)
+    else:
+        true = simulate_true_track(wps, cfg.speed_mps, cfg.turn_rate_deg_s, dt_s, steps)
     ok = inside(true[:, 0], true[:, 1])
     if not np.all(ok):
         k = int(np.flatnonzero(~ok)[0])
