@@ -24,6 +24,10 @@ Conventions
   ``ξ = [δx, δy, δθ]`` (checked in ``tests/slam/backend/test_graph.py``). Units m², m·rad, rad².
   A landmark observation's covariance is 2×2 in the observing pose's body frame.
 - Robust factors are gated per dimension (:mod:`cslam_sim.slam.backend.config`).
+- A between factor can be *replaced* (``add_pose_between(..., replaces=id)``): its slot in
+  the graph takes the new factor, so every solver sees the final factor set and iSAM2
+  swaps the factor it holds instead of adding a second one (synthetic scan formation
+  registers a re-rendered scan again, MSS paper section II; docs/mss.md).
 - GNC restarts every inner LM solve from the values it was given, so repeated calls
   warm-start from the previous optimum: optimised nodes start at their estimate, new
   anchors / scan-lines at their DR pose moved by the correction ``est ⊕ dr⁻¹`` of the
@@ -34,7 +38,7 @@ Conventions
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import gtsam
@@ -103,6 +107,8 @@ class PoseGraph:
         self._prior_records: list[PriorRecord] = []
         self._odometry: list[OdometryEdge] = []
         self._betweens: list[BetweenEdge] = []
+        self._between_at: dict[int, int] = {}
+        """Factor index of a replaceable between -> its position in ``_betweens``."""
         self._isam: Isam2Solver | None = None
 
     # ------------------------------------------------------------------ building
@@ -244,17 +250,23 @@ class PoseGraph:
         delta: np.ndarray,
         cov: np.ndarray,
         known_inlier: bool = True,
+        replaces: int | None = None,
     ) -> int:
         """Between factor ``between(a, b) ≈ delta`` on any two pose nodes (e.g. a
         scan-line chain, or a scan-line to its submap anchor). Known inliers return the
         factor index; robust ones (``known_inlier=False``) get a loop-closure id and a
-        weight."""
+        weight. ``replaces``: the id an earlier call of the same kind returned (a factor
+        index, or a robust edge's id, loop closures included); that factor is replaced by
+        this one, which keeps its id, its slot and its kind, and the id is returned."""
+        if replaces is not None:
+            return self._replace_between(replaces, a, b, delta, cov, known_inlier)
         if not known_inlier:
             return self._add_robust(a, b, delta, cov, "generic")
         factor = gtsam.BetweenFactorPose2(
             self._key(a), self._key(b), to_pose2(delta), gaussian(cov, "between.cov")
         )
         index = self._add_factor(factor, inlier=True)
+        self._between_at[index] = len(self._betweens)
         self._betweens.append(
             BetweenEdge(a, b, pose3(delta, "between.delta"), np.array(cov, dtype=float), "between")
         )
@@ -591,8 +603,40 @@ class PoseGraph:
         self._builders[index] = (3, build)
         lc_id = len(self._closures)
         self._closures[lc_id] = LoopClosureFactor(lc_id, a, b, delta, cov, kind, index)
+        self._between_at[index] = len(self._betweens)
         self._betweens.append(BetweenEdge(a, b, delta, cov, "robust", lc_id))
         return lc_id
+
+    def _replace_between(
+        self, old: int, a: NodeLabel, b: NodeLabel, delta: np.ndarray, cov: np.ndarray,
+        known_inlier: bool,
+    ) -> int:
+        """Put a new between factor into the slot of between ``old`` (see
+        :meth:`add_pose_between`); its next solve sees it in place of the old one."""
+        lc = None if known_inlier else self._closures.get(old)
+        index = old if known_inlier else (lc.factor_index if lc is not None else -1)
+        pos = self._between_at.get(index)
+        if pos is None or (self._betweens[pos].kind == "robust") == known_inlier:
+            what = "a known-inlier between's factor index" if known_inlier else "a robust edge's id"
+            raise ConfigError("between.replaces", f"{old} is not {what}")
+        ka, kb = self._key(a), self._key(b)
+        if ka == kb:
+            raise ConfigError("between", f"between from {a} to itself")
+        value, cov = pose3(delta, "between.delta"), np.array(cov, dtype=float)
+
+        def build(noise: gtsam.noiseModel.Base) -> gtsam.BetweenFactorPose2:
+            return gtsam.BetweenFactorPose2(ka, kb, to_pose2(value), noise)
+
+        self._graph.replace(index, build(gaussian(cov, "between.cov")))
+        self._betweens[pos] = replace(self._betweens[pos], node_a=a, node_b=b, delta=value, cov=cov)
+        if lc is not None:
+            self._builders[index] = (3, build)
+            self._closures[old] = replace(lc, node_a=a, node_b=b, delta=value, cov=cov)
+            self._weights.pop(old, None)  # not judged yet: GNC starts it at weight 1
+        self._marginals = None
+        if self._isam is not None:
+            self._isam.replace(index)
+        return old
 
     def _add_factor(self, factor: gtsam.NonlinearFactor, inlier: bool) -> int:
         index = int(self._graph.size())

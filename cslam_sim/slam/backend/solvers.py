@@ -20,6 +20,10 @@
   default) of width ``k = sqrt(gate(dim))``, whose weight ``k²/(k² + d²)`` drops below
   0.5 exactly when ``d²`` passes the chi-square gate; ``robust_loss: none`` trusts the
   front-end. A reported weight is the M-estimator's weight at the final residual.
+  A factor replaced in the graph (:meth:`PoseGraph.add_pose_between` with ``replaces``;
+  synthetic scan formation registers a re-rendered scan again) is removed from iSAM2 and
+  its successor added in one ``ISAM2.update(newFactors, newValues, removeFactorIndices)``,
+  so iSAM2 never holds both; without replacements each update is the call it always was.
 """
 
 from __future__ import annotations
@@ -100,6 +104,17 @@ class Isam2Solver:
         self.fed_factors = 0
         """Factors of the PoseGraph's graph already given to iSAM2 (a prefix)."""
         self.fed_keys: set[int] = set()
+        self._slot: dict[int, int] = {}
+        """Graph factor index -> iSAM2 factor index where they differ (iSAM2 appends a
+        replacement after every factor it holds, and numbers later factors on from it)."""
+        self._replaced: set[int] = set()
+        """Fed factors replaced in the graph since the last update."""
+
+    def replace(self, index: int) -> None:
+        """Factor ``index`` of the graph was replaced: the next :meth:`update` removes the
+        one iSAM2 holds and adds the graph's new one (a factor not fed yet needs nothing)."""
+        if index < self.fed_factors:
+            self._replaced.add(int(index))
 
     def kernel(self, dim: int) -> gtsam.noiseModel.mEstimator.Base | None:
         """The M-estimator of a robust factor of dimension ``dim`` (None: plain Gaussian)."""
@@ -120,7 +135,9 @@ class Isam2Solver:
         """Feed factors ``fed_factors…graph.size()-1`` and ``new_values``; returns the
         estimate, the number of update() calls and per-factor weights."""
         new_factors = gtsam.NonlinearFactorGraph()
-        for idx in range(self.fed_factors, graph.size()):
+        replaced = sorted(self._replaced)
+        order = [*range(self.fed_factors, graph.size()), *replaced]
+        for idx in order:
             factor = graph.at(idx)
             if idx in robust:
                 dim, build = robust[idx]
@@ -128,7 +145,17 @@ class Isam2Solver:
                 if kernel is not None:
                     factor = build(gtsam.noiseModel.Robust.Create(kernel, factor.noiseModel()))
             new_factors.add(factor)
-        self.isam.update(new_factors, new_values)
+        if replaced or self._slot:
+            removed = [self._slot.get(idx, idx) for idx in replaced]
+            result = self.isam.update(new_factors, new_values, removed)
+            for idx, slot in zip(order, result.getNewFactorsIndices(), strict=True):
+                if int(slot) != idx:
+                    self._slot[idx] = int(slot)
+                else:
+                    self._slot.pop(idx, None)
+            self._replaced.clear()
+        else:
+            self.isam.update(new_factors, new_values)
         for _ in range(self.cfg.isam2.extra_updates):
             self.isam.update()
         self.fed_factors = int(graph.size())
