@@ -1,7 +1,7 @@
 # MSS pool run "rectangles" (MSS paper section VI, Table 2): an exploration pattern of
-# rectangles: the outer 3 m x 1.4 m lap, then across to the inner 2 m x 0.8 m one (15.0
-# m, 300 s), flown by the gantry at 0.05 m/s in a 4 m x 2 m walled tank, the sonar at
-# Table 1's setting A. Not runnable end to end yet: the mss_scan product is not wired
+# rectangles: the outer 2.8 m x 1.2 m lap, then across to the inner 1.8 m x 0.6 m one
+# (13.4 m, 268 s), flown by the gantry at 0.05 m/s in a 4 m x 2 m walled tank, the sonar
+# at Table 1's setting A. Not runnable end to end yet: the mss_scan product is not wired
 # into the product path (docs/mss.md, "Status"); benchmarks/studies/mss_dr.py reads its
 # terrain and vehicle.
 name: mss_pool_rectangles
@@ -22,12 +22,12 @@ terrain:
   objects:
     - {kind: cylinder, axis: standing, position_m: [0.55, 2.05], radius_m: 0.08, height_m: 1.2, backscatter: 0.8}
     - {kind: box, position_m: [4.0, 0.5], length_m: 0.4, width_m: 0.25, height_m: 0.9, heading_deg: 30, backscatter: 0.8}
-    - {kind: cylinder, axis: standing, position_m: [2.9, 2.1], radius_m: 0.12, height_m: 1.0, backscatter: 0.7}
+    - {kind: cylinder, axis: standing, position_m: [2.9, 2.15], radius_m: 0.1, height_m: 1.0, backscatter: 0.7}
 vehicles:
   - name: rov
     # the sensors ride the pool's CNC gantry: constant heading, sharp corners
     plan: {kind: gantry, heading_deg: 0,
-           points: [[0.800, 0.600], [3.800, 0.600], [3.800, 2.000], [0.800, 2.000], [0.800, 0.600], [1.300, 0.900], [3.300, 0.900], [3.300, 1.700], [1.300, 1.700], [1.300, 0.900]]}
+           points: [[0.9, 0.7], [3.7, 0.7], [3.7, 1.9], [0.9, 1.9], [0.9, 0.7], [1.4, 1.0], [3.2, 1.0], [3.2, 1.6], [1.4, 1.6], [1.4, 1.0]]}
     speed_mps: 0.05
     depth_m: 0.75
     # one DR setting for every pool run and the basin, fixed before any method is scored

@@ -21,7 +21,7 @@ terrain:
   objects:
     - {kind: cylinder, axis: standing, position_m: [0.55, 2.05], radius_m: 0.08, height_m: 1.2, backscatter: 0.8}
     - {kind: box, position_m: [4.0, 0.5], length_m: 0.4, width_m: 0.25, height_m: 0.9, heading_deg: 30, backscatter: 0.8}
-    - {kind: cylinder, axis: standing, position_m: [2.9, 2.1], radius_m: 0.12, height_m: 1.0, backscatter: 0.7}
+    - {kind: cylinder, axis: standing, position_m: [2.9, 2.15], radius_m: 0.1, height_m: 1.0, backscatter: 0.7}
 vehicles:
   - name: rov
     # the sensors ride the pool's CNC gantry: constant heading, sharp corners

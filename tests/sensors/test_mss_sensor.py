@@ -94,19 +94,19 @@ def test_wall_echo_sits_at_the_wall_range(mss_pool) -> None:
 
 def test_oblique_wall_echo_falls_with_incidence_and_objects_return(mss_pool) -> None:
     """The east wall seen 20 degrees off its normal returns cos^2(20°) of the head-on
-    echo (Lambert); the standing pillar at (2.9, 2.1) returns at its near face, before
+    echo (Lambert); the standing pillar at (2.9, 2.15) returns at its near face, before
     the wall behind it (which it shadows)."""
     terrain, _, cfg = mss_pool
     sonar = _ideal(cfg, terrain)
     head_on, oblique = sonar.echo(np.tile(CENTRE, (2, 1)), np.full(2, DEPTH), np.deg2rad([0.0, 20.0]))
     # from the centre, 20 deg hits the east wall 2.13 m away at 20 deg incidence
     assert oblique.sum() / head_on.sum() == pytest.approx(np.cos(np.deg2rad(20.0)) ** 2, rel=0.03)
-    pillar = np.array([2.9, 2.1])
+    pillar = np.array([2.9, 2.15])
     to = pillar - CENTRE[:2]
     row = sonar.echo(CENTRE[None], np.array([DEPTH]), np.array([np.arctan2(to[1], to[0])]))[0]
     r = (np.arange(cfg.bins) + 0.5) * sonar.bin_m
     first = r[np.flatnonzero(row > 1e-3)[0]]
-    assert abs(first - (np.hypot(*to) - 0.12)) <= 2 * sonar.bin_m
+    assert abs(first - (np.hypot(*to) - 0.1)) <= 2 * sonar.bin_m
     assert row[r > np.hypot(*to) + 0.2].sum() < 0.05 * row.sum()  # the wall behind is in its shadow
 
 
