@@ -1,0 +1,246 @@
+"""Fourier-based 2-D registration of two sonar scan images, with a covariance from the
+correlation peaks (MSS paper section IV: spectral registration of 128 × 128 scans).
+
+This is **not** the paper's FS2D (Fourier-SOFT in 2-D) implementation, nor its peak
+detection by persistent homology; it is the classic Fourier–Mellin scheme with the scale
+fixed (Reddy & Chatterji 1996), which shares FS2D's idea — rotation from the magnitude
+spectra, where a shift does not show, then translation by phase correlation:
+
+1. **Rotation.** The magnitude spectrum ``|F|`` of a real image ignores translations and
+   turns with the image. Both spectra are resampled to polar coordinates (radius ×
+   angle over 180°, ``|F|`` being point-symmetric) and circularly cross-correlated along
+   the angle, summed over the radii: the peak is the rotation modulo 180°.
+2. **The 180° ambiguity** is resolved by testing both: scan b is rotated by each
+   candidate and phase-correlated with scan a; the higher translation peak wins.
+3. **Translation** from the normalised cross-power spectrum's inverse FFT (phase
+   correlation), its peak refined to a sub-pixel by a parabola through its neighbours.
+
+Our choices (the paper does not give them): a radial Hann window on both images (a
+rotation-invariant window, so the window's own spectrum does not pull the rotation
+towards the axes); the mean removed first; the Reddy–Chatterji high-pass
+``(1 − X)(2 − X)``, ``X = cos(πξ)cos(πη)``, on the magnitude spectra, sampled over a band
+of radii; a Gaussian low-pass on the cross-power spectrum (phase correlation without one
+peaks on pixel noise); and an optional **DR gate**: with a prior relative yaw, only
+rotations within ``rotation_gate_rad`` of it are searched and kept.
+
+**Covariance** in the spirit of the paper (a PCA in a circle around each peak): the
+second moments of each correlation surface, weighted by its height above half the peak
+(half-way between the surface's median and the peak), within ``peak_radius_px`` of the
+translation peak and ``rotation_radius`` samples of the rotation peak, give the
+translation's 2 × 2 covariance (pixels² → m²) and the rotation's variance (rad²); a
+quantisation floor of 1/12 of a sample² is added. A sharp peak gives a small covariance; a
+weak one among clutter that rises above its half height, a broad one. It describes the
+peaks' shapes and is conservative where scans match well (docs/mss.md gives the
+measured calibration). The
+3 × 3 result is in GTSAM's ``Pose2`` tangent at the measurement (x, y in the frame of
+scan b's reference, then θ), ready for ``PoseGraph.add_pose_between``. See docs/mss.md.
+
+Conventions: images are ``(rows = y, columns = x)`` in their scan's reference frame,
+centred on the reference pose (``cslam_sim.mapping.ssf.ScanGrid``). The result
+``delta = [dx_m, dy_m, dyaw_rad]`` is the pose of scan b's reference seen from scan a's
+(``between(p_a, p_b)``): scan a ≈ scan b rotated by ``dyaw`` and shifted by ``(dx, dy)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from cslam_sim.core import se2
+
+
+@dataclass(frozen=True)
+class FourierParams:
+    """Parameters of :func:`register_scans` (our choices; docs/mss.md)."""
+
+    window: bool = True
+    """Apply a radial Hann window to both images."""
+    highpass: bool = True
+    """Reddy–Chatterji high-pass on the magnitude spectra."""
+    n_angles: int = 360
+    """Polar samples of the magnitude spectra over 180° (0.5° each)."""
+    radius_band: tuple[float, float] = (0.04, 0.45)
+    """Radii of the spectra used for the rotation, as fractions of the image size."""
+    lowpass: float = 0.25
+    """Standard deviation (cycles per pixel) of the Gaussian weight on the cross-power
+    spectrum (0: none)."""
+    peak_radius_px: float = 3.0
+    """Radius (pixels) of the circle around the translation peak whose moments give its
+    covariance."""
+    rotation_radius: float = 8.0
+    """Half-width (angle samples) of the window around the rotation peak for its variance."""
+    rotation_gate_rad: float | None = None
+    """DR gate: with a prior yaw, search rotations only within this of it (None: all)."""
+
+
+@dataclass(frozen=True, eq=False)  # identity equality: holds arrays
+class Registration:
+    """The relative pose of two scans' references, with its uncertainty."""
+
+    delta: np.ndarray
+    """``between(p_a, p_b)`` = [dx_m, dy_m, dyaw_rad]."""
+    cov: np.ndarray
+    """3 × 3 covariance, Pose2 tangent at ``delta`` (m², m·rad, rad²)."""
+    peak: float
+    """Normalised phase-correlation peak of the chosen rotation (1: identical images)."""
+    other_peak: float
+    """The same for the candidate 180° away (NaN when the DR gate excluded it)."""
+    rotation_peak: float
+    """Correlation coefficient of the polar spectra at the rotation found (−1..1)."""
+
+
+def radial_hann(n: int) -> np.ndarray:
+    """(n, n) raised cosine of the distance from the image centre, 0 beyond n/2."""
+    c = 0.5 * n - 0.5
+    r = np.hypot(*np.meshgrid(np.arange(n) - c, np.arange(n) - c)) / (0.5 * n)
+    return np.where(r < 1.0, 0.5 * (1.0 + np.cos(np.pi * r)), 0.0)
+
+
+def _prepare(img: np.ndarray, params: FourierParams) -> np.ndarray:
+    a = np.asarray(img, dtype=float)
+    a = a - a.mean()
+    return a * radial_hann(a.shape[0]) if params.window else a
+
+
+def _frequencies(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Frequency (cycles per pixel) of each FFT sample along x (columns) and y (rows)."""
+    f = np.fft.fftfreq(n)
+    return np.meshgrid(f, f)
+
+
+def polar_spectrum(img: np.ndarray, params: FourierParams = FourierParams()) -> np.ndarray:
+    """(radii, n_angles) high-passed magnitude spectrum of the prepared image, sampled at
+    angles ``m·pi/n_angles`` (from +x towards +y) over the radius band."""
+    a = _prepare(img, params)
+    n = a.shape[0]
+    mag = np.abs(np.fft.fft2(a))
+    if params.highpass:
+        fx, fy = _frequencies(n)
+        x = np.cos(np.pi * fx) * np.cos(np.pi * fy)
+        mag = mag * (1.0 - x) * (2.0 - x)
+    mag = np.fft.fftshift(mag)
+    lo, hi = params.radius_band
+    radii = np.arange(max(lo * n, 1.0), hi * n, 1.0)
+    ang = np.arange(params.n_angles) * np.pi / params.n_angles
+    rows = 0.5 * n + radii[:, None] * np.sin(ang)[None, :]
+    cols = 0.5 * n + radii[:, None] * np.cos(ang)[None, :]
+    return ndimage.map_coordinates(mag, [rows, cols], order=1, mode="wrap")
+
+
+def rotation_correlation(img_a: np.ndarray, img_b: np.ndarray,
+                         params: FourierParams = FourierParams()) -> np.ndarray:
+    """(n_angles,) correlation coefficient of the polar spectra of a and of b turned by
+    ``s·pi/n_angles``, for each s: it peaks at the rotation of b onto a, modulo 180°."""
+    pa, pb = polar_spectrum(img_a, params), polar_spectrum(img_b, params)
+    pa = pa - pa.mean(axis=1, keepdims=True)
+    pb = pb - pb.mean(axis=1, keepdims=True)
+    cross = np.fft.ifft(np.fft.fft(pa, axis=1) * np.conj(np.fft.fft(pb, axis=1)), axis=1).real
+    norm = np.sqrt((pa**2).sum() * (pb**2).sum())
+    return cross.sum(axis=0) / norm if norm > 0 else np.zeros(params.n_angles)
+
+
+def rotate_image(img: np.ndarray, yaw_rad: float) -> np.ndarray:
+    """Image turned counter-clockwise by ``yaw_rad`` about its centre:
+    ``out(p) = img(R(yaw)ᵀ p)`` (bilinear, 0 outside)."""
+    n = img.shape[0]
+    c, s = np.cos(yaw_rad), np.sin(yaw_rad)
+    m = np.array([[c, -s], [s, c]])  # (row = y, col = x) ordering of R(yaw)ᵀ
+    centre = np.full(2, 0.5 * n - 0.5)
+    return ndimage.affine_transform(np.asarray(img, dtype=float), m, offset=centre - m @ centre,
+                                    order=1, mode="constant", cval=0.0)
+
+
+def phase_correlation(img_a: np.ndarray, img_b: np.ndarray,
+                      params: FourierParams = FourierParams()) -> tuple[np.ndarray, np.ndarray, float]:
+    """Shift ``t`` (pixels, [x, y]) with ``a(p) ≈ b(p - t)``: returns the centred
+    correlation surface (zero shift at ``[n//2, n//2]``), ``t`` to a sub-pixel, and the
+    peak normalised so that identical images give 1."""
+    a, b = _prepare(img_a, params), _prepare(img_b, params)
+    n = a.shape[0]
+    cross = np.fft.fft2(a) * np.conj(np.fft.fft2(b))
+    cross /= np.maximum(np.abs(cross), 1e-12 * np.abs(cross).max() + 1e-300)
+    weight = np.ones((n, n))
+    if params.lowpass > 0:
+        fx, fy = _frequencies(n)
+        weight = np.exp(-0.5 * (fx**2 + fy**2) / params.lowpass**2)
+    surface = np.fft.fftshift(np.fft.ifft2(cross * weight).real) / weight.mean()
+    iy, ix = np.unravel_index(int(np.argmax(surface)), surface.shape)
+    dx = _parabola(surface[iy, (ix - 1) % n], surface[iy, ix], surface[iy, (ix + 1) % n])
+    dy = _parabola(surface[(iy - 1) % n, ix], surface[iy, ix], surface[(iy + 1) % n, ix])
+    shift = np.array([ix + dx - n // 2, iy + dy - n // 2], dtype=float)
+    return surface, shift, float(surface[iy, ix])
+
+
+def _parabola(left: float, mid: float, right: float) -> float:
+    """Offset (−0.5..0.5) of the vertex of the parabola through three samples."""
+    den = left - 2.0 * mid + right
+    return float(np.clip(0.5 * (left - right) / den, -0.5, 0.5)) if den < 0 else 0.0
+
+
+def peak_covariance(surface: np.ndarray, peak: np.ndarray, radius: float) -> np.ndarray:
+    """Second moments (samples²) of ``surface`` within ``radius`` of ``peak`` (a 1-D curve
+    or a 2-D surface, ``peak`` in its index order), weighted by the height above half the
+    peak (half-way from the surface's median), plus the quantisation floor 1/12 per axis."""
+    s = np.asarray(surface, dtype=float)
+    grids = np.meshgrid(*[np.arange(k) for k in s.shape], indexing="ij")
+    offs = np.stack([g - p for g, p in zip(grids, peak, strict=True)], axis=-1)
+    inside = np.linalg.norm(offs, axis=-1) <= radius
+    top = s[tuple(np.clip(np.rint(peak).astype(int), 0, np.array(s.shape) - 1))]
+    half = 0.5 * (np.median(s) + top)
+    w = np.where(inside, np.maximum(s - half, 0.0), 0.0)
+    dim = s.ndim
+    if w.sum() <= 0:
+        return np.eye(dim) * radius**2
+    d = offs[inside]
+    wk = w[inside]
+    mu = (wk[:, None] * d).sum(axis=0) / wk.sum()
+    d = d - mu
+    return (wk[:, None, None] * d[:, :, None] * d[:, None, :]).sum(axis=0) / wk.sum() + np.eye(dim) / 12.0
+
+
+def register_scans(img_a: np.ndarray, img_b: np.ndarray, cell_m: float,
+                   params: FourierParams = FourierParams(),
+                   prior_yaw_rad: float | None = None) -> Registration:
+    """Register scan b onto scan a (same grid, ``cell_m`` metres per pixel): the pose of
+    b's reference in a's frame with its covariance (see the module docstring).
+    ``prior_yaw_rad`` (the navigation's relative yaw) with ``params.rotation_gate_rad``
+    restricts the rotation search to the gate."""
+    a = np.asarray(img_a, dtype=float)
+    b = np.asarray(img_b, dtype=float)
+    if a.shape != b.shape or a.ndim != 2 or a.shape[0] != a.shape[1]:
+        raise ValueError(f"need two equal square images, got {a.shape} and {b.shape}")
+    n_ang = params.n_angles
+    step = np.pi / n_ang
+    corr = rotation_correlation(a, b, params)
+    gated = prior_yaw_rad is not None and params.rotation_gate_rad is not None
+    search = corr.copy()
+    if gated:
+        off = (np.arange(n_ang) * step - float(prior_yaw_rad) + 0.5 * np.pi) % np.pi - 0.5 * np.pi
+        search[np.abs(off) > float(params.rotation_gate_rad)] = -np.inf  # type: ignore[arg-type]
+    k = int(np.argmax(search))
+    theta = (k + _parabola(corr[(k - 1) % n_ang], corr[k], corr[(k + 1) % n_ang])) * step
+    candidates = []
+    for yaw in (theta, theta + np.pi):
+        yaw = float(se2.wrap_angle(yaw))
+        if gated and abs(float(se2.wrap_angle(yaw - prior_yaw_rad))) > float(params.rotation_gate_rad):  # type: ignore[arg-type]
+            candidates.append((yaw, None))
+            continue
+        candidates.append((yaw, phase_correlation(a, rotate_image(b, yaw), params)))
+    scored = [c for c in candidates if c[1] is not None]
+    yaw, (surface, shift, peak) = max(scored, key=lambda c: c[1][2])  # type: ignore[index]
+    other = [c for c in candidates if c[0] != yaw]
+    other_peak = float(other[0][1][2]) if other and other[0][1] is not None else float("nan")
+    n = a.shape[0]
+    cov_px = peak_covariance(surface, np.array([shift[1], shift[0]]) + n // 2, params.peak_radius_px)
+    cov_xy = cov_px[::-1, ::-1] * cell_m**2  # (y, x) index order -> (x, y)
+    var_yaw = float(peak_covariance(np.roll(corr, n_ang // 2 - k), np.array([n_ang // 2]),
+                                    params.rotation_radius)[0, 0]) * step**2
+    rot = se2.rot2(yaw)
+    cov = np.zeros((3, 3))
+    cov[:2, :2] = rot.T @ cov_xy @ rot  # translation error in a's frame -> b's (tangent)
+    cov[2, 2] = var_yaw
+    delta = np.array([shift[0] * cell_m, shift[1] * cell_m, yaw])
+    return Registration(delta=delta, cov=cov, peak=float(peak), other_peak=other_peak,
+                        rotation_peak=float(corr[k]))
