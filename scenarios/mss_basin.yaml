@@ -15,13 +15,14 @@ terrain:
   walls:
     - {vertices_m: [[3, 3], [53, 3], [53, 33], [3, 33]], thickness_m: 0.5, backscatter: 0.9}
   objects:
-    # a row of pillars, their tops 0.5 m below the surface; the last one is missing,
-    # so the basin is not symmetric
+    # a row of pillars, their tops 0.5 m below the surface, unevenly spaced (a row at one
+    # pitch correlates as well one pitch away) and off the basin's centre line, so the
+    # basin is not symmetric
     - {kind: cylinder, axis: standing, position_m: [9, 20], radius_m: 0.5, height_m: 7.5}
-    - {kind: cylinder, axis: standing, position_m: [17, 20], radius_m: 0.5, height_m: 7.5}
-    - {kind: cylinder, axis: standing, position_m: [25, 20], radius_m: 0.5, height_m: 7.5}
-    - {kind: cylinder, axis: standing, position_m: [33, 20], radius_m: 0.5, height_m: 7.5}
-    - {kind: cylinder, axis: standing, position_m: [41, 20], radius_m: 0.5, height_m: 7.5}
+    - {kind: cylinder, axis: standing, position_m: [16.5, 20], radius_m: 0.5, height_m: 7.5}
+    - {kind: cylinder, axis: standing, position_m: [26, 20], radius_m: 0.5, height_m: 7.5}
+    - {kind: cylinder, axis: standing, position_m: [32, 20], radius_m: 0.5, height_m: 7.5}
+    - {kind: cylinder, axis: standing, position_m: [43, 20], radius_m: 0.5, height_m: 7.5}
 vehicles:
   - name: rov
     plan: {kind: lawnmower, origin: [10, 8], heading_deg: 0, leg_length_m: 36, spacing_m: 4, legs: 6, turn: left}

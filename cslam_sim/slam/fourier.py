@@ -21,7 +21,9 @@ towards the axes); the mean removed first; the Reddy–Chatterji high-pass
 ``(1 − X)(2 − X)``, ``X = cos(πξ)cos(πη)``, on the magnitude spectra, sampled over a band
 of radii; a Gaussian low-pass on the cross-power spectrum (phase correlation without one
 peaks on pixel noise); and an optional **DR gate**: with a prior relative yaw, only
-rotations within ``rotation_gate_rad`` of it are searched and kept.
+rotations within ``rotation_gate_rad`` of it are searched and kept, and with a prior
+translation, only shifts within ``translation_gate_m`` of it (a scene with a repeating
+structure, a row of pillars, correlates as well one period away).
 
 **Covariance** in the spirit of the paper (a PCA in a circle around each peak): the
 second moments of each correlation surface, weighted by its height above half the peak
@@ -73,6 +75,8 @@ class FourierParams:
     """Half-width (angle samples) of the window around the rotation peak for its variance."""
     rotation_gate_rad: float | None = None
     """DR gate: with a prior yaw, search rotations only within this of it (None: all)."""
+    translation_gate_m: float | None = None
+    """DR gate: with a prior translation, search shifts only within this of it (None: all)."""
 
 
 @dataclass(frozen=True, eq=False)  # identity equality: holds arrays
@@ -153,10 +157,12 @@ def rotate_image(img: np.ndarray, yaw_rad: float) -> np.ndarray:
 
 
 def phase_correlation(img_a: np.ndarray, img_b: np.ndarray,
-                      params: FourierParams = FourierParams()) -> tuple[np.ndarray, np.ndarray, float]:
+                      params: FourierParams = FourierParams(),
+                      allowed: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, float]:
     """Shift ``t`` (pixels, [x, y]) with ``a(p) ≈ b(p - t)``: returns the centred
     correlation surface (zero shift at ``[n//2, n//2]``), ``t`` to a sub-pixel, and the
-    peak normalised so that identical images give 1."""
+    peak normalised so that identical images give 1. ``allowed`` (n, n, bool, centred
+    like the surface) limits where the peak is searched."""
     a, b = _prepare(img_a, params), _prepare(img_b, params)
     n = a.shape[0]
     cross = np.fft.fft2(a) * np.conj(np.fft.fft2(b))
@@ -166,7 +172,8 @@ def phase_correlation(img_a: np.ndarray, img_b: np.ndarray,
         fx, fy = _frequencies(n)
         weight = np.exp(-0.5 * (fx**2 + fy**2) / params.lowpass**2)
     surface = np.fft.fftshift(np.fft.ifft2(cross * weight).real) / weight.mean()
-    iy, ix = np.unravel_index(int(np.argmax(surface)), surface.shape)
+    search = surface if allowed is None else np.where(allowed, surface, -np.inf)
+    iy, ix = np.unravel_index(int(np.argmax(search)), surface.shape)
     dx = _parabola(surface[iy, (ix - 1) % n], surface[iy, ix], surface[iy, (ix + 1) % n])
     dy = _parabola(surface[(iy - 1) % n, ix], surface[iy, ix], surface[(iy + 1) % n, ix])
     shift = np.array([ix + dx - n // 2, iy + dy - n // 2], dtype=float)
@@ -202,11 +209,13 @@ def peak_covariance(surface: np.ndarray, peak: np.ndarray, radius: float) -> np.
 
 def register_scans(img_a: np.ndarray, img_b: np.ndarray, cell_m: float,
                    params: FourierParams = FourierParams(),
-                   prior_yaw_rad: float | None = None) -> Registration:
+                   prior_yaw_rad: float | None = None,
+                   prior_xy_m: np.ndarray | None = None) -> Registration:
     """Register scan b onto scan a (same grid, ``cell_m`` metres per pixel): the pose of
     b's reference in a's frame with its covariance (see the module docstring).
     ``prior_yaw_rad`` (the navigation's relative yaw) with ``params.rotation_gate_rad``
-    restricts the rotation search to the gate."""
+    restricts the rotation search to the gate, ``prior_xy_m`` (its relative position, in
+    a's frame) with ``params.translation_gate_m`` the shift's."""
     a = np.asarray(img_a, dtype=float)
     b = np.asarray(img_b, dtype=float)
     if a.shape != b.shape or a.ndim != 2 or a.shape[0] != a.shape[1]:
@@ -215,6 +224,14 @@ def register_scans(img_a: np.ndarray, img_b: np.ndarray, cell_m: float,
     step = np.pi / n_ang
     corr = rotation_correlation(a, b, params)
     gated = prior_yaw_rad is not None and params.rotation_gate_rad is not None
+    n = a.shape[0]
+    allowed = None
+    if prior_xy_m is not None and params.translation_gate_m is not None:
+        centre = n // 2 + np.asarray(prior_xy_m, dtype=float) / cell_m
+        jj, ii = np.meshgrid(np.arange(n), np.arange(n))
+        allowed = np.hypot(jj - centre[0], ii - centre[1]) <= params.translation_gate_m / cell_m
+        if not allowed.any():
+            raise ValueError(f"the translation gate around {prior_xy_m} m lies outside the image")
     search = corr.copy()
     if gated:
         off = (np.arange(n_ang) * step - float(prior_yaw_rad) + 0.5 * np.pi) % np.pi - 0.5 * np.pi
@@ -227,12 +244,11 @@ def register_scans(img_a: np.ndarray, img_b: np.ndarray, cell_m: float,
         if gated and abs(float(se2.wrap_angle(yaw - prior_yaw_rad))) > float(params.rotation_gate_rad):  # type: ignore[arg-type]
             candidates.append((yaw, None))
             continue
-        candidates.append((yaw, phase_correlation(a, rotate_image(b, yaw), params)))
+        candidates.append((yaw, phase_correlation(a, rotate_image(b, yaw), params, allowed)))
     scored = [c for c in candidates if c[1] is not None]
     yaw, (surface, shift, peak) = max(scored, key=lambda c: c[1][2])  # type: ignore[index]
     other = [c for c in candidates if c[0] != yaw]
     other_peak = float(other[0][1][2]) if other and other[0][1] is not None else float("nan")
-    n = a.shape[0]
     cov_px = peak_covariance(surface, np.array([shift[1], shift[0]]) + n // 2, params.peak_radius_px)
     cov_xy = cov_px[::-1, ::-1] * cell_m**2  # (y, x) index order -> (x, y)
     var_yaw = float(peak_covariance(np.roll(corr, n_ang // 2 - k), np.array([n_ang // 2]),

@@ -68,7 +68,8 @@ def test_recovers_the_relative_pose_of_two_scans_taken_apart(mss_pool, scan_a, o
 def test_dr_gate_keeps_the_rotation_near_the_prior(scan_a) -> None:
     """With a prior yaw and a 20° gate only rotations within the gate are searched: the
     true one (8° from the prior) is found, the 180° candidate is not even scored; a prior
-    that is 90° off forces an answer inside its gate, whatever the images say."""
+    that is 90° off forces an answer inside its gate, whatever the images say. The same
+    for the translation gate around a prior position."""
     delta = np.array([0.2, -0.1, np.deg2rad(160.0)])
     b = _warp(scan_a, delta)
     gate = FourierParams(rotation_gate_rad=np.deg2rad(20.0))
@@ -77,6 +78,15 @@ def test_dr_gate_keeps_the_rotation_near_the_prior(scan_a) -> None:
     wrong = register_scans(scan_a, b, GRID.cell_m, gate, prior_yaw_rad=delta[2] + np.pi / 2)
     assert abs(se2.wrap_angle(wrong.delta[2] - delta[2] - np.pi / 2)) <= np.deg2rad(20.0) + 1e-9
     assert wrong.peak < res.peak
+    # the translation gate: a prior 0.1 m off finds the true shift; one 0.6 m off with a
+    # 0.3 m gate keeps the shift inside its gate
+    both = FourierParams(rotation_gate_rad=np.deg2rad(20.0), translation_gate_m=0.3)
+    near = register_scans(scan_a, b, GRID.cell_m, both, delta[2], delta[:2] + [0.1, 0.0])
+    assert np.hypot(*(near.delta[:2] - delta[:2])) < 0.01
+    far = register_scans(scan_a, b, GRID.cell_m, both, delta[2], delta[:2] + [0.6, 0.0])
+    assert np.hypot(*(far.delta[:2] - delta[:2] - [0.6, 0.0])) <= 0.3 + GRID.cell_m
+    with pytest.raises(ValueError, match="outside the image"):
+        register_scans(scan_a, b, GRID.cell_m, both, delta[2], np.array([9.0, 0.0]))
 
 
 def test_covariance_is_a_tangent_frame_spd_matrix_that_grows_as_the_match_weakens(scan_a) -> None:
