@@ -105,7 +105,7 @@ def line_time_s(cfg: MssConfig) -> float:
 
 def lines_per_scan(cfg: MssConfig) -> int:
     """``k``: scan-lines of one full rotation or one sweep across the sector."""
-    return max(int(round((cfg.gamma_max_deg - cfg.gamma_min_deg) / cfg.step_deg)), 1)
+    return max(round((cfg.gamma_max_deg - cfg.gamma_min_deg) / cfg.step_deg), 1)
 
 
 def scan_time_s(cfg: MssConfig) -> float:
@@ -236,7 +236,7 @@ def _pattern(offset_rad: np.ndarray, width_rad: float) -> np.ndarray:
     return np.exp(-np.log(2.0) * (2.0 * offset_rad / width_rad) ** 2)
 
 
-@SENSORS.register("mss", config=MssConfig)
+@SENSORS.register("mss", config=MssConfig)  # type: ignore[arg-type]  # rays need a Terrain
 def build_mss(cfg: MssConfig, world: Terrain, rng: np.random.Generator) -> Mss:
     """``SENSORS`` factory of the mechanical scanning sonar (``world``: a ``Terrain``)."""
     return Mss(cfg, world, rng)

@@ -223,7 +223,8 @@ def register_scans(img_a: np.ndarray, img_b: np.ndarray, cell_m: float,
     n_ang = params.n_angles
     step = np.pi / n_ang
     corr = rotation_correlation(a, b, params)
-    gated = prior_yaw_rad is not None and params.rotation_gate_rad is not None
+    gate = params.rotation_gate_rad if prior_yaw_rad is not None else None
+    prior_yaw = float(prior_yaw_rad) if prior_yaw_rad is not None else 0.0
     n = a.shape[0]
     allowed = None
     if prior_xy_m is not None and params.translation_gate_m is not None:
@@ -233,22 +234,21 @@ def register_scans(img_a: np.ndarray, img_b: np.ndarray, cell_m: float,
         if not allowed.any():
             raise ValueError(f"the translation gate around {prior_xy_m} m lies outside the image")
     search = corr.copy()
-    if gated:
-        off = (np.arange(n_ang) * step - float(prior_yaw_rad) + 0.5 * np.pi) % np.pi - 0.5 * np.pi
-        search[np.abs(off) > float(params.rotation_gate_rad)] = -np.inf  # type: ignore[arg-type]
+    if gate is not None:
+        off = (np.arange(n_ang) * step - prior_yaw + 0.5 * np.pi) % np.pi - 0.5 * np.pi
+        search[np.abs(off) > gate] = -np.inf
     k = int(np.argmax(search))
     theta = (k + _parabola(corr[(k - 1) % n_ang], corr[k], corr[(k + 1) % n_ang])) * step
-    candidates = []
-    for yaw in (theta, theta + np.pi):
-        yaw = float(se2.wrap_angle(yaw))
-        if gated and abs(float(se2.wrap_angle(yaw - prior_yaw_rad))) > float(params.rotation_gate_rad):  # type: ignore[arg-type]
-            candidates.append((yaw, None))
+    scored: list[tuple[float, tuple[np.ndarray, np.ndarray, float]]] = []
+    for candidate in (theta, theta + np.pi):
+        yaw = float(se2.wrap_angle(candidate))
+        # the sub-sample refinement may step just past the gate: allow one sample more
+        if gate is not None and abs(float(se2.wrap_angle(yaw - prior_yaw))) > gate + step:
             continue
-        candidates.append((yaw, phase_correlation(a, rotate_image(b, yaw), params, allowed)))
-    scored = [c for c in candidates if c[1] is not None]
-    yaw, (surface, shift, peak) = max(scored, key=lambda c: c[1][2])  # type: ignore[index]
-    other = [c for c in candidates if c[0] != yaw]
-    other_peak = float(other[0][1][2]) if other and other[0][1] is not None else float("nan")
+        scored.append((yaw, phase_correlation(a, rotate_image(b, yaw), params, allowed)))
+    scored.sort(key=lambda c: -c[1][2])
+    yaw, (surface, shift, peak) = scored[0]
+    other_peak = float(scored[1][1][2]) if len(scored) > 1 else float("nan")
     cov_px = peak_covariance(surface, np.array([shift[1], shift[0]]) + n // 2, params.peak_radius_px)
     cov_xy = cov_px[::-1, ::-1] * cell_m**2  # (y, x) index order -> (x, y)
     var_yaw = float(peak_covariance(np.roll(corr, n_ang // 2 - k), np.array([n_ang // 2]),

@@ -144,7 +144,7 @@ def test_line_displacement_is_largest_at_an_end_of_the_line() -> None:
     d = line_displacement_m(old, new, np.zeros(3), 3.0)
     assert d == pytest.approx([0.01, 3.0 * 2 * np.sin(0.0005), 0.0])
     ranges = np.linspace(0, 3.0, 301)[:, None]
-    pts = lambda p: p[:2] + ranges * np.array([np.cos(p[2]), np.sin(p[2])])  # noqa: E731
+    pts = lambda p: p[:2] + ranges * np.array([np.cos(p[2]), np.sin(p[2])])
     a, b = np.array([0.0, 0.0, 0.2]), np.array([0.003, -0.004, 0.2013])
     assert line_displacement_m(a[None], b[None], np.zeros(1), 3.0)[0] == pytest.approx(
         np.linalg.norm(pts(b) - pts(a), axis=1).max())
