@@ -20,6 +20,7 @@ the registration's own covariance (3 on average if it were calibrated). Writes
 from __future__ import annotations
 
 import argparse
+import itertools
 from pathlib import Path
 
 import numpy as np
@@ -135,7 +136,7 @@ def under_way(seed: int) -> dict[str, str]:
         f.add_lines(lines)
         ids = f.form_new(poses)
         rows, gated = [], []
-        for i, j in zip(ids[:-1], ids[1:], strict=True):
+        for i, j in itertools.pairwise(ids):
             a, b = f.scans[i], f.scans[j]
             truth = se2.between(true[a.ref_index], true[b.ref_index])
             prior = se2.between(dr[a.ref_index], dr[b.ref_index])  # what the vehicle knows
@@ -167,13 +168,18 @@ def main(argv: list[str] | None = None) -> int:
         print(rows[-1])
     text = f"""# MSS scan registration accuracy
 
-`{command}` (docs/mss.md). Fourier registration (`cslam_sim.slam.fourier`, defaults) of
-128 × 128 scans (`cslam_sim.mapping.ssf`); pool: Table 1 setting A (3 m, 0.9°, 4.7 cm
-pixels), basin: setting C (30 m, 4.5°, 47 cm pixels, each line drawn over its 4.5° step).
-At rest: pairs of scans by a sonar at rest at random poses (yaw uniform, the second within
-{SCENES['pool'][2]:g} m (pool) / {SCENES['basin'][2]:g} m (basin) of the first). Under way: the
-rectangles run's consecutive scans (a new one every 100 lines, 3/4 overlap), registered
-onto the next. A covariance is calibrated when the mean d² is 3; smaller is conservative.
+`{command}` (docs/mss.md).
+
+Fourier registration (`cslam_sim.slam.fourier`, defaults) of 128 × 128 scans
+(`cslam_sim.mapping.ssf`); pool: Table 1 setting A (3 m, 0.9°, 4.7 cm pixels), basin:
+setting C (30 m, 4.5°, 47 cm pixels, each line drawn over its 4.5° step). At rest: pairs
+of scans by a sonar at rest at random poses (yaw uniform, the second within
+{SCENES['pool'][2]:g} m (pool) / {SCENES['basin'][2]:g} m (basin) of the first). Under way:
+the rectangles run's consecutive scans (a new one every 100 lines, 3/4 overlap),
+registered onto the next. DR gate: the prior is the truth plus noise at rest (yaw 5°,
+position {SCENES['pool'][3]:g} m / {SCENES['basin'][3]:g} m sd), the DR relative pose under
+way. A registration fails beyond 2 pixels or 2°. A covariance is calibrated when the mean
+d² is 3; smaller is conservative.
 
 {head}""" + "\n".join(rows) + "\n"
     args.out.parent.mkdir(parents=True, exist_ok=True)
