@@ -51,7 +51,7 @@ class MssConfig(PluginConfig):
     """Mechanical scanning sonar: a single beam stepped around, one scan-line per ping."""
 
     kind: Literal["mss"] = "mss"
-    product: ClassVar[str] = "mss_scan"
+    products: ClassVar[tuple[str, ...]] = ("mss_scan",)
     """The product kind its scan-lines build (``mapping.products.PRODUCTS``)."""
     gamma_min_deg: float = Field(0.0, ge=-360, le=360, description="First beam angle of the "
                                  "sector, degrees CCW from the bow.")
@@ -148,7 +148,7 @@ class MssLine:
 class Mss:
     """Ray-traced mechanical scanning sonar on one vehicle; draws from its own stream."""
 
-    product = MssConfig.product
+    products = MssConfig.products
     """Its scan-lines build MSS scan products (``mapping.products``)."""
 
     def __init__(self, cfg: MssConfig, world: Terrain, rng: np.random.Generator) -> None:

@@ -136,4 +136,4 @@ def test_min_range_blanks_the_near_bins(mss_pool) -> None:
     blank = Mss(cfg.model_copy(update={"min_range_m": 0.5}), terrain, np.random.default_rng(1))
     line = blank.measure(CENTRE, DEPTH)
     assert np.all(line.intensity[: int(0.5 / blank.bin_m)] == 0) and line.intensity[40:].max() > 0
-    assert blank.product == MssConfig.product == "mss_scan"
+    assert blank.products == MssConfig.products == ("mss_scan",)
