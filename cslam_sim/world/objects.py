@@ -68,6 +68,10 @@ class SceneObject:
     radius_m: float
     """Radius of the circle around the footprint (for proximity tests)."""
     backscatter: float
+    length_m: float = float("nan")
+    """Footprint length along the heading (a standing cylinder's diameter)."""
+    width_m: float = float("nan")
+    """Footprint width across the heading."""
 
 
 @dataclass(frozen=True, eq=False)  # identity equality: fields hold arrays
@@ -332,9 +336,11 @@ def build_scene(cfg: Any, seabed_depth: DepthFn) -> Scene | None:
         for hu, hv, d_min, d_max, ku, kv, kd, d_c in pieces:
             rows.append((x, y, h, hu, hv, d_min, d_max, ku, kv, kd, d_c, HIT_OBJECT, k,
                          float(obj.backscatter)))
+        length, width = _footprint(obj)
         built.append(SceneObject(index=k, kind=obj.kind, x_m=x, y_m=y, heading_rad=float(h),
                                  base_depth_m=base, top_depth_m=top, radius_m=radius,
-                                 backscatter=float(obj.backscatter)))
+                                 backscatter=float(obj.backscatter), length_m=length,
+                                 width_m=width))
     for k, wall in enumerate(walls):
         verts = [tuple(map(float, v)) for v in wall.vertices_m]
         ring = verts + ([verts[0]] if wall.closed else [])
@@ -359,6 +365,14 @@ def build_scene(cfg: Any, seabed_depth: DepthFn) -> Scene | None:
                  hu=a[:, 3], hv=a[:, 4], d_min=a[:, 5], d_max=a[:, 6], ku=a[:, 7],
                  kv=a[:, 8], kd=a[:, 9], d_c=a[:, 10], owner_kind=a[:, 11].astype(np.int8),
                  owner=a[:, 12].astype(np.int64), backscatter=a[:, 13], objects=tuple(built))
+
+
+def _footprint(obj: Any) -> tuple[float, float]:
+    """Footprint length and width of an object config (m)."""
+    if obj.kind == "cylinder":
+        d = 2.0 * float(obj.radius_m)
+        return (float(obj.length_m), d) if obj.axis == "lying" else (d, d)
+    return float(obj.length_m), float(obj.width_m)
 
 
 def _object_pieces(obj: Any, base: float, top: float

@@ -73,7 +73,8 @@ class RayHits:
     incidence_rad: np.ndarray
     """(N,) angle between the reversed ray and the normal (0 = normal incidence)."""
     backscatter: np.ndarray
-    """(N,) reflectivity 0..1 of the surface hit (``seabed_backscatter`` or the object's)."""
+    """(N,) reflectivity 0..1 of the surface hit (``seabed_backscatter``, the cell's value of
+    the ``backscatter`` layer where the terrain has one, or the object's)."""
     kind: np.ndarray
     """(N,) int8: ``HIT_SEABED`` 0, ``HIT_OBJECT`` 1, ``HIT_WALL`` 2, ``HIT_NONE`` -1."""
     index: np.ndarray
@@ -263,6 +264,9 @@ def cast_rays(
     on_seabed = kind == HIT_SEABED
     if on_seabed.any():
         normal[on_seabed] = _seabed_normal(terrain, point[on_seabed, 0], point[on_seabed, 1])
+        if "backscatter" in terrain.layers:  # sediment patches: the cell's reflectivity
+            backscatter[on_seabed] = terrain.seabed_backscatter_at(point[on_seabed, 0],
+                                                                   point[on_seabed, 1])
     cos_inc = np.clip(-np.einsum("ij,ij->i", w, normal), -1.0, 1.0)
     return RayHits(range_m=rng_m, point=point, normal=normal, incidence_rad=np.arccos(cos_inc),
                    backscatter=backscatter, kind=kind, index=index)

@@ -30,6 +30,8 @@ from cslam_sim.core.plugins import plugin_error, validate_plugin
 from cslam_sim.core.registry import Registry
 from cslam_sim.errors import ConfigError
 
+from ..object_fields import (backscatter_layer, expand_objects, generator_streams,
+                             needs_generators)
 from ..objects import Scene, build_scene
 
 if TYPE_CHECKING:
@@ -58,7 +60,8 @@ class Terrain:
     seabed_backscatter: float = 0.3
     """Seabed reflectivity 0..1 (Lambert-law factor) reported by ``cast_rays``."""
     layers: dict[str, Grid] = field(default_factory=dict)
-    """Extra per-cell grids on the depth grid's cells (a BAG's ``uncertainty_m``, metres)."""
+    """Extra per-cell grids on the depth grid's cells (a BAG's ``uncertainty_m``, metres;
+    ``backscatter``, the seabed's reflectivity where ``backscatter_patches`` lays sediment)."""
 
     @property
     def extent(self) -> tuple[float, float, float, float]:
@@ -131,21 +134,34 @@ class Terrain:
 
     def backscatter(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """Reflectivity 0..1 of the surface at the top at points: an object's or wall's
-        where one stands, else the seabed's (its per-cell ``backscatter`` layer when the
-        terrain has one, else ``seabed_backscatter``); NaN outside the grid."""
+        where one stands, else the seabed's (:meth:`seabed_backscatter_at`)."""
         x_arr, y_arr = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         shape = x_arr.shape
         xf, yf = x_arr.ravel(), y_arr.ravel()
-        layer = self.layers.get("backscatter")
-        if layer is not None:
-            out = _sample_bilinear(layer, xf, yf, np.ascontiguousarray(layer.z, dtype=float).ravel())
-        else:
-            out = np.where(self.in_extent(xf, yf), float(self.seabed_backscatter), np.nan)
+        out = self.seabed_backscatter_at(xf, yf)
         if self.scene is not None:
             top, back = self.scene.top_backscatter(xf, yf)
             on_object = top < self.seabed_depth(xf, yf)
             out = np.where(on_object, back, out)
         return out.reshape(shape)
+
+    def seabed_backscatter_at(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Seabed reflectivity (linear 0..1) at points: the cell's value of the
+        ``backscatter`` layer where there is one (nearest cell; its edge cells beyond the
+        extent), else ``seabed_backscatter`` everywhere."""
+        x_arr, y_arr = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        layer = self.layers.get("backscatter")
+        if layer is None:
+            return np.full(x_arr.shape, float(self.seabed_backscatter))
+        rows, cols = layer.shape
+        r = layer.resolution_m
+        with np.errstate(invalid="ignore"):
+            i = np.clip(np.floor((y_arr - layer.y0) / r), 0, rows - 1)
+            j = np.clip(np.floor((x_arr - layer.x0) / r), 0, cols - 1)
+        ok = np.isfinite(i) & np.isfinite(j)
+        flat = np.where(ok, i, 0).astype(np.intp) * cols + np.where(ok, j, 0).astype(np.intp)
+        out = np.asarray(layer.z, dtype=float).ravel().take(flat)
+        return np.where(ok, out, np.nan)
 
     def contains(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """True where a point is inside the extent and its (bilinear) depth is finite."""
@@ -308,10 +324,21 @@ def build_terrain(cfg: Any, rng: np.random.Generator, base_dir: Path | None = No
     except KeyError as err:
         raise ConfigError("terrain.kind", str(err.args[0])) from None
     terrain = builder(cfg, rng, base_dir)
-    scene = build_scene(cfg, terrain.seabed_depth)
     backscatter = float(getattr(cfg, "seabed_backscatter", terrain.seabed_backscatter))
-    if scene is not None or backscatter != terrain.seabed_backscatter:
-        terrain = replace(terrain, scene=scene, seabed_backscatter=backscatter)
+    layers = terrain.layers
+    scene_cfg = cfg
+    if needs_generators(cfg):  # seeded object fields and sediment patches (else no draws)
+        streams = generator_streams(cfg, rng)
+        objects = expand_objects(cfg.objects, terrain.extent, terrain.seabed_depth, streams)
+        scene_cfg = cfg.model_copy(update={"objects": objects})
+        if cfg.backscatter_patches is not None:
+            layer = backscatter_layer(cfg.backscatter_patches, backscatter, terrain.grid,
+                                      streams[-1])
+            layers = {**layers, "backscatter": layer}
+    scene = build_scene(scene_cfg, terrain.seabed_depth)
+    if (scene is not None or backscatter != terrain.seabed_backscatter
+            or layers is not terrain.layers):
+        terrain = replace(terrain, scene=scene, seabed_backscatter=backscatter, layers=layers)
     return terrain
 
 

@@ -231,7 +231,7 @@ SyntheticConfig = plugin_field(TERRAINS, kinds=SYNTHETIC_KINDS)
 """One ``components[]`` entry of a mix: a synthetic kind with its parameters."""
 
 _MIX_SHARED = ("extent_m", "resolution_m", "mean_depth_m", "origin", "objects", "walls",
-               "seabed_backscatter")
+               "seabed_backscatter", "backscatter_patches")
 
 
 class MixConfig(SyntheticBase):
@@ -244,8 +244,8 @@ class MixConfig(SyntheticBase):
         min_length=1,
         description="Synthetic components; their height anomalies (depth minus their own mean "
         "depth) are summed on the mix's lattice. Components must not set extent_m, "
-        "resolution_m, mean_depth_m, origin, objects, walls or seabed_backscatter (the "
-        "mix's apply).",
+        "resolution_m, mean_depth_m, origin, objects, walls, seabed_backscatter or "
+        "backscatter_patches (the mix's apply).",
     )
 
     @model_validator(mode="after")

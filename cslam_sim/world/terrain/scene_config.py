@@ -19,7 +19,12 @@ docs/terrain.md ("Objects and walls").
   ``height_m`` above the seabed at each segment's midpoint.
 - ``backscatter`` is a linear reflectivity in 0..1 (the factor of a Lambert law:
   ``10·log10`` of it is the backscatter strength in dB); ``seabed_backscatter`` is the
-  seabed's.
+  seabed's, and ``backscatter_patches`` lays sediment patches of other reflectivity on it
+  (a per-cell layer, ``Terrain.layers["backscatter"]``).
+- A ``random_field`` entry of ``objects`` stands for ``count`` boxes and boulders drawn
+  from a seeded stream (``cslam_sim.world.object_fields``): uniform over a region, at
+  least ``min_separation_m`` apart, sizes, heights and headings uniform in their ranges,
+  backscatter log-uniform in its range.
 """
 
 from __future__ import annotations
@@ -111,8 +116,88 @@ class CylinderConfig(_ObjectBase):
         return self
 
 
-ObjectConfig = Annotated[BoxConfig | BoulderConfig | CylinderConfig, Field(discriminator="kind")]
-"""One entry of ``terrain.objects``: ``box``, ``boulder`` or ``cylinder``."""
+Range = tuple[float, float]
+
+
+def _check_range(name: str, value: Range | None, low: float, high: float) -> None:
+    """``value`` is ``[min, max]`` with ``low <= min <= max <= high``."""
+    if value is None:
+        return
+    lo, hi = value
+    if not (low <= lo <= hi <= high):
+        raise ValueError(f"{name} must be [min, max] with {low:g} <= min <= max <= {high:g}")
+
+
+class RandomFieldConfig(BaseModel):
+    """A seeded field of boxes and boulders (side-scan targets, clutter): each scenario
+    seed draws a new layout unless ``seed`` fixes it."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    kind: Literal["random_field"] = Field("random_field", description="Object kind.")
+    count: int = Field(ge=1, le=100_000, description="Number of objects drawn.")
+    shapes: list[Literal["box", "boulder"]] = Field(
+        default_factory=lambda: ["box", "boulder"], min_length=1,
+        description="Shapes drawn from, uniformly (box, boulder).")
+    region_m: tuple[float, float, float, float] | None = Field(
+        None, description="[x_min, x_max, y_min, y_max] where the centres fall, local ENU "
+        "metres; default: the terrain's extent less margin_m on every side.")
+    margin_m: float = Field(20.0, ge=0, description="Border kept free when region_m is not "
+                            "given (m).")
+    length_m: Range = Field((1.0, 5.0), description="[min, max] footprint length (m).")
+    width_m: Range | None = Field(
+        None, description="[min, max] footprint width (m); default: the length range "
+        "(drawn independently of the length).")
+    height_m: Range = Field((0.3, 2.0), description="[min, max] height above the base (m).")
+    backscatter: Range = Field(
+        (0.003, 0.03), description="[min, max] linear reflectivity, drawn log-uniformly "
+        "(uniform in dB).")
+    min_separation_m: float = Field(
+        20.0, ge=0, description="Least distance between centres (m), to the other objects "
+        "of this entry and to every object listed before it.")
+    seed: int | None = Field(
+        None, ge=0, description="Fixes the layout with its own generator; default: a "
+        "child of the scenario's terrain stream (a new layout per scenario seed).")
+
+    @model_validator(mode="after")
+    def _ranges(self) -> RandomFieldConfig:
+        _check_range("length_m", self.length_m, 1e-3, 10_000)
+        _check_range("width_m", self.width_m, 1e-3, 10_000)
+        _check_range("height_m", self.height_m, 1e-3, 5000)
+        _check_range("backscatter", self.backscatter, 1e-9, 1)
+        if self.region_m is not None:
+            x0, x1, y0, y1 = self.region_m
+            if not (x0 < x1 and y0 < y1):
+                raise ValueError("region_m must be [x_min, x_max, y_min, y_max] with min < max")
+        return self
+
+
+class BackscatterPatchesConfig(BaseModel):
+    """Sediment patches: discs of another seabed reflectivity (a per-cell layer)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    count: int = Field(10, ge=0, le=100_000, description="Number of patches.")
+    radius_m: Range = Field((10.0, 40.0), description="[min, max] patch radius (m), uniform.")
+    backscatter: Range = Field(
+        (0.003, 0.01), description="[min, max] reflectivity inside a patch, log-uniform.")
+    edge_m: float = Field(2.0, ge=0, description="Width of the soft edge over which the "
+                          "reflectivity blends (in dB) into the seabed's (m).")
+    seed: int | None = Field(
+        None, ge=0, description="Fixes the patches with their own generator; default: a "
+        "child of the scenario's terrain stream.")
+
+    @model_validator(mode="after")
+    def _ranges(self) -> BackscatterPatchesConfig:
+        _check_range("radius_m", self.radius_m, 1e-3, 1e6)
+        _check_range("backscatter", self.backscatter, 1e-9, 1)
+        return self
+
+
+ObjectConfig = Annotated[BoxConfig | BoulderConfig | CylinderConfig | RandomFieldConfig,
+                         Field(discriminator="kind")]
+"""One entry of ``terrain.objects``: ``box``, ``boulder``, ``cylinder`` or a
+``random_field`` of boxes and boulders."""
 
 
 class WallConfig(BaseModel):
@@ -171,6 +256,10 @@ class SceneFields(BaseModel):
         SEABED_BACKSCATTER, ge=0, le=1, description="Seabed reflectivity 0..1 (Lambert-law "
         "factor) for imaging sonars."
     )
+    backscatter_patches: BackscatterPatchesConfig | None = Field(
+        None, description="Sediment patches of another reflectivity on the seabed (a "
+        "per-cell backscatter layer); default none: seabed_backscatter everywhere."
+    )
 
     @model_serializer(mode="wrap")
     def _omit_empty_scene(self, handler: SerializerFunctionWrapHandler) -> Any:
@@ -183,4 +272,6 @@ class SceneFields(BaseModel):
                     del data[key]
             if data.get("seabed_backscatter", None) == SEABED_BACKSCATTER:
                 del data["seabed_backscatter"]
+            if "backscatter_patches" in data and data["backscatter_patches"] is None:
+                del data["backscatter_patches"]
         return data
