@@ -158,6 +158,25 @@ class Scene:
         """The world's depth: ``min(seabed, object tops)`` (NaN where the seabed is NaN)."""
         return np.minimum(seabed, self.top_depth(x, y).reshape(np.shape(seabed)))
 
+    def piece_tops(self, pieces: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Top surface depth of piece ``pieces[i]`` at point ``(x[i], y[i])`` (+inf outside
+        its footprint), vectorised over points of any pieces: the arithmetic of
+        :meth:`top_depth` for one piece, gathered per point."""
+        p = np.asarray(pieces, dtype=np.intp)
+        dx, dy = x - self.cx[p], y - self.cy[p]
+        c, s = self.cos_h[p], self.sin_h[p]
+        u = c * dx + s * dy
+        v = -s * dx + c * dy
+        inside = (np.abs(u) <= self.hu[p]) & (np.abs(v) <= self.hv[p])
+        qh = (self.ku[p] * u) ** 2 + (self.kv[p] * v) ** 2
+        inside &= qh <= 1.0
+        kd = self.kd[p]
+        curved = kd > 0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            dome = self.d_c[p] - np.sqrt(np.clip(1.0 - qh, 0.0, 1.0)) / np.where(curved, kd, 1.0)
+        top = np.where(curved, np.maximum(dome, self.d_min[p]), self.d_min[p])
+        return np.where(inside, top, np.inf)
+
     def _piece_top(self, p: int, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """Top surface depth of piece ``p`` at points (+inf outside its footprint)."""
         dx, dy = x - self.cx[p], y - self.cy[p]
