@@ -198,7 +198,8 @@ def bin_facets(s_mid: np.ndarray, s_span: np.ndarray, energy: np.ndarray, bin_m:
         wide &= energy > 0
         u = s_mid * (1.0 / bin_m)
         u += 0.5  # one-bin box at the middle: its left edge, in slots
-        np.clip(u, 0.0, bins + 1.0, out=u)
+        np.fmax(u, 0.0, out=u)  # (NaN, no data: to slot 0 with no energy)
+        np.fmin(u, bins + 1.0, out=u)
         i = u.astype(np.intp)
     u -= i  # the box's share in the next slot
     i += base
