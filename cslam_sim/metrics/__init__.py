@@ -9,5 +9,6 @@
   position error.
 - ``mapping``: the fused DEM, its mean absolute depth error, signed error map and
   coverage of the surveyed area.
+- ``landmarks``: side-scan landmarks against the true objects (labels, precision, recall).
 - ``compression``: codec scores (MSE, NMF, FPR, FMR, CR; ID(O) paper) — separate module.
 """

@@ -279,9 +279,9 @@ def quantise_db(intensity: np.ndarray, db_min: float, db_max: float) -> np.ndarr
 def dequantise_db(codes: np.ndarray, db_min: float, db_max: float) -> np.ndarray:
     """Intensity in dB of each code's level (the inverse of :func:`quantise_db` to within
     half a step); NaN for code 0 (no data)."""
-    c = np.asarray(codes, dtype=float)
-    db = db_min + (c - 1.0) * ((db_max - db_min) / CODE_LEVELS)
-    return np.where(c == CODE_NO_DATA, np.nan, db)
+    table = db_min + (np.arange(256, dtype=float) - 1.0) * ((db_max - db_min) / CODE_LEVELS)
+    table[CODE_NO_DATA] = np.nan
+    return table.take(np.asarray(codes, dtype=np.uint8))
 
 
 def slant_to_ground_flat(slant_m: np.ndarray, altitude_m: np.ndarray | float) -> np.ndarray:

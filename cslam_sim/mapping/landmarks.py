@@ -1,0 +1,298 @@
+"""Side-scan landmarks: detection on the waterfall of a straight pass, position with its
+covariance, and a range-invariant descriptor.
+
+The detector follows the paper's image pipeline (C-SLAM for UUVs using side-scan sonar
+data, §7: contrast and brightness, grayscale, Gaussian blur, Canny edges, contours, the
+mean of a contour as the landmark) on each side of the pass, and adds what the paper
+leaves out, a shadow test (an object is a bright return followed by a shadow further out)
+and a measurement from the geometry:
+
+1. **Contrast** (``contrast_db``): the codes are decoded to dB and the seabed's level is
+   removed: per range bin, the median over blocks of ``background_block_pings`` pings,
+   interpolated along track and smoothed over ``background_smooth_bins`` bins. This
+   takes out the beam pattern, the Lambert fall-off and slow sediment changes.
+2. **Grayscale**: ``128 + gray_per_db · contrast`` clipped to 0..255, then a
+   **Gaussian blur** of ``blur_m`` (converted to pixels along and across track), then
+   **Canny** (``canny_low``, ``canny_high`` on the blurred grayscale) and the external
+   **contours** of the edge map (closed by a 3 x 3 dilation).
+3. **Shadow-aware check**: inside a contour the *highlight* is where the blurred contrast
+   exceeds ``bright_db``; on each of its pings the *shadow* is the run of bins below
+   ``-shadow_db`` that starts within ``shadow_gap_m`` beyond the highlight's far edge.
+   A candidate needs a highlight of at least ``min_highlight_px`` pixels and a shadow on
+   at least half of its pings, ``min_shadow_m`` long (median).
+4. **Geometry**, per candidate, from the medians over its pings of the highlight's first
+   bin ``s_n``, its far edge ``s_t`` (where the shadow starts) and the shadow's end
+   ``s_e`` (slant ranges), with the altitude ``a`` the sonar read at its mean ping: the
+   shadow's far end lies on the seabed on the ray that grazes the top's far edge, so
+   the height is ``h = a·(s_e − s_t)/s_e`` — the paper-style ``h = a·L/(x + L)`` with
+   ground shadow length ``L`` behind the far edge at ground range ``x`` (both on that ray:
+   ``x = s_t·g_e/s_e``, ``g_e = sqrt(s_e² − a²)``). The near edge is at ground range
+   ``sqrt(s_n² − (a − h)²)`` (the first return comes from the front face's top), the
+   landmark at the middle of the two edges, along track at the highlight's
+   contrast-weighted mean ping: the flat-bed slant-to-ground conversion at the measured
+   altitude, corrected for the object's height.
+5. **Covariance** in the body frame (along, across): along track the beam footprint
+   ``s·θ_h`` and the ping spacing (uniform spreads: width²/12) plus ``floor_sigma_m``²;
+   across track the slant measurement (``edge_sigma_bins`` bins through ``ds/dg = s/g``)
+   and the altitude reading (``altitude_sigma_m`` through ``a/g``) plus the floor.
+   ``Landmark.cov_xy`` rotates it into the navigation frame (pose uncertainty is the
+   back-end's to add).
+6. **Descriptor** (``size_m``, ``height_m``, ``intensity_db``): the footprint size
+   ``sqrt(along · across)`` with the along-track extent less the beam footprint, the
+   height from the shadow, and the highlight's 90th-percentile intensity in dB (the gain
+   compensates spreading and absorption, so it does not fall with range). Candidates with
+   ``height_m < min_height_m`` or ``size_m < min_size_m`` are clutter and dropped; two
+   candidates of one side closer than ``merge_m`` are one landmark (the larger kept).
+
+Nothing here reads the truth: the input is a ``Waterfall`` (codes, navigation, altitude
+readings) and the sonar's beam width. The thresholds are the shipped defaults of
+``DetectorConfig``, fixed before any scoring (docs/sidescan.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+from scipy.ndimage import uniform_filter1d
+
+from cslam_sim.core import se2
+from cslam_sim.mapping.waterfall import Waterfall
+from cslam_sim.sensors.sidescan_physics import dequantise_db
+
+SIDES = ("port", "starboard")
+
+
+@dataclass(frozen=True)
+class DetectorConfig:
+    """Landmark detector parameters: the shipped defaults (see the module docstring)."""
+
+    background_block_pings: int = 128
+    background_smooth_bins: int = 15
+    gray_per_db: float = 4.0
+    blur_m: float = 0.2
+    canny_low: float = 20.0
+    canny_high: float = 45.0
+    bright_db: float = 3.0
+    shadow_db: float = 6.0
+    shadow_gap_m: float = 0.6
+    min_highlight_px: int = 12
+    min_shadow_m: float = 0.4
+    min_height_m: float = 0.25
+    min_size_m: float = 0.7
+    merge_m: float = 2.0
+    horizontal_beam_deg: float = 0.3
+    """The sonar's horizontal beam width (its along-track footprint is removed)."""
+    edge_sigma_bins: float = 1.0
+    altitude_sigma_m: float = 0.05
+    floor_sigma_m: float = 0.15
+
+
+@dataclass(frozen=True, eq=False)
+class Landmark:
+    """One detected landmark (no truth in it)."""
+
+    vehicle: str
+    pass_id: int
+    side: str
+    """``port`` or ``starboard``."""
+    ping: float
+    """Fractional ping index in the pass's waterfall."""
+    t_s: float
+    pose: np.ndarray
+    """Navigation pose at ``ping`` [x, y, yaw]."""
+    body_xy: np.ndarray
+    """Position in the body frame of ``pose``: [along track, across (+ port)] (m)."""
+    body_cov: np.ndarray
+    """(2, 2) covariance of ``body_xy`` (m²)."""
+    ground_range_m: float
+    size_m: float
+    height_m: float
+    intensity_db: float
+    shadow_m: float
+    """Ground length of the shadow behind the far edge (m)."""
+    extra: dict = field(default_factory=dict)
+    """Diagnostics (slant edges, pings spanned)."""
+
+    @property
+    def xy(self) -> np.ndarray:
+        """Position in the navigation frame (m)."""
+        return se2.transform_points(self.pose, self.body_xy[None, :])[0]
+
+    @property
+    def cov_xy(self) -> np.ndarray:
+        """Covariance of ``xy`` from the measurement alone (m²)."""
+        r = se2.rot2(float(self.pose[2]))
+        return r @ self.body_cov @ r.T
+
+    @property
+    def descriptor(self) -> np.ndarray:
+        """[size_m, height_m, intensity_db]."""
+        return np.array([self.size_m, self.height_m, self.intensity_db])
+
+
+def contrast_db(codes: np.ndarray, db_min: float, db_max: float,
+                cfg: DetectorConfig = DetectorConfig()) -> np.ndarray:
+    """(N, bins) intensity above the seabed's local level (dB; NaN: no data), from the
+    waterfall codes of one side: the level is the median code per range bin over blocks
+    of pings (from code counts), interpolated along track and smoothed across."""
+    codes = np.asarray(codes, dtype=np.uint8)
+    n, bins = codes.shape
+    block = max(1, int(cfg.background_block_pings))
+    edges = list(range(0, n, block))
+    levels = np.empty((len(edges), bins))
+    col = np.arange(bins) * 256
+    for k, a in enumerate(edges):
+        counts = np.bincount((codes[a:a + block].astype(np.intp) + col).ravel(),
+                             minlength=bins * 256).reshape(bins, 256)
+        counts[:, 0] = 0  # no data
+        cum = np.cumsum(counts, axis=1)
+        total = cum[:, -1]
+        median = np.argmax(cum >= (total[:, None] + 1) // 2, axis=1)
+        levels[k] = np.where(total > 0, dequantise_db(np.maximum(median, 1), db_min, db_max),
+                             np.nan)
+    fill = np.nanmin(levels) if np.isfinite(levels).any() else db_min
+    levels = np.where(np.isfinite(levels), levels, fill)
+    levels = uniform_filter1d(levels, max(1, int(cfg.background_smooth_bins)), axis=1,
+                              mode="nearest")
+    centres = np.array([a + 0.5 * (min(a + block, n) - a) - 0.5 for a in edges])
+    if len(edges) == 1:
+        background = np.repeat(levels, n, axis=0)
+    else:
+        rows = np.arange(n, dtype=float)
+        idx = np.clip(np.searchsorted(centres, rows) - 1, 0, len(edges) - 2)
+        f = np.clip((rows - centres[idx]) / (centres[idx + 1] - centres[idx]), 0.0, 1.0)[:, None]
+        background = levels[idx] * (1.0 - f) + levels[idx + 1] * f
+    return dequantise_db(codes, db_min, db_max) - background
+
+
+def detect_landmarks(wf: Waterfall, cfg: DetectorConfig = DetectorConfig(), *,
+                     vehicle: str = "", pass_id: int = 0) -> list[Landmark]:
+    """Landmarks of a straight pass's waterfall, both sides (see the module docstring)."""
+    out: list[Landmark] = []
+    for side in SIDES:
+        out += _detect_side(wf, side, cfg, vehicle, pass_id)
+    return out
+
+
+def _pixels(wf: Waterfall, cfg: DetectorConfig) -> tuple[float, float]:
+    """Blur sigma in pixels (along track, across track)."""
+    steps = np.hypot(*np.diff(wf.poses[:, :2], axis=0).T) if len(wf) > 1 else np.array([0.15])
+    spacing = float(np.median(steps)) if steps.size else 0.15
+    return max(cfg.blur_m / max(spacing, 1e-3), 0.5), max(cfg.blur_m / wf.bin_m, 0.5)
+
+
+def _detect_side(wf: Waterfall, side: str, cfg: DetectorConfig, vehicle: str,
+                 pass_id: int) -> list[Landmark]:
+    db = wf.side_db(side)
+    con = contrast_db(wf.side(side), wf.db_min, wf.db_max, cfg)
+    # 1-2. grayscale (contrast and brightness), Gaussian blur, Canny, contours
+    gray = np.clip(128.0 + cfg.gray_per_db * np.nan_to_num(con), 0, 255).astype(np.uint8)
+    sig_y, sig_x = _pixels(wf, cfg)
+    blur = cv2.GaussianBlur(gray, (0, 0), sigmaX=sig_x, sigmaY=sig_y)
+    edges = cv2.Canny(blur, cfg.canny_low, cfg.canny_high)
+    edges = cv2.dilate(edges, np.ones((3, 3), np.uint8))
+    contours, _ = cv2.findContours(edges, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    smooth = (blur.astype(float) - 128.0) / cfg.gray_per_db  # blurred contrast, dB
+    bright = smooth > cfg.bright_db
+    dark = smooth < -cfg.shadow_db
+    found: list[Landmark] = []
+    mask = np.zeros(gray.shape, np.uint8)
+    for c in contours:
+        x0, y0, w, h = cv2.boundingRect(c)
+        if np.count_nonzero(bright[y0:y0 + h, x0:x0 + w]) < cfg.min_highlight_px:
+            continue  # (most contours: speckle)
+        cv2.drawContours(mask, [c], -1, 1, thickness=cv2.FILLED)
+        region = mask[y0:y0 + h, x0:x0 + w].astype(bool) & bright[y0:y0 + h, x0:x0 + w]
+        mask[y0:y0 + h, x0:x0 + w] = 0
+        if region.sum() < cfg.min_highlight_px:
+            continue
+        lm = _measure(wf, side, region, (y0, x0), smooth, dark, db, cfg, vehicle, pass_id)
+        if lm is not None:
+            found.append(lm)
+    return _merge_close(found, cfg.merge_m)
+
+
+def _measure(wf: Waterfall, side: str, region: np.ndarray, origin: tuple[int, int],
+             smooth: np.ndarray, dark: np.ndarray, db: np.ndarray, cfg: DetectorConfig,
+             vehicle: str, pass_id: int) -> Landmark | None:
+    """Shadow check and geometry of one highlight (``region`` in its bounding box)."""
+    y0, x0 = origin
+    bins = smooth.shape[1]
+    gap = max(1, int(round(cfg.shadow_gap_m / wf.bin_m)))
+    rows, near, top, end = [], [], [], []
+    for r in np.flatnonzero(region.any(axis=1)):
+        cols = np.flatnonzero(region[r]) + x0
+        p = y0 + r
+        far = int(cols.max())
+        lo, hi = far + 1, min(far + 1 + gap, bins)
+        start = np.flatnonzero(dark[p, lo:hi])
+        if not start.size:
+            continue
+        k = lo + int(start[0])
+        run_end = np.flatnonzero(~dark[p, k:])
+        stop = k + (int(run_end[0]) if run_end.size else bins - k)
+        rows.append(p)
+        near.append(int(cols.min()))
+        top.append(k)
+        end.append(stop)
+    n_rows = int(region.any(axis=1).sum())
+    if len(rows) < max(1, (n_rows + 1) // 2):
+        return None
+    bm = wf.bin_m
+    s_n = (float(np.median(near)) + 0.5) * bm
+    s_t = float(np.median(top)) * bm  # the shadow starts at this bin's near edge
+    s_e = float(np.median(end)) * bm
+    ys, xs = np.nonzero(region)
+    weights = 10.0 ** (smooth[ys + y0, xs + x0] / 10.0)
+    ping = float(np.sum((ys + y0) * weights) / np.sum(weights))
+    a = wf.value_at(wf.altitude_m, ping)
+    if not (np.isfinite(a) and a > 0 and s_e > a and s_e - s_t >= cfg.min_shadow_m * 0.5):
+        return None
+    g_e = float(np.sqrt(s_e * s_e - a * a))
+    x_far = s_t * g_e / s_e
+    shadow_m = g_e - x_far
+    height = a * (s_e - s_t) / s_e
+    if shadow_m < cfg.min_shadow_m or height < cfg.min_height_m or height >= a:
+        return None
+    x_near = float(np.sqrt(max(s_n * s_n - (a - height) ** 2, 0.0)))
+    across = max(x_far - x_near, 0.0)
+    ground = 0.5 * (x_near + x_far)
+    spacing = _spacing(wf)
+    s_c = float(np.hypot(ground, a))
+    beam = np.deg2rad(cfg.horizontal_beam_deg) * s_c
+    along = max(n_rows * spacing - beam, spacing)
+    size = float(np.sqrt(along * max(across, bm)))
+    if size < cfg.min_size_m:
+        return None
+    intensity = float(np.nanpercentile(db[ys + y0, xs + x0], 90))
+    sign = 1.0 if side == "port" else -1.0
+    var_along = (beam ** 2 + spacing ** 2) / 12.0 + cfg.floor_sigma_m ** 2
+    dgs = s_c / max(ground, 1e-3)
+    var_across = ((dgs * cfg.edge_sigma_bins * bm) ** 2
+                  + (a / max(ground, 1e-3) * cfg.altitude_sigma_m) ** 2 + cfg.floor_sigma_m ** 2)
+    return Landmark(vehicle=vehicle, pass_id=pass_id, side=side, ping=ping,
+                    t_s=wf.value_at(wf.t_s, ping), pose=wf.pose_at(ping),
+                    body_xy=np.array([0.0, sign * ground]),
+                    body_cov=np.diag([var_along, var_across]), ground_range_m=ground,
+                    size_m=size, height_m=float(height), intensity_db=intensity,
+                    shadow_m=float(shadow_m),
+                    extra={"slant_near_m": s_n, "slant_top_m": s_t, "slant_end_m": s_e,
+                           "pings": n_rows, "altitude_m": a})
+
+
+def _spacing(wf: Waterfall) -> float:
+    """Median distance between consecutive pings (m)."""
+    if len(wf) < 2:
+        return 0.0
+    return float(np.median(np.hypot(*np.diff(wf.poses[:, :2], axis=0).T)))
+
+
+def _merge_close(found: list[Landmark], merge_m: float) -> list[Landmark]:
+    """One landmark per object: of candidates closer than ``merge_m``, the largest."""
+    keep: list[Landmark] = []
+    for lm in sorted(found, key=lambda m: (-m.size_m * m.height_m, m.ping)):
+        if all(np.hypot(*(lm.xy - k.xy)) >= merge_m for k in keep):
+            keep.append(lm)
+    return sorted(keep, key=lambda m: (m.ping, m.ground_range_m))
