@@ -102,11 +102,12 @@ def _geokeys(epsg: int | None, citation: str) -> tuple[list[int], str]:
 
 
 def write_geotiff(path: str | Path, grid: Grid, crs_info: dict[str, Any] | None = None,
-                  extra_bands: tuple[np.ndarray, ...] = ()) -> Path:
+                  extra_bands: tuple[np.ndarray, ...] = (), tile: tuple[int, int] | None = None) -> Path:
     """Write ``grid`` as a north-up float32 GeoTIFF (see the module docstring).
 
     ``extra_bands``: further layers of ``grid``'s shape (e.g. slope), stored after the
-    depth as bands 2, 3, ... of the same image (planar, same georeferencing)."""
+    depth as bands 2, 3, ... of the same image (planar, same georeferencing). ``tile``:
+    ``(rows, cols)`` tiles (multiples of 16) instead of strips, for large mosaics."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     epsg, (ox, oy), scale, citation = _resolve_crs(crs_info)
@@ -131,7 +132,7 @@ def write_geotiff(path: str | Path, grid: Grid, crs_info: dict[str, Any] | None 
         planar = "separate"
     tifffile.imwrite(
         path, data, photometric="minisblack", compression="zlib", metadata=None,
-        software=None, extratags=extratags, planarconfig=planar,
+        software=None, extratags=extratags, planarconfig=planar, tile=tile,
     )
     return path
 
