@@ -7,8 +7,9 @@ objects, walls; ``cslam_sim.world.terrain.Terrain``), by profiles rather than ra
    step (``bin_m``: the slant-range bin, so a far bin holds at least one sample) out to
    ``range_m``, by the terrain's bilinear query. Objects and walls are sampled exactly
    (``Scene.piece_tops``) on ``along_track_rays`` lines that fan across the horizontal
-   beam (two-way Gaussian pattern, -3 dB one way at ``±horizontal_beam_deg/2``, rays
-   over ±0.75 beamwidths): the 0.3° beam is 0.39 m wide at 75 m, wider than the 0.15 m
+   beam (two-way Gaussian pattern, -3 dB one way at ``±horizontal_beam_deg/2``; the rays
+   at the centres of equal slices of ±0.75 beamwidths, weighted by the pattern there,
+   by default three at 0 and ±0.5 beamwidths): the 0.3° beam is 0.39 m wide at 75 m, wider than the 0.15 m
    between pings, so an object shows in several pings, blurred as at sea. Only a ping
    side with an object in its fan pays for the extra rays (their echoes are averaged by
    beam weight), and only over the window from the object to the end of its shadow
@@ -49,7 +50,8 @@ from cslam_sim.sensors.sidescan_physics import (EchoModel, bin_facets, dequantis
 from cslam_sim.world.terrain import Terrain
 
 RAY_SPAN_BEAMWIDTHS = 0.75
-"""The along-track rays cover ±0.75 horizontal beamwidths (-13.5 dB two way)."""
+"""The along-track rays sample ±0.75 horizontal beamwidths (-13.5 dB two way at the
+edges), one at the centre of each of ``along_track_rays`` equal slices."""
 CHUNK_PINGS = 16
 """Pings simulated together (a few hundred kB per array)."""
 WINDOW_STEP = 32
@@ -90,8 +92,9 @@ class SidescanConfig(PluginConfig):
     db_min: float = Field(-80.0, description="Intensity of code 1 (dB): the quantisation's "
                           "lower end.")
     db_max: float = Field(-5.0, description="Intensity of code 255 (dB): the upper end.")
-    along_track_rays: int = Field(5, ge=1, le=33, description="Rays across the horizontal "
-                                  "beam that sample objects (odd: one on the axis).")
+    along_track_rays: int = Field(3, ge=1, le=33, description="Rays across the horizontal "
+                                  "beam that sample objects (odd: one on the axis), at the "
+                                  "centres of equal slices of +-0.75 beam widths.")
     slant_correction: Literal["flat", "bathymetry"] = Field(
         "flat", description="Slant-to-ground conversion of the products: 'flat' (flat seabed "
         "at the measured altitude) or 'bathymetry' (along a depth model).")
@@ -199,6 +202,7 @@ class Sidescan:
         k = int(np.ceil(cfg.range_m / self.bin_m)) + 1
         self.ground_m = np.arange(k) * self.bin_m
         """Ground ranges of the profile samples (m), nadir first."""
+        self.ground32 = self.ground_m.astype(np.float32)
         self.bin_centres_m = (np.arange(cfg.bins) + 0.5) * self.bin_m
         self.model = EchoModel(
             depression_rad=float(np.deg2rad(cfg.depression_deg)),
@@ -211,7 +215,8 @@ class Sidescan:
                                  cfg.absorption_db_per_km)
         """(bins,) noise intensity per bin after the gain (linear)."""
         beam = np.deg2rad(cfg.horizontal_beam_deg)
-        offsets = np.linspace(-1.0, 1.0, cfg.along_track_rays) * RAY_SPAN_BEAMWIDTHS
+        j = cfg.along_track_rays  # the centres of j equal slices of ±RAY_SPAN beamwidths
+        offsets = ((np.arange(j) + 0.5) / j * 2.0 - 1.0) * RAY_SPAN_BEAMWIDTHS
         self.ray_angles_rad = offsets * beam
         """Horizontal angles of the along-track rays (rad, + forward)."""
         w = 10.0 ** (-0.6 * (2.0 * offsets) ** 2)  # two-way Gaussian, -6 dB at ±beam/2
@@ -275,32 +280,52 @@ class Sidescan:
         row_depth = np.repeat(depths, 2)
         px = ox[:, None] + g[None, :] * side[:, 0:1]
         py = oy[:, None] + g[None, :] * side[:, 1:2]
-        below = self.terrain.seabed_depth(px, py)
-        below -= row_depth[:, None]
-        below[~(below[:, 0] > 0)] = np.nan  # the vehicle is not above the seabed
+        below64 = self.terrain.seabed_depth(px, py)
+        below64 -= row_depth[:, None]
+        below64[~(below64[:, 0] > 0)] = np.nan  # the vehicle is not above the seabed
+        below = below64.astype(np.float32)  # the echo arithmetic runs in float32
         objects = self._object_rays(ox, oy, np.repeat(fwd, 2, axis=0), side, row_depth)
         layered = "backscatter" in self.terrain.layers
-        sigma: np.ndarray | float = (self.terrain.seabed_backscatter_at(px, py) if layered
-                                     else float(self.terrain.seabed_backscatter))
-        central = self._echo_rows(self.ground_m, below, sigma)
+        sigma: np.ndarray | float = (
+            self.terrain.seabed_backscatter_at(px, py).astype(np.float32) if layered
+            else float(self.terrain.seabed_backscatter))
+        central = self._echo_rows(self.ground32, below, sigma)
         echo, first = central.echo, central.first
         if objects is not None:
             self._object_echo(objects, below, sigma, central)
-        stop = self._data_stop(below)
+        stop = self._data_stop(below64)
         has_data = self.bin_centres_m[None, :] <= stop[:, None]
         first = np.where(np.isfinite(first), first, np.nan)
         with np.errstate(invalid="ignore"):
             altitude = np.fmin(first[0::2], first[1::2])
         return (echo.reshape(n_pings, 2, bins), has_data.reshape(n_pings, 2, bins), altitude)
 
+    def _bins_reached(self, ground_m: np.ndarray, *belows: np.ndarray) -> tuple[int, int]:
+        """First and end bin (a range) that facets over ``ground_m`` can reach, given the
+        depths below the transducer of every row concerned."""
+        lo, hi = np.inf, -np.inf
+        for z in belows:
+            s = slant_ranges(ground_m, z)
+            if np.isfinite(s).any():
+                lo, hi = min(lo, float(np.nanmin(s))), max(hi, float(np.nanmax(s)))
+        if not np.isfinite(lo):
+            return 0, 0
+        bins = self.cfg.bins
+        b0 = int(np.clip(np.floor(lo / self.bin_m) - 2, 0, bins))
+        b1 = int(np.clip(np.ceil(hi / self.bin_m) + 2, b0, bins))
+        return b0, b1
+
     def _echo_rows(self, ground_m: np.ndarray, below: np.ndarray, sigma: np.ndarray | float,
-                   nearer_tan: np.ndarray | None = None) -> _Rows:
+                   nearer_tan: np.ndarray | None = None, first_bin: int = 0,
+                   n_bins: int | None = None) -> _Rows:
         """Echo of profile rows over the samples ``ground_m`` (a whole profile, or a window
-        of it beyond samples whose least ``z / g`` is ``nearer_tan``)."""
+        of it beyond samples whose least ``z / g`` is ``nearer_tan``) in the bins
+        ``first_bin .. first_bin + n_bins`` (default all)."""
         vis = line_of_sight(ground_m, below, nearer_tan)
         s = slant_ranges(ground_m, below)
         s_mid, s_span, energy = facet_echo(ground_m, below, sigma, vis, self.model, slant_m=s)
-        echo = bin_facets(s_mid, s_span, energy, self.bin_m, self.cfg.bins)
+        n = self.cfg.bins if n_bins is None else n_bins
+        echo = bin_facets(s_mid, s_span, energy, self.bin_m, n, first_bin)
         echo *= 1.0 / self.bin_m
         first = np.where(vis, s, np.inf).min(axis=1)
         return _Rows(echo=echo, first=first, s_mid=s_mid, s_span=s_span, energy=energy,
@@ -319,7 +344,7 @@ class Sidescan:
         ping's sums): echo = central echo − the central facets inside the window + the
         beam-weighted rays' facets inside it."""
         n_rays, k_max = self.ray_angles_rad.size, self.ground_m.size
-        g, rich = self.ground_m, obj.rich
+        g, rich = self.ground32, obj.rich
         k_start = (np.maximum(obj.k_first - 1, 0) // WINDOW_STEP) * WINDOW_STEP
         with np.errstate(invalid="ignore", divide="ignore"):
             tan_c = below[rich] / g[None, :]
@@ -342,15 +367,18 @@ class Sidescan:
                           else float(sigma))  # type: ignore[arg-type]
             sig = np.where(on_obj, obj.sigma[ray_rows, win], sig_seabed)
             tan_near = np.repeat(run_c[sel, k_s - 1], n_rays) if k_s > 0 else None
-            rays = self._echo_rows(g[win], b, sig, tan_near)
+            # the bins the window's facets reach, central and rays alike (the same sums
+            # as over all bins there: deposits land in the same bins in the same order)
+            b0, b1 = self._bins_reached(g[win], b, below[rows, win])
+            rays = self._echo_rows(g[win], b, sig, tan_near, first_bin=b0, n_bins=b1 - b0)
             facets = slice(k_s, k_e - 1)
             inside = bin_facets(central.s_mid[rows, facets], central.s_span[rows, facets],
-                                central.energy[rows, facets], self.bin_m, self.cfg.bins)
-            echo = central.echo[rows] - inside * (1.0 / self.bin_m)
+                                central.energy[rows, facets], self.bin_m, b1 - b0, b0)
+            echo = central.echo[rows, b0:b1] - inside * (1.0 / self.bin_m)
             e = rays.echo.reshape(rows.size, n_rays, -1)
             for j in range(n_rays):  # a fixed order: the same sums in any batch
                 echo += self.ray_weights[j] * e[:, j]
-            central.echo[rows] = np.maximum(echo, 0.0)
+            central.echo[rows, b0:b1] = np.maximum(echo, 0.0)
             near_first = central.seen_s[rows, :k_s].min(axis=1, initial=np.inf)
             far_first = central.seen_s[rows, k_e:].min(axis=1, initial=np.inf)
             axis_first = rays.first.reshape(rows.size, n_rays)[:, n_rays // 2]
@@ -433,8 +461,8 @@ class Sidescan:
         slot_of = renumber[slot_of]
         cell = slot_of * (n_rays * k_max) + cell % (n_rays * k_max)
         kk = cell % k_max
-        tops = np.full(rich.size * n_rays * k_max, np.inf)
-        sig = np.zeros(rich.size * n_rays * k_max)
+        tops = np.full(rich.size * n_rays * k_max, np.inf, dtype=np.float32)
+        sig = np.zeros(rich.size * n_rays * k_max, dtype=np.float32)
         tops[cell] = top - row_depth[rich[slot_of]]
         sig[cell] = scene.backscatter[piece]
         k_first = np.full(rich.size, k_max, dtype=np.intp)
@@ -443,7 +471,7 @@ class Sidescan:
         np.minimum.at(k_first, slot_of, kk)
         np.maximum.at(k_last, slot_of, kk)
         with np.errstate(divide="ignore"):
-            np.minimum.at(tan_min, slot_of, tops[cell] / self.ground_m[kk])
+            np.minimum.at(tan_min, slot_of, tops[cell] / self.ground32[kk])
         return _ObjectRays(rich=rich, top_below=tops.reshape(-1, k_max),
                            sigma=sig.reshape(-1, k_max), k_first=k_first, k_last=k_last,
                            tan_min=tan_min)

@@ -56,6 +56,12 @@ CODE_LEVELS = 254
 """Codes 1..255 span ``[db_min, db_max]`` in 254 steps."""
 
 
+def _floats(a: np.ndarray) -> np.ndarray:
+    """``a`` as a float array, float32 kept (the sensor's profiles), else float64."""
+    arr = np.asarray(a)
+    return arr if arr.dtype in (np.float32, np.float64) else arr.astype(float)
+
+
 _LUT_SIZE = 4096
 """Samples of the beam pattern over the sine of the depression angle, -1..1."""
 
@@ -94,11 +100,13 @@ class EchoModel:
         interpolation in a table of 4097 samples (depression steps under 0.03 deg near
         the horizontal, where side-scan rays run). NaN gives an arbitrary finite gain."""
         table, step = self._gain_table
-        u = np.asarray(sin_depression, dtype=float) * (0.5 * _LUT_SIZE)
+        u = _floats(sin_depression) * (0.5 * _LUT_SIZE)
         u += 0.5 * _LUT_SIZE
         with np.errstate(invalid="ignore"):
             i = u.astype(np.intp)
         u -= i
+        if u.dtype != table.dtype:
+            table, step = table.astype(u.dtype), step.astype(u.dtype)
         return table.take(i, mode="clip") + u * step.take(i, mode="clip")
 
 
@@ -109,7 +117,7 @@ def line_of_sight(ground_m: np.ndarray, below_m: np.ndarray,
     seen when it has data). NaN (no data) hides everything beyond it. ``nearer_tan``
     (R,): the least ``z / g`` of the samples nearer than the first one, when the rows
     are windows of longer profiles (their first ground range is then > 0)."""
-    below = np.asarray(below_m, dtype=float)
+    below = _floats(below_m)
     with np.errstate(invalid="ignore", divide="ignore"):
         if nearer_tan is not None:
             t = below / ground_m[None, :]
@@ -130,7 +138,7 @@ def line_of_sight(ground_m: np.ndarray, below_m: np.ndarray,
 
 def slant_ranges(ground_m: np.ndarray, below_m: np.ndarray) -> np.ndarray:
     """(R, K) slant range of every profile sample, ``sqrt(g² + z²)`` (NaN: no data)."""
-    z = np.asarray(below_m, dtype=float)
+    z = _floats(below_m)
     with np.errstate(invalid="ignore"):
         return np.sqrt(ground_m[None, :] ** 2 + z * z)
 
@@ -144,7 +152,7 @@ def facet_echo(ground_m: np.ndarray, below_m: np.ndarray, backscatter: np.ndarra
     ``cos i = (z_m·Δg − g_m·Δz) / (s_m·ℓ)``, the depression angle's sine ``z_m / s_m``.
     ``backscatter``: (R, K) per sample, or one value for all; ``slant_m``: the samples'
     slant ranges if already known (:func:`slant_ranges`)."""
-    z = np.asarray(below_m, dtype=float)
+    z = _floats(below_m)
     s = slant_ranges(ground_m, z) if slant_m is None else slant_m
     with np.errstate(invalid="ignore"):
         s_a, s_b = s[:, :-1], s[:, 1:]
@@ -183,13 +191,15 @@ def facet_echo(ground_m: np.ndarray, below_m: np.ndarray, backscatter: np.ndarra
 
 
 def bin_facets(s_mid: np.ndarray, s_span: np.ndarray, energy: np.ndarray, bin_m: float,
-               bins: int) -> np.ndarray:
-    """(R, bins) echo energy per slant-range bin (bin ``j`` covers ``[j, j+1)·bin_m``):
-    each facet's energy spread uniformly over its span (middle ``s_mid``, length
-    ``s_span``), at least one bin wide (see the module docstring). Energy outside the
-    bins is dropped. A facet under one bin wide (nearly all) is a one-bin box at its
-    span's middle, two linear-weight deposits; a wider one is a ramp pair in a
-    difference array summed by one cumulative sum."""
+               bins: int, first_bin: int = 0) -> np.ndarray:
+    """(R, bins) echo energy per slant-range bin, bins ``first_bin .. first_bin + bins``
+    (bin ``j`` covers ``[j, j+1)·bin_m``): each facet's energy spread uniformly over its
+    span (middle ``s_mid``, length ``s_span``), at least one bin wide (see the module
+    docstring). Energy outside these bins is dropped (a caller binning part of a profile
+    into a part of the bins gets the same sums as over all of them there). A facet under
+    one bin wide (nearly all) is a one-bin box at its span's middle, two linear-weight
+    deposits; a wider one is a ramp pair in a difference array summed by one cumulative
+    sum."""
     rows = energy.shape[0]
     width = bins + 2  # slot 0 and slot bins+1 catch what falls outside
     base = (np.arange(rows) * width)[:, None]
@@ -197,7 +207,7 @@ def bin_facets(s_mid: np.ndarray, s_span: np.ndarray, energy: np.ndarray, bin_m:
         wide = s_span >= bin_m
         wide &= energy > 0
         u = s_mid * (1.0 / bin_m)
-        u += 0.5  # one-bin box at the middle: its left edge, in slots
+        u += 0.5 - first_bin  # one-bin box at the middle: its left edge, in slots
         np.fmax(u, 0.0, out=u)  # (NaN, no data: to slot 0 with no energy)
         np.fmin(u, bins + 1.0, out=u)
         i = u.astype(np.intp)
@@ -214,7 +224,8 @@ def bin_facets(s_mid: np.ndarray, s_span: np.ndarray, energy: np.ndarray, bin_m:
     if wide.any():
         r, k = np.nonzero(wide)
         half = 0.5 * s_span[r, k] / bin_m
-        a, b = s_mid[r, k] / bin_m - half, s_mid[r, k] / bin_m + half
+        mid = s_mid[r, k] / bin_m - first_bin
+        a, b = mid - half, mid + half
         density = energy[r, k] / (b - a)
         ends = np.clip(np.concatenate([a, b]), 0.0, float(bins))
         sign = np.concatenate([density, -density])

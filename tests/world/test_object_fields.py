@@ -9,17 +9,11 @@ import pytest
 
 from cslam_sim.errors import ConfigError
 from cslam_sim.world.raycast import HIT_SEABED, cast_rays
+from cslam_sim.world.scenes import sidescan_targets
 from cslam_sim.world.terrain import build_terrain, parse_terrain_config
 
 TARGETS = {"kind": "random_field", "count": 30}
-CLUTTER = {"kind": "random_field", "count": 30, "length_m": [0.2, 0.6],
-           "height_m": [0.05, 0.2], "min_separation_m": 5.0}
-SANDY = {"kind": "mix", "extent_m": [600, 600], "resolution_m": 0.5, "mean_depth_m": 30.0,
-         "seabed_backscatter": 0.001,
-         "components": [{"kind": "plane", "slope_deg": 0.5, "direction_deg": 20.0},
-                        {"kind": "ripples", "relief_m": 0.0, "wavelength_m": 3.0,
-                         "amplitude_m": 0.03, "direction_deg": 10.0}],
-         "objects": [TARGETS, CLUTTER]}
+SANDY = sidescan_targets()
 
 
 def _build(cfg, seed=0):
