@@ -15,9 +15,10 @@ and a measurement from the geometry:
    **Gaussian blur** of ``blur_m`` (converted to pixels along and across track), then
    **Canny** (``canny_low``, ``canny_high`` on the blurred grayscale) and the external
    **contours** of the edge map (closed by a 3 x 3 dilation).
-3. **Shadow-aware check**: inside a contour the *highlight* is where the blurred contrast
-   exceeds ``bright_db``; on each of its pings the *shadow* is the run of bins below
-   ``-shadow_db`` that starts within ``shadow_gap_m`` beyond the highlight's far edge.
+3. **Shadow-aware check**: a *highlight* is a connected blob where the blurred contrast
+   exceeds ``bright_db`` that a contour outlines (meets the contour's filled area); on
+   each of its pings the *shadow* is the run of bins below ``-shadow_db`` that starts
+   within ``shadow_gap_m`` beyond the highlight's far edge.
    A candidate needs a highlight of at least ``min_highlight_px`` pixels and a shadow on
    at least half of its pings, ``min_shadow_m`` long (median).
 4. **Geometry**, per candidate, from the medians over its pings of the highlight's first
@@ -197,18 +198,29 @@ def _detect_side(wf: Waterfall, side: str, cfg: DetectorConfig, vehicle: str,
     smooth = (blur.astype(float) - 128.0) / cfg.gray_per_db  # blurred contrast, dB
     bright = smooth > cfg.bright_db
     dark = smooth < -cfg.shadow_db
-    found: list[Landmark] = []
+    # the highlights: connected bright blobs that a contour outlines (an open edge gives a
+    # thin contour band, a long one may hold several objects: the blob is the candidate)
+    n_blobs, blobs, stats, _ = cv2.connectedComponentsWithStats(bright.astype(np.uint8), 8)
+    big = np.flatnonzero(stats[:, cv2.CC_STAT_AREA] >= cfg.min_highlight_px)
+    big = big[big > 0]
+    wanted = np.zeros(n_blobs, dtype=bool)
     mask = np.zeros(gray.shape, np.uint8)
     for c in contours:
         x0, y0, w, h = cv2.boundingRect(c)
-        if np.count_nonzero(bright[y0:y0 + h, x0:x0 + w]) < cfg.min_highlight_px:
+        box = blobs[y0:y0 + h, x0:x0 + w]
+        if not np.isin(box, big).any():
             continue  # (most contours: speckle)
         cv2.drawContours(mask, [c], -1, 1, thickness=cv2.FILLED)
-        region = mask[y0:y0 + h, x0:x0 + w].astype(bool) & bright[y0:y0 + h, x0:x0 + w]
+        wanted[np.unique(box[mask[y0:y0 + h, x0:x0 + w].astype(bool)])] = True
         mask[y0:y0 + h, x0:x0 + w] = 0
-        if region.sum() < cfg.min_highlight_px:
-            continue
-        lm = _measure(wf, side, region, (y0, x0), smooth, dark, db, cfg, vehicle, pass_id)
+    wanted[0] = False
+    found: list[Landmark] = []
+    for k in big[wanted[big]]:
+        bx, by = stats[k, cv2.CC_STAT_LEFT], stats[k, cv2.CC_STAT_TOP]
+        bw, bh = stats[k, cv2.CC_STAT_WIDTH], stats[k, cv2.CC_STAT_HEIGHT]
+        region = blobs[by:by + bh, bx:bx + bw] == k
+        lm = _measure(wf, side, region, (int(by), int(bx)), smooth, dark, db, cfg, vehicle,
+                      pass_id)
         if lm is not None:
             found.append(lm)
     return _merge_close(found, cfg.merge_m)
