@@ -53,7 +53,9 @@ RAY_SPAN_BEAMWIDTHS = 0.75
 """The along-track rays sample ±0.75 horizontal beamwidths (-13.5 dB two way at the
 edges), one at the centre of each of ``along_track_rays`` equal slices."""
 CHUNK_PINGS = 16
-"""Pings simulated together (a few hundred kB per array)."""
+"""Pings whose axis profiles are simulated together (a few hundred kB per array)."""
+BLOCK_PINGS = 512
+"""Pings whose object rays are simulated together."""
 WINDOW_STEP = 32
 """Windows of the rows that see objects start and end at multiples of this many samples."""
 _MAX_PAIRS = 2_000_000
@@ -240,13 +242,15 @@ class Sidescan:
         cfg = self.cfg
         codes = np.empty((len(poses), 2, cfg.bins), dtype=np.uint8)
         altitude = np.empty(len(poses))
-        for start in range(0, len(poses), CHUNK_PINGS):
-            sl = slice(start, start + CHUNK_PINGS)
-            echo, has_data, altitude[sl] = self._echo_chunk(poses[sl], depths[sl])
-            echo += self.noise
-            echo *= self.rng.standard_exponential(echo.shape)  # Rayleigh speckle (power)
-            echo[~has_data] = np.nan
-            codes[sl] = quantise_db(echo, cfg.db_min, cfg.db_max)
+        for start in range(0, len(poses), BLOCK_PINGS):
+            block = slice(start, start + BLOCK_PINGS)
+            echo, has_data, altitude[block] = self._echo_block(poses[block], depths[block])
+            for c in range(0, len(echo), CHUNK_PINGS):
+                e, ok = echo[c:c + CHUNK_PINGS], has_data[c:c + CHUNK_PINGS]
+                e += self.noise
+                e *= self.rng.standard_exponential(e.shape)  # Rayleigh speckle (power)
+                e[~ok] = np.nan
+                codes[start + c:start + c + len(e)] = quantise_db(e, cfg.db_min, cfg.db_max)
         codes.flags.writeable = False
         return [SidescanPing(port=codes[p, 0], starboard=codes[p, 1],
                              altitude_m=float(altitude[p]), bin_m=self.bin_m,
@@ -254,46 +258,77 @@ class Sidescan:
 
     # -- the noise-free echo -------------------------------------------------------------
     def echo_many(self, poses: np.ndarray, vehicle_depths_m: np.ndarray) -> EchoBatch:
-        """Noise-free echo intensity per bin of P pings (see the module docstring),
-        ``CHUNK_PINGS`` pings at a time (their arrays stay in cache)."""
+        """Noise-free echo intensity per bin of P pings (see the module docstring)."""
         poses = np.asarray(poses, dtype=float).reshape(-1, 3)
         depths = np.asarray(vehicle_depths_m, dtype=float).reshape(-1)
         n_pings, bins = len(poses), self.cfg.bins
         echo = np.empty((n_pings, 2, bins))
         has_data = np.empty((n_pings, 2, bins), dtype=bool)
         altitude = np.empty(n_pings)
-        for start in range(0, n_pings, CHUNK_PINGS):
-            sl = slice(start, start + CHUNK_PINGS)
-            echo[sl], has_data[sl], altitude[sl] = self._echo_chunk(poses[sl], depths[sl])
+        for start in range(0, n_pings, BLOCK_PINGS):
+            sl = slice(start, start + BLOCK_PINGS)
+            echo[sl], has_data[sl], altitude[sl] = self._echo_block(poses[sl], depths[sl])
         return EchoBatch(echo=echo, has_data=has_data, altitude_m=altitude)
 
-    def _echo_chunk(self, poses: np.ndarray, depths: np.ndarray
+    def _echo_block(self, poses: np.ndarray, depths: np.ndarray
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """:meth:`echo_many` of a few pings: echo (P, 2, bins), has_data, altitude (P,)."""
+        """:meth:`echo_many` of up to ``BLOCK_PINGS`` pings: echo (P, 2, bins), has_data,
+        altitude (P,). The axis profiles run ``CHUNK_PINGS`` pings at a time (their arrays
+        stay in cache); the rows that see objects are then redone together."""
         n_pings, bins = len(poses), self.cfg.bins
-        g = self.ground_m
+        n_rows, k_max = 2 * n_pings, self.ground_m.size
         x, y, yaw = poses[:, 0], poses[:, 1], poses[:, 2]
         fwd = np.stack([np.cos(yaw), np.sin(yaw)], axis=1)  # (P, 2)
         port = np.stack([-fwd[:, 1], fwd[:, 0]], axis=1)
         side = np.stack([port, -port], axis=1).reshape(-1, 2)  # rows: ping-major, port first
         ox, oy = np.repeat(x, 2), np.repeat(y, 2)
         row_depth = np.repeat(depths, 2)
-        px = ox[:, None] + g[None, :] * side[:, 0:1]
-        py = oy[:, None] + g[None, :] * side[:, 1:2]
-        below64 = self.terrain.seabed_depth(px, py)
-        below64 -= row_depth[:, None]
-        below64[~(below64[:, 0] > 0)] = np.nan  # the vehicle is not above the seabed
-        below = below64.astype(np.float32)  # the echo arithmetic runs in float32
         objects = self._object_rays(ox, oy, np.repeat(fwd, 2, axis=0), side, row_depth)
         layered = "backscatter" in self.terrain.layers
-        sigma: np.ndarray | float = (
-            self.terrain.seabed_backscatter_at(px, py).astype(np.float32) if layered
-            else float(self.terrain.seabed_backscatter))
-        central = self._echo_rows(self.ground32, below, sigma)
-        echo, first = central.echo, central.first
+        echo = np.empty((n_rows, bins))
+        first = np.empty(n_rows, dtype=np.float32)
+        stop = np.empty(n_rows)
+        rich_at = np.full(n_rows, -1, dtype=np.intp)
+        if objects is not None:  # the axis profiles of the rows that see objects, kept
+            m = objects.rich.size
+            rich_at[objects.rich] = np.arange(m)
+            keep = {"below": np.empty((m, k_max), np.float32),
+                    "s_mid": np.empty((m, k_max - 1), np.float32),
+                    "s_span": np.empty((m, k_max - 1), np.float32),
+                    "energy": np.empty((m, k_max - 1), np.float32),
+                    "seen_s": np.empty((m, k_max), np.float32)}
+            sigma_keep = np.empty((m, k_max), np.float32) if layered else None
+        g = self.ground_m
+        for c in range(0, n_rows, 2 * CHUNK_PINGS):
+            r = slice(c, c + 2 * CHUNK_PINGS)
+            px = ox[r, None] + g[None, :] * side[r, 0:1]
+            py = oy[r, None] + g[None, :] * side[r, 1:2]
+            below64 = self.terrain.seabed_depth(px, py)
+            below64 -= row_depth[r, None]
+            below64[~(below64[:, 0] > 0)] = np.nan  # the vehicle is not above the seabed
+            below = below64.astype(np.float32)  # the echo arithmetic runs in float32
+            sigma: np.ndarray | float = (
+                self.terrain.seabed_backscatter_at(px, py).astype(np.float32) if layered
+                else float(self.terrain.seabed_backscatter))
+            rows = self._echo_rows(self.ground32, below, sigma)
+            echo[r], first[r], stop[r] = rows.echo, rows.first, self._data_stop(below64)
+            if objects is not None:
+                here = np.flatnonzero(rich_at[r] >= 0)
+                at = rich_at[r][here]
+                keep["below"][at] = below[here]
+                for name in ("s_mid", "s_span", "energy", "seen_s"):
+                    keep[name][at] = getattr(rows, name)[here]
+                if sigma_keep is not None:
+                    sigma_keep[at] = sigma[here]  # type: ignore[index]
         if objects is not None:
-            self._object_echo(objects, below, sigma, central)
-        stop = self._data_stop(below64)
+            rich = objects.rich
+            central = _Rows(echo=echo[rich], first=first[rich], s_mid=keep["s_mid"],
+                            s_span=keep["s_span"], energy=keep["energy"],
+                            seen_s=keep["seen_s"], below=keep["below"])
+            self._object_echo(objects, keep["below"],
+                              sigma_keep if sigma_keep is not None
+                              else float(self.terrain.seabed_backscatter), central)
+            echo[rich], first[rich] = central.echo, central.first
         has_data = self.bin_centres_m[None, :] <= stop[:, None]
         first = np.where(np.isfinite(first), first, np.nan)
         with np.errstate(invalid="ignore"):
@@ -334,7 +369,8 @@ class Sidescan:
     def _object_echo(self, obj: _ObjectRays, below: np.ndarray, sigma: np.ndarray | float,
                      central: _Rows) -> None:
         """Replace the echo (and first return) of the rows that see objects by the
-        beam-weighted mean over their along-track rays.
+        beam-weighted mean over their along-track rays (``below``, ``sigma``, ``central``:
+        those rows' axis profiles, in the order of ``obj.rich``).
 
         The rays agree with the central profile up to the first object sample, and again
         from where the central profile's least ``z / g`` so far drops to the objects'
@@ -344,10 +380,10 @@ class Sidescan:
         ping's sums): echo = central echo − the central facets inside the window + the
         beam-weighted rays' facets inside it."""
         n_rays, k_max = self.ray_angles_rad.size, self.ground_m.size
-        g, rich = self.ground32, obj.rich
+        g = self.ground32
         k_start = (np.maximum(obj.k_first - 1, 0) // WINDOW_STEP) * WINDOW_STEP
         with np.errstate(invalid="ignore", divide="ignore"):
-            tan_c = below[rich] / g[None, :]
+            tan_c = below / g[None, :]
             tan_c[:, 0] = np.inf
             run_c = np.minimum.accumulate(tan_c, axis=1)
             ended = (run_c <= obj.tan_min[:, None]) & (np.arange(k_max)[None, :] > obj.k_last[:, None])
@@ -356,7 +392,7 @@ class Sidescan:
         layered = np.ndim(sigma) == 2
         for k_s, k_e in np.unique(np.stack([k_start, k_end], axis=1), axis=0):
             sel = np.flatnonzero((k_start == k_s) & (k_end == k_e))
-            rows = rich[sel]
+            rows = sel
             ray_rows = (sel[:, None] * n_rays + np.arange(n_rays)[None, :]).ravel()
             win = slice(k_s, k_e)
             b = np.repeat(below[rows, win], n_rays, axis=0)

@@ -207,32 +207,37 @@ def bin_facets(s_mid: np.ndarray, s_span: np.ndarray, energy: np.ndarray, bin_m:
         wide = s_span >= bin_m
         wide &= energy > 0
         u = s_mid * (1.0 / bin_m)
-        u += 0.5 - first_bin  # one-bin box at the middle: its left edge, in slots
-        np.fmax(u, 0.0, out=u)  # (NaN, no data: to slot 0 with no energy)
-        np.fmin(u, bins + 1.0, out=u)
-        i = u.astype(np.intp)
-    u -= i  # the box's share in the next slot
+        u += 0.5  # one-bin box at the middle: its left edge, in slots of all the bins
+        np.fmax(u, -1.0, out=u)  # (NaN, no data: outside, with no energy)
+        np.fmin(u, bins + first_bin + 2.0, out=u)
+        i = np.floor(u)
+    u -= i  # the box's share in the next slot (the same whatever ``first_bin`` is)
+    i = i.astype(np.intp)
+    i -= first_bin
+    nxt = i + 1
+    np.clip(i, 0, width - 1, out=i)
+    np.clip(nxt, 0, width - 1, out=nxt)
     i += base
+    nxt += base
     e = np.where(wide, 0.0, energy)
     left = e * (1.0 - u)
     e *= u
-    nxt = i + 1
-    np.minimum(nxt, base + (width - 1), out=nxt)
     idx = np.concatenate([i.ravel(), nxt.ravel()])
     w = np.concatenate([left.ravel(), e.ravel()])
     out = np.bincount(idx, weights=w, minlength=rows * width).reshape(rows, width)
     if wide.any():
-        r, k = np.nonzero(wide)
-        half = 0.5 * s_span[r, k] / bin_m
-        mid = s_mid[r, k] / bin_m - first_bin
-        a, b = mid - half, mid + half
-        density = energy[r, k] / (b - a)
-        ends = np.clip(np.concatenate([a, b]), 0.0, float(bins))
+        r, k = np.nonzero(wide)  # (in float64: the ramp pairs must cancel past their ends)
+        half = 0.5 * s_span[r, k].astype(np.float64) / bin_m
+        mid = s_mid[r, k].astype(np.float64) / bin_m
+        lo_end, hi_end = float(first_bin), float(first_bin + bins)
+        ends = np.clip(np.concatenate([mid - half, mid + half]), lo_end, hi_end)
+        density = energy[r, k].astype(np.float64) / (2.0 * half)
         sign = np.concatenate([density, -density])
-        j = ends.astype(np.intp)
+        j = np.floor(ends)
         g = ends - j
+        col = j.astype(np.intp) - first_bin
         rr = np.concatenate([r, r]) * width
-        diff = np.bincount(np.concatenate([rr + j, rr + np.minimum(j + 1, width - 1)]),
+        diff = np.bincount(np.concatenate([rr + col, rr + np.minimum(col + 1, width - 1)]),
                            weights=np.concatenate([sign * (1.0 - g), sign * g]),
                            minlength=rows * width).reshape(rows, width)
         ramps = np.cumsum(diff, axis=1)

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from cslam_sim.core.grid import Grid
-from cslam_sim.sensors import SENSORS
+from cslam_sim.sensors import SENSORS, sidescan
 from cslam_sim.sensors.sidescan import Sidescan, SidescanConfig, SidescanPing
 from cslam_sim.sensors.sidescan_physics import (dequantise_db, ground_to_slant_flat,
                                                 line_of_sight, quantise_db,
@@ -163,7 +163,7 @@ def test_shadowed_bins_hold_the_noise_floor_never_zero():
     assert codes.min() >= 1 and (quantise_db(np.array([np.nan, 1e-30]), -80, -5) == [0, 1]).all()
 
 
-def test_waterfalls_are_deterministic_per_seed_and_batches_equal_single_pings():
+def test_waterfalls_are_deterministic_per_seed_and_batches_equal_single_pings(monkeypatch):
     objs = [{"kind": "random_field", "count": 12, "region_m": [60, 140, 30, 170],
              "min_separation_m": 8.0, "seed": 3}]
     world = _terrain(objs)
@@ -180,6 +180,12 @@ def test_waterfalls_are_deterministic_per_seed_and_batches_equal_single_pings():
         assert np.array_equal(a.port, c.port) and np.array_equal(a.starboard, c.starboard)
         assert a.altitude_m == c.altitude_m
     assert any(not np.array_equal(a.port, b.port) for a, b in zip(batch, other))
+    # other groupings of the pings (blocks of object rays, chunks of profiles) change nothing
+    monkeypatch.setattr(sidescan, "BLOCK_PINGS", 7)
+    monkeypatch.setattr(sidescan, "CHUNK_PINGS", 3)
+    regrouped = _sonar(world, seed=5).measure_many(poses, depths)
+    assert all(np.array_equal(a.port, b.port) and np.array_equal(a.starboard, b.starboard)
+               for a, b in zip(batch, regrouped))
     # the objects were in the fan (the batch took the object rays' path) and the
     # noise-free echo of a batch equals the single pings' bit for bit
     sonar = _sonar(world)
