@@ -64,18 +64,19 @@ def main(argv: list[str] | None = None) -> int:
     text = "\n".join([
         "# Side-scan ping simulation speed",
         "",
-        f"Produced by `{command.strip()}` (Python {platform.python_version()}, "
-        f"{platform.machine()}; 1-min load average {os.getloadavg()[0]:.1f} at the end: the "
-        "machine is shared, so the CPU time of this process is the measure).",
+        (f"Produced by `{command.strip()}` (Python {platform.python_version()}, "
+         f"{platform.machine()}; 1-min load average {os.getloadavg()[0]:.1f} at the end: the "
+         "machine is shared, so the CPU time of this process is the measure)."),
         "",
-        f"Scene: the side-scan targets terrain (seed {args.seed}), objects in a strip along the "
-        f"track; {in_view} of the 30 targets and {len(objs) - 30} clutter boulders on the "
-        f"{length_m:.0f} m pass, {ALTITUDE_M:g} m altitude, 2 x {args.bins} bins, 75 m range.",
+        (f"Scene: the side-scan targets terrain (seed {args.seed}), objects in a strip along "
+         f"the track; {in_view} of the 30 targets and {len(objs) - 30} clutter boulders on "
+         f"the {length_m:.0f} m pass, {ALTITUDE_M:g} m altitude, 2 x {args.bins} bins, 75 m "
+         "range."),
         "",
         "| pings | best CPU s | pings/s per core (CPU) | best wall s | pings/s (wall) | target |",
         "|---|---|---|---|---|---|",
-        f"| {args.pings} | {min(cpu):.3f} | {rate_cpu:.0f} | {min(wall):.3f} | {rate_wall:.0f} "
-        f"| >= 2000 |",
+        (f"| {args.pings} | {min(cpu):.3f} | {rate_cpu:.0f} | {min(wall):.3f} | "
+         f"{rate_wall:.0f} | >= 2000 |"),
         "",
     ])
     OUT.parent.mkdir(parents=True, exist_ok=True)

@@ -232,7 +232,7 @@ def _measure(wf: Waterfall, side: str, region: np.ndarray, origin: tuple[int, in
     """Shadow check and geometry of one highlight (``region`` in its bounding box)."""
     y0, x0 = origin
     bins = smooth.shape[1]
-    gap = max(1, int(round(cfg.shadow_gap_m / wf.bin_m)))
+    gap = max(1, round(cfg.shadow_gap_m / wf.bin_m))
     rows, near, top, end = [], [], [], []
     for r in np.flatnonzero(region.any(axis=1)):
         cols = np.flatnonzero(region[r]) + x0

@@ -43,7 +43,7 @@ from cslam_sim.mapping.waterfall import Waterfall, decimate_rows
 from cslam_sim.sensors.sidescan_physics import dequantise_db, slant_to_ground_flat
 
 DepthFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
-XTF_EPOCH = dt.datetime(2000, 1, 1, tzinfo=dt.timezone.utc)
+XTF_EPOCH = dt.datetime(2000, 1, 1, tzinfo=dt.UTC)
 """Calendar time of ``t_s = 0`` in the XTF files (simulated time has no date)."""
 _NOTE = re.compile(r"uint8 dB codes 1\.\.255 = (-?[\d.]+)\.\.(-?[\d.]+) dB")
 
@@ -97,9 +97,8 @@ def write_xtf(path: str | Path, wf: Waterfall, *, vehicle_depth_m: np.ndarray | 
     interval = 2.0 * range_m / sound_speed_mps
     with open(path, "wb") as f:
         f.write(fh.to_bytes())
-        for p in range(n):
-            f.write(_ping_packet(pyxtf, wf, p, float(depth[p]), range_m, sound_speed_mps,
-                                 interval))
+        f.writelines(_ping_packet(pyxtf, wf, p, float(depth[p]), range_m, sound_speed_mps,
+                                 interval) for p in range(n))
 
 
 def _ping_packet(pyxtf, wf: Waterfall, p: int, depth_m: float, range_m: float,  # type: ignore[no-untyped-def]

@@ -44,9 +44,16 @@ from pydantic import Field, model_validator
 
 from cslam_sim.core.plugins import PluginConfig
 from cslam_sim.sensors.base import SENSORS
-from cslam_sim.sensors.sidescan_physics import (EchoModel, bin_facets, dequantise_db,
-                                                facet_echo, line_of_sight, noise_floor,
-                                                quantise_db, slant_ranges)
+from cslam_sim.sensors.sidescan_physics import (
+    EchoModel,
+    bin_facets,
+    dequantise_db,
+    facet_echo,
+    line_of_sight,
+    noise_floor,
+    quantise_db,
+    slant_ranges,
+)
 from cslam_sim.world.terrain import Terrain
 
 RAY_SPAN_BEAMWIDTHS = 0.75

@@ -39,8 +39,12 @@ import numpy as np
 from cslam_sim.core.grid import Grid
 from cslam_sim.errors import ConfigError
 
-from .terrain.scene_config import (BackscatterPatchesConfig, BoulderConfig, BoxConfig,
-                                   RandomFieldConfig)
+from .terrain.scene_config import (
+    BackscatterPatchesConfig,
+    BoulderConfig,
+    BoxConfig,
+    RandomFieldConfig,
+)
 
 DepthFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
 TRIES_PER_OBJECT = 200

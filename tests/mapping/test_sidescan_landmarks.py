@@ -10,11 +10,10 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 from cslam_sim.core import se2
 from cslam_sim.mapping.landmark_association import AssociationConfig, associate, fuse
-from cslam_sim.mapping.landmarks import DetectorConfig, Landmark, detect_landmarks
+from cslam_sim.mapping.landmarks import Landmark, detect_landmarks
 from cslam_sim.mapping.waterfall import PassConfig, segment_passes, waterfall_from_pings
 from cslam_sim.metrics.landmarks import match_to_truth, precision_recall
 from cslam_sim.sensors.sidescan import Sidescan, SidescanConfig
@@ -49,7 +48,7 @@ def _render(world, poses, seed=1):
 
 
 def _line(x0, x1, y, heading=0.0):
-    n = int(round(abs(x1 - x0) / (SPEED_MPS * 0.1))) + 1
+    n = round(abs(x1 - x0) / (SPEED_MPS * 0.1)) + 1
     return np.stack([np.linspace(x0, x1, n), np.full(n, y), np.full(n, heading)], axis=1)
 
 
@@ -138,7 +137,7 @@ def test_detection_and_association_never_read_the_truth():
     def watch(frame, event, arg):
         if event == "call":
             f = frame.f_code.co_filename
-            if f.startswith(world_dir) or f.startswith(metrics_dir):
+            if f.startswith((world_dir, metrics_dir)):
                 calls.add(f)
     sys.setprofile(watch)
     try:
@@ -212,11 +211,11 @@ def test_landmark_factors_pull_a_drifted_two_pass_loop_toward_truth():
     for h in hyps:
         landmark_of[h.a] = landmark_of[h.b] = len(landmark_of) // 2
     for j in set(landmark_of.values()):
-        pg.add_landmark(j, lms[[k for k, v in landmark_of.items() if v == j][0]].xy)
+        pg.add_landmark(j, lms[next(k for k, v in landmark_of.items() if v == j)].xy)
     for k, j in landmark_of.items():
         lm = lms[k]
         ping = lm.ping + lm.extra["offset"]
-        node = int(round(ping / every))
+        node = round(ping / every)
         node = min(node, len(keys) - 1)
         rel = se2.between(dr[keys[node]], lm.pose)  # the short DR hop to the ping
         z = se2.transform_points(rel, lm.body_xy[None, :])[0]
@@ -231,13 +230,13 @@ def test_landmark_factors_pull_a_drifted_two_pass_loop_toward_truth():
     # the two passes' sightings of each object: metres apart with DR, together after
     def placed(lm, poses_of_keys):
         ping = lm.ping + lm.extra["offset"]
-        node = min(int(round(ping / every)), len(keys) - 1)
+        node = min(round(ping / every), len(keys) - 1)
         rel = se2.between(dr[keys[node]], lm.pose)
         return se2.transform_points(se2.compose(poses_of_keys[node], rel), lm.body_xy[None])[0]
     gaps_dr = [np.hypot(*(lms[h.a].xy - lms[h.b].xy)) for h in hyps]
     gaps_est = [np.hypot(*(placed(lms[h.a], est) - placed(lms[h.b], est))) for h in hyps]
     assert np.mean(gaps_dr) > 1.5 and max(gaps_est) < 0.5 and np.mean(gaps_est) < 0.3
     labels = match_to_truth(lms, world.scene.objects,
-                            xy=[se2.transform_points(truth[int(round(lm.ping + lm.extra["offset"]))],
+                            xy=[se2.transform_points(truth[round(lm.ping + lm.extra["offset"])],
                                                      lm.body_xy[None])[0] for lm in lms])
     assert precision_recall(labels, [0, 1, 2]) == (1.0, 1.0)

@@ -13,9 +13,13 @@ import pytest
 from cslam_sim.core.grid import Grid
 from cslam_sim.sensors import SENSORS, sidescan
 from cslam_sim.sensors.sidescan import Sidescan, SidescanConfig, SidescanPing
-from cslam_sim.sensors.sidescan_physics import (dequantise_db, ground_to_slant_flat,
-                                                line_of_sight, quantise_db,
-                                                slant_to_ground_flat)
+from cslam_sim.sensors.sidescan_physics import (
+    dequantise_db,
+    ground_to_slant_flat,
+    line_of_sight,
+    quantise_db,
+    slant_to_ground_flat,
+)
 from cslam_sim.world.raycast import cast_rays
 from cslam_sim.world.terrain import Terrain, build_terrain
 
