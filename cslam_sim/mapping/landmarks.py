@@ -200,7 +200,8 @@ def _detect_side(wf: Waterfall, side: str, cfg: DetectorConfig, vehicle: str,
     dark = smooth < -cfg.shadow_db
     # the highlights: connected bright blobs that a contour outlines (an open edge gives a
     # thin contour band, a long one may hold several objects: the blob is the candidate)
-    n_blobs, blobs, stats, _ = cv2.connectedComponentsWithStats(bright.astype(np.uint8), 8)
+    n_blobs, blobs, stats, _ = cv2.connectedComponentsWithStats(  # type: ignore[call-overload]
+        bright.astype(np.uint8), connectivity=8)
     big = np.flatnonzero(stats[:, cv2.CC_STAT_AREA] >= cfg.min_highlight_px)
     big = big[big > 0]
     wanted = np.zeros(n_blobs, dtype=bool)

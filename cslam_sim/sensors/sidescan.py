@@ -520,7 +520,7 @@ class Sidescan:
                            tan_min=tan_min)
 
 
-@SENSORS.register("sidescan", config=SidescanConfig)
+@SENSORS.register("sidescan", config=SidescanConfig)  # type: ignore[arg-type]
 def build_sidescan(cfg: SidescanConfig, world: Terrain, rng: np.random.Generator) -> Sidescan:
     """``SENSORS`` factory of the side-scan sonar (the world is the ``Terrain``)."""
     if not isinstance(world, Terrain):

@@ -177,10 +177,11 @@ def facet_echo(ground_m: np.ndarray, below_m: np.ndarray, backscatter: np.ndarra
         else:
             cos_i = np.minimum(num / (s_m * length), 1.0)
             energy = cos_i ** n * length
-        if np.ndim(backscatter) == 0:
-            energy *= float(backscatter)
-        else:  # the shallower end's material: an object's face is the object's
+        if isinstance(backscatter, np.ndarray) and backscatter.ndim == 2:
+            # the shallower end's material: an object's face is the object's
             energy *= np.where(dz > 0, backscatter[:, :-1], backscatter[:, 1:])
+        else:
+            energy *= float(backscatter)
         zm /= s_m
         energy *= model.beam_gain_sin(zm)
         if model.range_exponent != 0.0:
