@@ -73,8 +73,8 @@ class SidescanConfig(PluginConfig):
     """Side-scan sonar: port and starboard intensity over slant-range bins per ping."""
 
     kind: Literal["sidescan"] = "sidescan"
-    product: ClassVar[str] = "landmarks"
-    """The product kind its pings build (``mapping.products.PRODUCTS``)."""
+    products: ClassVar[tuple[str, ...]] = ("landmarks",)
+    """The product kinds its pings build (``mapping.products.PRODUCTS``)."""
     range_m: float = Field(75.0, gt=0, le=1000, description="Maximum slant range per side (m).")
     bins: int = Field(1000, ge=16, le=16384, description="Slant-range bins per side.")
     sound_speed_mps: float = Field(1500.0, gt=1000, lt=2000, description="Sound speed (m/s); "
@@ -200,7 +200,7 @@ class EchoBatch:
 class Sidescan:
     """Profile-based side-scan sonar for one vehicle; draws from its own random stream."""
 
-    product = SidescanConfig.product
+    products = SidescanConfig.products
     """Its pings build landmark products (``mapping.products``)."""
 
     def __init__(self, cfg: SidescanConfig, terrain: Terrain, rng: np.random.Generator) -> None:

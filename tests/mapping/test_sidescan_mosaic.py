@@ -42,8 +42,7 @@ def test_flat_bed_mosaic_puts_the_highlight_on_the_box(tmp_path):
     with tifffile.TiffFile(path) as tif:
         page = tif.pages[0]
         assert page.is_tiled and page.shape == z.shape
-        np.testing.assert_allclose(page.asarray()[::-1], np.where(np.isfinite(z), z, -9999),
-                                   rtol=1e-6)
+        np.testing.assert_allclose(page.asarray()[::-1], z, rtol=1e-6, equal_nan=True)  # no data: NaN
 
 
 def test_slant_corrections_place_the_seabed():

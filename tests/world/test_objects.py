@@ -254,3 +254,25 @@ def test_world_grid_carries_the_tops_at_cell_centres():
     assert np.nanmin(g.z) == 0.0 and np.isclose(g.sample(40.0, 20.0), 6.0)
     bare = _terrain()
     assert bare.world_grid() is bare.grid
+
+
+def test_the_world_answers_what_sonars_ask():
+    """The ``World`` protocol of the sensors: a terrain is one; over a box its top and the
+    box's reflectivity, beside it the seabed's; a ray's object range without the object's
+    identity."""
+    from cslam_sim.sensors.base import World
+
+    box = {"kind": "box", "position_m": [200, 200], "length_m": 20, "width_m": 10, "height_m": 5,
+           "backscatter": 0.9}
+    t = _terrain([box], seabed_backscatter=0.2)
+    assert isinstance(t, World) and t.has_objects and not _terrain().has_objects
+    x, y = np.array([200.0, 150.0]), np.array([200.0, 150.0])
+    np.testing.assert_allclose(t.depth(x, y), [45.0, 50.0], atol=1e-9)
+    np.testing.assert_allclose(t.seabed_depth(x, y), [50.0, 50.0], atol=1e-9)
+    np.testing.assert_allclose(t.backscatter(x, y), [0.9, 0.2])
+    # straight down from 10 m over the box: 35 m to its top; beside it nothing
+    rng_m = t.object_range(np.array([[200.0, 200.0, 10.0], [150.0, 150.0, 10.0]]),
+                           np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 1.0]]), np.array([100.0, 100.0]))
+    np.testing.assert_allclose(rng_m, [35.0, np.inf])
+    hits = t.cast_rays(np.array([[200.0, 200.0, -10.0]]), np.array([[0.0, 0.0, -1.0]]), 100.0)
+    assert hits.kind[0] == HIT_OBJECT and abs(hits.range_m[0] - 35.0) < 1e-6
