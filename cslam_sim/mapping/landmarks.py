@@ -59,8 +59,8 @@ import numpy as np
 from scipy.ndimage import uniform_filter1d
 
 from cslam_sim.core import se2
+from cslam_sim.core.sonar_codes import dequantise_db
 from cslam_sim.mapping.waterfall import Waterfall
-from cslam_sim.sensors.sidescan_physics import dequantise_db
 
 SIDES = ("port", "starboard")
 

@@ -39,8 +39,8 @@ import cv2
 import numpy as np
 
 from cslam_sim.core.grid import Grid
+from cslam_sim.core.sonar_codes import dequantise_db, slant_to_ground_flat
 from cslam_sim.mapping.waterfall import Waterfall, decimate_rows
-from cslam_sim.sensors.sidescan_physics import dequantise_db, slant_to_ground_flat
 
 DepthFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
 XTF_EPOCH = dt.datetime(2000, 1, 1, tzinfo=dt.UTC)

@@ -4,7 +4,7 @@ A ``Waterfall`` is what the side-scan products and the landmark detector read: b
 channels as uint8 dB codes (pings down, slant range across, nearest bin first), each
 ping's navigation pose (the pose the caller places the data with: dead reckoning on the
 vehicle, the estimate on the server; never the truth), time and altitude reading, and the
-quantisation needed to turn codes back into dB (``sensors.sidescan_physics``).
+quantisation needed to turn codes back into dB (``core.sonar_codes``).
 
 ``segment_passes`` splits a ping sequence into straight passes, the paper's path
 segmentation (C-SLAM for UUVs using side-scan sonar data, §6.2): the heading is smoothed
@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cslam_sim.core.se2 import wrap_angle
-from cslam_sim.sensors.sidescan_physics import dequantise_db
+from cslam_sim.core.sonar_codes import dequantise_db
 
 
 @dataclass(frozen=True, eq=False)  # identity equality: fields hold arrays
