@@ -50,6 +50,7 @@ from cslam_sim.comms.medium import Medium, PositionFn
 from cslam_sim.comms.modem import BROADCAST_ID, Modem, OutFrame, build_frame, frame_airtime_s
 from cslam_sim.comms.trace import PacketTrace
 from cslam_sim.errors import ConfigError
+from cslam_sim.io.tables import write_packets_csv
 
 
 @dataclass(frozen=True)
@@ -318,8 +319,6 @@ class Network:
 
     def write_packets_csv(self, path: str) -> None:
         """Write ``packets.csv`` (:func:`cslam_sim.io.tables.write_packets_csv`)."""
-        from cslam_sim.io.tables import write_packets_csv
-
         write_packets_csv(path, self.packet_rows())
 
     @property

@@ -11,8 +11,11 @@ does not depend on when each reception was resolved.
 
 from __future__ import annotations
 
-COLUMNS = ("t_tx_s", "t_rx_s", "src", "dst", "msg_id", "frame_idx", "kind", "bytes", "range_m", "delivered", "cause")
-CAUSES = ("ok", "loss", "out_of_range", "collision", "half_duplex", "crc", "queue_drop")
+from cslam_sim.io.tables import PACKET_CAUSES, PACKET_COLUMNS
+
+COLUMNS = PACKET_COLUMNS[:PACKET_COLUMNS.index("cause") + 1]
+"""The columns of a frame's row (``packets.csv`` without the message's product and index)."""
+CAUSES = PACKET_CAUSES
 
 
 class PacketTrace:

@@ -100,8 +100,6 @@ class Server:
         """This mission's name in the store."""
         self.codec_label = codec_label or str(getattr(codec, "label", "") or "unknown")
         """Label of the payloads' codec in the store."""
-        self._stored: set[tuple[str, int]] = set()
-        """This mission's grid entries already written to the store."""
         self._stored_products: set[ProductKey] = set()
         """This mission's products already written to the store."""
         self._lru: OrderedDict[tuple[str, int], MapEntry] = OrderedDict()
@@ -258,12 +256,26 @@ class Server:
         return node
 
     def estimate(self, vehicle: str, product: str, index: int) -> np.ndarray:
-        entry = self.entries.get((vehicle, int(index)))
-        if entry is not None and entry.product == product:
-            return self.current_anchor(entry)
         key = (vehicle, product, int(index))
+        entry = self._grid_entry(key)
+        if entry is not None:
+            return self.current_anchor(entry)
         est = self._anchor_estimate.get(key)
         return est if est is not None else self._predict_anchor(vehicle, self.anchors[key])
+
+    def _grid_entry(self, key: ProductKey) -> MapEntry | None:
+        """The grid this mission's product ``key`` holds in the server's map, if it holds one."""
+        entry = self.entries.get((key[0], key[2]))
+        return entry if entry is not None and entry.product == key[1] else None
+
+    def _optimised(self, key: ProductKey) -> np.ndarray | None:
+        """The optimised anchor of product ``key`` (``None`` before its first optimisation)."""
+        entry = self._grid_entry(key)
+        return self._estimate.get(entry.key) if entry is not None else self._anchor_estimate.get(key)
+
+    def _is_stored(self, entry: MapEntry) -> bool:
+        """Whether a held grid is in the store already (so it may be evicted and reloaded)."""
+        return (entry.vehicle, entry.product, entry.key[1]) in self._stored_products
 
     def _predict_anchor(self, vehicle: str, anchor: Anchor) -> np.ndarray:
         """A product's DR anchor moved by the correction of its vehicle's latest optimised
@@ -272,9 +284,7 @@ class Server:
         for key, other in self.anchors.items():
             if key[0] != vehicle or other.t_anchor_s > anchor.t_anchor_s or other is anchor:
                 continue
-            est = self._anchor_estimate.get(key)
-            if est is None and (vehicle, key[2]) in self._estimate and key[1] == "bathy":
-                est = self._estimate[(vehicle, key[2])]
+            est = self._optimised(key)
             if est is not None and (best is None or other.t_anchor_s >= best[0].t_anchor_s):
                 best = (other, est)
         if best is None:
@@ -285,6 +295,11 @@ class Server:
     def hold_grid(self, vehicle: str, index: int, node: int, grid, nav: NavHeader) -> MapEntry:  # noqa: ANN001
         key = (vehicle, int(index))
         product = self._node_key[(vehicle, node)][1]
+        held = self.entries.get(key)
+        if held is not None and held.product != product:
+            raise ValueError(f"server {self.owner}: {vehicle}'s {product!r} {index} and {held.product!r} {index} "
+                             "both hold a grid; the server's map keys grids by (vehicle, index), so a vehicle's "
+                             "grids come from one product kind")
         entry = MapEntry(key, node, grid, np.asarray(nav.anchor_dr, dtype=float),
                          np.asarray(nav.anchor_cov, dtype=float), float(nav.t_anchor_s), product=product)
         self._hold(entry, (self.mission, vehicle, product, int(index)))
@@ -325,10 +340,9 @@ class Server:
         """The view's ``store``: one product row (and for a held grid, its eviction is
         allowed from now on)."""
         self.store.put(sm)
-        self._stored_products.add((sm.vehicle, sm.product, int(sm.idx)))
-        entry = self.entries.get((sm.vehicle, int(sm.idx)))
-        if sm.grid is not None and entry is not None and entry.product == sm.product:
-            self._stored.add(entry.key)
+        key = (sm.vehicle, sm.product, int(sm.idx))
+        self._stored_products.add(key)
+        if sm.grid is not None and self._grid_entry(key) is not None:
             self._enforce_cache()
 
     # -- prior maps ----------------------------------------------------------------------
@@ -379,7 +393,7 @@ class Server:
         lru = self._lru
         while len(lru) > limit:
             key, victim = next(iter(lru.items()))
-            if key not in self._stored:
+            if not self._is_stored(victim):
                 break  # the submap being received is not stored yet: evict after it is
             del lru[key]
             victim.evict()
@@ -454,9 +468,9 @@ class Server:
                 key = self._node_key.get((veh, node))
                 if key is None:
                     continue
-                entry = self.entries.get((veh, key[2]))
-                if entry is not None and entry.product == key[1] and entry.node == node:
-                    self._estimate[(veh, key[2])] = np.asarray(pose)
+                entry = self._grid_entry(key)
+                if entry is not None and entry.node == node:
+                    self._estimate[entry.key] = np.asarray(pose)
                 else:
                     self._anchor_estimate[key] = np.asarray(pose)
             elif veh in prior_vehicle:
@@ -466,7 +480,7 @@ class Server:
             self._estimated_indices.setdefault(veh, []).append(idx)
         # the submap being received is stored after its loop closures: it gets its anchor then
         update = {(self.mission, key[0], self.entries[key].product, key[1]): (pose, self.entries[key].anchor_cov)
-                  for key, pose in self._estimate.items() if key in self._stored}
+                  for key, pose in self._estimate.items() if self._is_stored(self.entries[key])}
         update.update({(self.mission, *key): (pose, self.anchors[key].anchor_cov)
                        for key, pose in self._anchor_estimate.items() if key in self._stored_products})
         self.store.update_anchors(update)

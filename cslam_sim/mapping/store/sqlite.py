@@ -49,6 +49,7 @@ from cslam_sim.errors import ConfigError
 from cslam_sim.mapping.store.base import (
     FORMAT_VERSION,
     GRID_DTYPES,
+    LEGACY_PRODUCT,
     Constraint,
     StoredSubmap,
     SubmapKey,
@@ -126,8 +127,7 @@ ANCHOR_COLS = ["id", "mission", "vehicle", "product", "idx", "x", "y", "yaw", *C
                "px_min", "px_max", "py_min", "py_max"]
 CONSTRAINT_COLS = ["a_mission", "a_vehicle", "a_product", "a_idx", "b_mission", "b_vehicle",
                    "b_product", "b_idx", "kind", "zx", "zy", "zyaw", *COV]
-LEGACY_CONSTRAINT_COLS = ["a_mission", "a_vehicle", "'bathy'", "a_idx", "b_mission", "b_vehicle",
-                          "'bathy'", "b_idx", "kind", "zx", "zy", "zyaw", *COV]
+LEGACY_CONSTRAINT_COLS = [f"'{LEGACY_PRODUCT}'" if c in ("a_product", "b_product") else c for c in CONSTRAINT_COLS]
 """Format 1's constraint columns, read as format 2's (every product a submap)."""
 _INSERT_SUBMAP = (f"INSERT INTO submaps ({', '.join(SUBMAP_COLS)}) "
                   f"VALUES ({', '.join('?' * len(SUBMAP_COLS))})")
@@ -209,6 +209,7 @@ class SqliteStore:
                 if self.writable:
                     self._start_wal()
             self._rtree = self._has_rtree()
+            self._select_sql = _select_submap(self.format_version)
         except sqlite3.DatabaseError as exc:
             self.close()
             raise ConfigError(str(self.path), f"corrupted or unreadable store ({exc})") from None
@@ -355,7 +356,7 @@ class SqliteStore:
 
     def get(self, key: SubmapKey) -> StoredSubmap:
         k = as_key(key)
-        row = self._require().execute(_select_submap(self.format_version), k).fetchone()
+        row = self._require().execute(self._select_sql, k).fetchone()
         if row is None:
             raise KeyError(key)
         return self._decode(row)
