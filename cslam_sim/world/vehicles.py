@@ -86,13 +86,26 @@ class VehicleTrack:
             for k, t in enumerate(self.t_s):
                 yield t, self.true[k], self.dr[k], self.dr_cov[k], self.depth_m[k]
             return
-        for t in np.asarray(times, dtype=float):
-            k = int(np.clip(np.searchsorted(self.t_s, t, side="right") - 1, 0, len(self.t_s) - 1))
-            k1 = min(k + 1, len(self.t_s) - 1)
-            f = 0.0 if k1 == k else float(np.clip((t - self.t_s[k]) / (self.t_s[k1] - self.t_s[k]), 0.0, 1.0))
-            yield (float(t), _lerp_pose(self.true[k], self.true[k1], f), _lerp_pose(self.dr[k], self.dr[k1], f),
-                   (1.0 - f) * self.dr_cov[k] + f * self.dr_cov[k1],
-                   (1.0 - f) * self.depth_m[k] + f * self.depth_m[k1])
+        t = np.asarray(times, dtype=float)
+        n = len(self.t_s)
+        k = np.clip(np.searchsorted(self.t_s, t, side="right") - 1, 0, n - 1)
+        k1 = np.minimum(k + 1, n - 1)
+        span = self.t_s[k1] - self.t_s[k]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            f = np.where(k1 == k, 0.0, np.clip((t - self.t_s[k]) / np.where(k1 == k, 1.0, span), 0.0, 1.0))
+        true = _lerp_poses(self.true[k], self.true[k1], f)
+        dr = _lerp_poses(self.dr[k], self.dr[k1], f)
+        cov = (1.0 - f)[:, None, None] * self.dr_cov[k] + f[:, None, None] * self.dr_cov[k1]
+        depth = (1.0 - f) * self.depth_m[k] + f * self.depth_m[k1]
+        for j in range(len(t)):
+            yield float(t[j]), true[j], dr[j], cov[j], depth[j]
+
+
+def _lerp_poses(a: np.ndarray, b: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """Rows of :func:`_lerp_pose` at once (the same arithmetic, element by element)."""
+    d_yaw = se2.wrap_angle(b[:, 2] - a[:, 2])
+    return np.column_stack([a[:, 0] + f * (b[:, 0] - a[:, 0]), a[:, 1] + f * (b[:, 1] - a[:, 1]),
+                            se2.wrap_angle(a[:, 2] + f * d_yaw)])
 
 
 def _lerp_pose(a: np.ndarray, b: np.ndarray, f: float) -> np.ndarray:
