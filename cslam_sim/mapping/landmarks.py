@@ -52,6 +52,7 @@ readings) and the sonar's beam width. The thresholds are the shipped defaults of
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import cv2
@@ -171,9 +172,20 @@ def contrast_db(codes: np.ndarray, db_min: float, db_max: float,
 def detect_landmarks(wf: Waterfall, cfg: DetectorConfig = DetectorConfig(), *,
                      vehicle: str = "", pass_id: int = 0) -> list[Landmark]:
     """Landmarks of a straight pass's waterfall, both sides (see the module docstring)."""
-    out: list[Landmark] = []
+    return detect_landmarks_at(wf, [(cfg.canny_low, cfg.canny_high)], cfg, vehicle=vehicle,
+                               pass_id=pass_id)[0]
+
+
+def detect_landmarks_at(wf: Waterfall, canny: Sequence[tuple[float, float]],
+                        cfg: DetectorConfig = DetectorConfig(), *, vehicle: str = "",
+                        pass_id: int = 0) -> list[list[Landmark]]:
+    """The landmarks :func:`detect_landmarks` finds with each ``(low, high)`` Canny
+    threshold pair (the precision-recall curve's sweep): the steps before the edges run
+    once, and each highlight is measured once."""
+    out: list[list[Landmark]] = [[] for _ in canny]
     for side in SIDES:
-        out += _detect_side(wf, side, cfg, vehicle, pass_id)
+        for k, found in enumerate(_detect_side(wf, side, cfg, vehicle, pass_id, canny)):
+            out[k] += found
     return out
 
 
@@ -185,16 +197,13 @@ def _pixels(wf: Waterfall, cfg: DetectorConfig) -> tuple[float, float]:
 
 
 def _detect_side(wf: Waterfall, side: str, cfg: DetectorConfig, vehicle: str,
-                 pass_id: int) -> list[Landmark]:
+                 pass_id: int, canny: Sequence[tuple[float, float]]) -> list[list[Landmark]]:
     db = wf.side_db(side)
     con = contrast_db(wf.side(side), wf.db_min, wf.db_max, cfg)
     # 1-2. grayscale (contrast and brightness), Gaussian blur, Canny, contours
     gray = np.clip(128.0 + cfg.gray_per_db * np.nan_to_num(con), 0, 255).astype(np.uint8)
     sig_y, sig_x = _pixels(wf, cfg)
     blur = cv2.GaussianBlur(gray, (0, 0), sigmaX=sig_x, sigmaY=sig_y)
-    edges = cv2.Canny(blur, cfg.canny_low, cfg.canny_high)
-    edges = cv2.dilate(edges, np.ones((3, 3), np.uint8))
-    contours, _ = cv2.findContours(edges, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
     smooth = (blur.astype(float) - 128.0) / cfg.gray_per_db  # blurred contrast, dB
     bright = smooth > cfg.bright_db
     dark = smooth < -cfg.shadow_db
@@ -204,27 +213,36 @@ def _detect_side(wf: Waterfall, side: str, cfg: DetectorConfig, vehicle: str,
         bright.astype(np.uint8), connectivity=8)
     big = np.flatnonzero(stats[:, cv2.CC_STAT_AREA] >= cfg.min_highlight_px)
     big = big[big > 0]
-    wanted = np.zeros(n_blobs, dtype=bool)
-    mask = np.zeros(gray.shape, np.uint8)
-    for c in contours:
-        x0, y0, w, h = cv2.boundingRect(c)
-        box = blobs[y0:y0 + h, x0:x0 + w]
-        if not np.isin(box, big).any():
-            continue  # (most contours: speckle)
-        cv2.drawContours(mask, [c], -1, 1, thickness=cv2.FILLED)
-        wanted[np.unique(box[mask[y0:y0 + h, x0:x0 + w].astype(bool)])] = True
-        mask[y0:y0 + h, x0:x0 + w] = 0
-    wanted[0] = False
-    found: list[Landmark] = []
-    for k in big[wanted[big]]:
-        bx, by = stats[k, cv2.CC_STAT_LEFT], stats[k, cv2.CC_STAT_TOP]
-        bw, bh = stats[k, cv2.CC_STAT_WIDTH], stats[k, cv2.CC_STAT_HEIGHT]
-        region = blobs[by:by + bh, bx:bx + bw] == k
-        lm = _measure(wf, side, region, (int(by), int(bx)), smooth, dark, db, cfg, vehicle,
-                      pass_id)
-        if lm is not None:
-            found.append(lm)
-    return _merge_close(found, cfg.merge_m)
+    is_big = np.zeros(n_blobs, dtype=bool)
+    is_big[big] = True
+    measured: dict[int, Landmark | None] = {}
+    results: list[list[Landmark]] = []
+    for low, high in canny:
+        edges = cv2.Canny(blur, low, high)
+        edges = cv2.dilate(edges, np.ones((3, 3), np.uint8))
+        contours, _ = cv2.findContours(edges, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+        # the blobs under any filled contour around a big blob (the union over contours)
+        wanted = np.zeros(n_blobs, dtype=bool)
+        mask = np.zeros(gray.shape, np.uint8)
+        for c in contours:
+            x0, y0, w, h = cv2.boundingRect(c)
+            if is_big[blobs[y0:y0 + h, x0:x0 + w]].any():  # (most contours: speckle)
+                cv2.drawContours(mask, [c], -1, 1, thickness=cv2.FILLED)
+        wanted[blobs[mask.astype(bool)]] = True
+        wanted[0] = False
+        found: list[Landmark] = []
+        for k in big[wanted[big]]:
+            if k not in measured:
+                bx, by = stats[k, cv2.CC_STAT_LEFT], stats[k, cv2.CC_STAT_TOP]
+                bw, bh = stats[k, cv2.CC_STAT_WIDTH], stats[k, cv2.CC_STAT_HEIGHT]
+                region = blobs[by:by + bh, bx:bx + bw] == k
+                measured[k] = _measure(wf, side, region, (int(by), int(bx)), smooth, dark, db, cfg,
+                                       vehicle, pass_id)
+            lm = measured[k]
+            if lm is not None:
+                found.append(lm)
+        results.append(_merge_close(found, cfg.merge_m))
+    return results
 
 
 def _measure(wf: Waterfall, side: str, region: np.ndarray, origin: tuple[int, int],
@@ -234,25 +252,30 @@ def _measure(wf: Waterfall, side: str, region: np.ndarray, origin: tuple[int, in
     y0, x0 = origin
     bins = smooth.shape[1]
     gap = max(1, round(cfg.shadow_gap_m / wf.bin_m))
-    rows, near, top, end = [], [], [], []
-    for r in np.flatnonzero(region.any(axis=1)):
-        cols = np.flatnonzero(region[r]) + x0
-        p = y0 + r
-        far = int(cols.max())
-        lo, hi = far + 1, min(far + 1 + gap, bins)
-        start = np.flatnonzero(dark[p, lo:hi])
-        if not start.size:
-            continue
-        k = lo + int(start[0])
-        run_end = np.flatnonzero(~dark[p, k:])
-        stop = k + (int(run_end[0]) if run_end.size else bins - k)
-        rows.append(p)
-        near.append(int(cols.min()))
-        top.append(k)
-        end.append(stop)
-    n_rows = int(region.any(axis=1).sum())
-    if len(rows) < max(1, (n_rows + 1) // 2):
+    # per row of the highlight: its nearest and farthest bin, the shadow's first bin within
+    # ``gap`` beyond the far edge and the end of that dark run (rows without one drop out)
+    rr = np.flatnonzero(region.any(axis=1))
+    sub = region[rr]
+    w = sub.shape[1]
+    far = x0 + (w - 1 - np.argmax(sub[:, ::-1], axis=1))
+    near_all = x0 + np.argmax(sub, axis=1)
+    p = y0 + rr
+    lo = far + 1
+    off = np.arange(gap)
+    cols = lo[:, None] + off[None, :]
+    inside = cols < bins
+    window = np.zeros(cols.shape, dtype=bool)
+    window[inside] = dark[np.broadcast_to(p[:, None], cols.shape)[inside], cols[inside]]
+    has = window.any(axis=1)
+    n_rows = int(rr.size)
+    if int(has.sum()) < max(1, (n_rows + 1) // 2):
         return None
+    p, lo, near_all, window = p[has], lo[has], near_all[has], window[has]
+    k = lo + np.argmax(window, axis=1)
+    lit = ~dark[p]
+    idx = np.where(lit, np.arange(bins)[None, :], bins)
+    next_lit = np.minimum.accumulate(idx[:, ::-1], axis=1)[:, ::-1]  # first lit bin at or after each bin
+    near, top, end = near_all.tolist(), k.tolist(), next_lit[np.arange(len(k)), k].tolist()
     bm = wf.bin_m
     s_n = (float(np.median(near)) + 0.5) * bm
     s_t = float(np.median(top)) * bm  # the shadow starts at this bin's near edge
