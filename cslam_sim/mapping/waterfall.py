@@ -117,41 +117,66 @@ class PassConfig:
     """Heading measurement variance of the Kalman filter (deg²)."""
 
 
+class PassSegmenter:
+    """Straight-pass segmentation one ping at a time (what a vehicle runs while it pings):
+    ``step`` filters the heading (the causal Kalman filter of :func:`smoothed_heading`) and
+    says whether the ping starts a new pass. :func:`segment_passes` is this run over a
+    whole sequence."""
+
+    def __init__(self, cfg: PassConfig = PassConfig()) -> None:
+        self.cfg = cfg
+        self._q = np.deg2rad(1.0) ** 2 * cfg.process_deg2_per_s
+        self._r = np.deg2rad(1.0) ** 2 * cfg.measurement_deg2
+        self._limit = np.deg2rad(cfg.heading_threshold_deg)
+        self._z: float | None = None  # last unwrapped heading measurement
+        self._t = 0.0
+        self._x = self._p = 0.0
+        self._n = 0  # pings in the current pass
+        self._total = 0.0  # sum of their smoothed headings
+
+    def smooth(self, yaw_rad: float, t_s: float) -> float:
+        """The filtered, unwrapped heading after this measurement (rad)."""
+        if self._z is None:
+            self._z = float(yaw_rad)
+            self._x, self._p = self._z, self._r
+        else:
+            self._z += float(wrap_angle(float(yaw_rad) - self._z))
+            self._p += self._q * max(float(t_s) - self._t, 0.0)  # predict: the heading may wander
+            gain = self._p / (self._p + self._r)  # update with the measured heading
+            self._x += gain * (self._z - self._x)
+            self._p *= 1.0 - gain
+        self._t = float(t_s)
+        return self._x
+
+    def step(self, yaw_rad: float, t_s: float) -> bool:
+        """Add one ping's heading; True when it starts a new pass (it left the current
+        pass's mean smoothed heading by more than the threshold)."""
+        h = self.smooth(yaw_rad, t_s)
+        new = bool(self._n and abs(h - self._total / self._n) > self._limit)
+        if new:
+            self._n, self._total = 0, 0.0
+        self._n += 1
+        self._total += h
+        return new
+
+
 def smoothed_heading(yaw_rad: np.ndarray, t_s: np.ndarray, cfg: PassConfig = PassConfig()
                      ) -> np.ndarray:
     """Kalman-filtered (causal) heading, unwrapped (rad)."""
-    z = np.unwrap(np.asarray(yaw_rad, dtype=float))
-    t = np.asarray(t_s, dtype=float)
-    q = np.deg2rad(1.0) ** 2 * cfg.process_deg2_per_s
-    r = np.deg2rad(1.0) ** 2 * cfg.measurement_deg2
-    out = np.empty_like(z)
-    x, p = z[0], r
-    out[0] = x
-    for k in range(1, z.size):
-        p += q * max(float(t[k] - t[k - 1]), 0.0)  # predict: the heading may have wandered
-        gain = p / (p + r)  # update with the measured heading
-        x += gain * (z[k] - x)
-        p *= 1.0 - gain
-        out[k] = x
-    return out
+    seg = PassSegmenter(cfg)
+    return np.array([seg.smooth(y, t) for y, t in zip(np.asarray(yaw_rad, dtype=float),
+                                                       np.asarray(t_s, dtype=float))])
 
 
 def segment_passes(yaw_rad: np.ndarray, t_s: np.ndarray, cfg: PassConfig = PassConfig()
                    ) -> list[tuple[int, int]]:
     """Straight passes of a ping sequence as ``(start, stop)`` index ranges (stop
     exclusive), in order; see the module docstring."""
-    h = smoothed_heading(yaw_rad, t_s, cfg)
-    limit = np.deg2rad(cfg.heading_threshold_deg)
-    passes: list[tuple[int, int]] = []
-    start, total = 0, 0.0
-    for k in range(h.size):
-        n = k - start
-        if n and abs(h[k] - total / n) > limit:
-            passes.append((start, k))
-            start, total = k, 0.0
-        total += h[k]
-    passes.append((start, h.size))
-    return [(a, b) for a, b in passes if b - a >= cfg.min_pings]
+    seg = PassSegmenter(cfg)
+    starts = [k for k, (y, t) in enumerate(zip(np.asarray(yaw_rad, dtype=float), np.asarray(t_s, dtype=float)))
+              if seg.step(y, t)]
+    bounds = [0, *starts, len(np.asarray(yaw_rad))]
+    return [(a, b) for a, b in zip(bounds[:-1], bounds[1:]) if b - a >= cfg.min_pings]
 
 
 def decimate_rows(image: np.ndarray, max_rows: int = 2000) -> np.ndarray:
