@@ -222,41 +222,62 @@ def ground_ranges(wf: Waterfall, slant_correction: Literal["flat", "bathymetry"]
     return out
 
 
+MOSAIC_CHUNK_PINGS = 256
+"""Pings placed at once while mosaicking (bounds the memory to the grid and one chunk)."""
+
+
 def build_mosaic(waterfalls: Sequence[Waterfall], resolution_m: float = 0.25,
                  slant_correction: Literal["flat", "bathymetry"] = "flat",
                  depth_fn: DepthFn | None = None,
                  vehicle_depths_m: Sequence[np.ndarray] | None = None) -> Mosaic:
     """Ground-range mosaic of waterfalls placed with their poses (see the module
-    docstring); ``vehicle_depths_m``: one (N,) array per waterfall for ``bathymetry``."""
-    xs, ys, ps = [], [], []
-    for k, wf in enumerate(waterfalls):
-        depth = vehicle_depths_m[k] if vehicle_depths_m is not None else None
-        for side, sign in (("port", 1.0), ("starboard", -1.0)):
-            g = ground_ranges(wf, slant_correction, depth_fn, depth, side)
-            power = 10.0 ** (dequantise_db(wf.side(side), wf.db_min, wf.db_max) / 10.0)
-            ok = np.isfinite(g) & np.isfinite(power)
-            yaw = wf.poses[:, 2:3]
-            px = wf.poses[:, 0:1] - np.sin(yaw) * sign * g
-            py = wf.poses[:, 1:2] + np.cos(yaw) * sign * g
-            xs.append(px[ok])
-            ys.append(py[ok])
-            ps.append(power[ok])
-    x, y, pw = np.concatenate(xs), np.concatenate(ys), np.concatenate(ps)
-    if not x.size:
-        raise ValueError("no samples to mosaic")
+    docstring); ``vehicle_depths_m``: one (N,) array per waterfall for ``bathymetry``.
+    The grid covers the pings' positions widened by the slant range; pings are placed ``MOSAIC_CHUNK_PINGS`` at a
+    time, so memory holds the grid and one chunk, never every sample of a mission."""
     r = float(resolution_m)
-    x0, y0 = np.floor(x.min() / r) * r, np.floor(y.min() / r) * r
-    cols = int(np.floor((x.max() - x0) / r)) + 1
-    rows = int(np.floor((y.max() - y0) / r)) + 1
-    j = np.minimum(((x - x0) / r).astype(np.intp), cols - 1)
-    i = np.minimum(((y - y0) / r).astype(np.intp), rows - 1)
-    flat = i * cols + j
-    total = np.bincount(flat, weights=pw, minlength=rows * cols).reshape(rows, cols)
-    count = np.bincount(flat, minlength=rows * cols).reshape(rows, cols)
+    # the grid: the ping positions widened by the slant range (no ground range is longer)
+    lo, hi = np.array([np.inf, np.inf]), np.array([-np.inf, -np.inf])
+    for wf in waterfalls:
+        if len(wf):
+            reach = wf.bins * wf.bin_m
+            lo = np.minimum(lo, wf.poses[:, :2].min(axis=0) - reach)
+            hi = np.maximum(hi, wf.poses[:, :2].max(axis=0) + reach)
+    if not np.all(np.isfinite(lo)):
+        raise ValueError("no samples to mosaic")
+    x0, y0 = np.floor(lo[0] / r) * r, np.floor(lo[1] / r) * r
+    cols = int(np.floor((hi[0] - x0) / r)) + 1
+    rows = int(np.floor((hi[1] - y0) / r)) + 1
+    total = np.zeros(rows * cols)
+    count = np.zeros(rows * cols, dtype=np.int64)
+    for pw, x, y, _ in _mosaic_samples(waterfalls, slant_correction, depth_fn, vehicle_depths_m):
+        j = np.minimum(((x - x0) / r).astype(np.intp), cols - 1)
+        i = np.minimum(((y - y0) / r).astype(np.intp), rows - 1)
+        flat = i * cols + j
+        total += np.bincount(flat, weights=pw, minlength=rows * cols)
+        count += np.bincount(flat, minlength=rows * cols)
+    total, count = total.reshape(rows, cols), count.reshape(rows, cols)
     with np.errstate(divide="ignore", invalid="ignore"):
         db = np.where(count > 0, 10.0 * np.log10(total / np.maximum(count, 1)), np.nan)
     return Mosaic(grid=Grid(z=db.astype(np.float32), x0=float(x0), y0=float(y0),
                             resolution_m=r), count=count)
+
+
+def _mosaic_samples(waterfalls: Sequence[Waterfall], slant_correction: Literal["flat", "bathymetry"],
+                    depth_fn: DepthFn | None, vehicle_depths_m: Sequence[np.ndarray] | None):  # noqa: ANN202
+    """``(power, x, y, side)`` of every seen bin, a chunk of pings of one side at a time."""
+    for k, wf in enumerate(waterfalls):
+        depth = vehicle_depths_m[k] if vehicle_depths_m is not None else None
+        for a in range(0, len(wf), MOSAIC_CHUNK_PINGS):
+            part = wf.slice(a, a + MOSAIC_CHUNK_PINGS)
+            d = None if depth is None else np.asarray(depth)[a:a + MOSAIC_CHUNK_PINGS]
+            for side, sign in (("port", 1.0), ("starboard", -1.0)):
+                g = ground_ranges(part, slant_correction, depth_fn, d, side)
+                power = 10.0 ** (dequantise_db(part.side(side), part.db_min, part.db_max) / 10.0)
+                ok = np.isfinite(g) & np.isfinite(power)
+                yaw = part.poses[:, 2:3]
+                px = part.poses[:, 0:1] - np.sin(yaw) * sign * g
+                py = part.poses[:, 1:2] + np.cos(yaw) * sign * g
+                yield power[ok], px[ok], py[ok], side
 
 
 def write_mosaic_geotiff(path: str | Path, mosaic: Mosaic, geo: dict | None = None) -> None:
