@@ -193,6 +193,8 @@ class CslamPipeline:
             by_kind.setdefault(kind, []).append(n)
         out["message_bytes_mean_by_product"] = {k: float(np.mean(v)) for k, v in sorted(by_kind.items())}
         out["undecodable"] = self.server.decode_failures
+        if self.server.discarded:
+            out["discarded_by_product"] = dict(sorted(self.server.discarded.items()))
         return out
 
     def ping_extra_wall(self) -> dict[str, np.ndarray]:

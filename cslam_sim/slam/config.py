@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from cslam_sim.core.plugins import plugin_field
 from cslam_sim.core.registry import Registry
@@ -98,3 +98,18 @@ class ServerConfig(BaseModel):
         description="replace: the chosen closures get a false relative pose; drop: they are discarded "
         "(the oracle a robust back-end can at best reach).",
     )
+    discard_products: list[str] = Field(
+        default_factory=list,
+        description="Ablations: product kinds the server ingests nothing of — it drops their messages "
+        "on receipt (they still cross the channel, so the traffic is unchanged) and its own products "
+        "of those kinds (e.g. [landmarks]: the same run without landmark factors).")
+
+    @field_validator("discard_products")
+    @classmethod
+    def _known_products(cls, kinds: list[str]) -> list[str]:
+        from cslam_sim.mapping.products import PRODUCTS
+
+        unknown = [k for k in kinds if k not in PRODUCTS.kinds()]
+        if unknown:
+            raise ValueError(f"unknown product kind {unknown[0]!r} (known: {', '.join(PRODUCTS.kinds())})")
+        return kinds

@@ -128,6 +128,8 @@ class Server:
         self.decode_failures = 0
         """Messages whose bytes did not decode, or whose product kind is unknown."""
         self.unknown_products: dict[int, int] = {}
+        self.discarded: dict[str, int] = {}
+        """Products dropped on receipt per kind (``server.discard_products``)."""
         """Messages of an unknown product type, by type."""
         self.optimizations = 0
         self.wall: dict[str, float] = {"decode": 0.0, "frontend": 0.0, "backend": 0.0}
@@ -238,6 +240,9 @@ class Server:
 
     def _ingest(self, kind, rx: Received, vehicle: str, t_s: float) -> None:  # noqa: ANN001 - a ProductKind
         self.t_s = float(t_s)
+        if kind.name in self.cfg.discard_products:
+            self.discarded[kind.name] = self.discarded.get(kind.name, 0) + 1
+            return
         if kind.name not in self._ingested:
             self._ingested.append(kind.name)
         kind.ingest(rx, vehicle, self)
