@@ -73,7 +73,7 @@ class SidescanConfig(PluginConfig):
     """Side-scan sonar: port and starboard intensity over slant-range bins per ping."""
 
     kind: Literal["sidescan"] = "sidescan"
-    products: ClassVar[tuple[str, ...]] = ("landmarks",)
+    products: ClassVar[tuple[str, ...]] = ("landmarks", "waterfall")
     """The product kinds its pings build (``mapping.products.PRODUCTS``)."""
     range_m: float = Field(75.0, gt=0, le=1000, description="Maximum slant range per side (m).")
     bins: int = Field(1000, ge=16, le=16384, description="Slant-range bins per side.")

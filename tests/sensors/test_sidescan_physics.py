@@ -220,7 +220,7 @@ def test_the_along_track_footprint_grows_with_range():
 def test_ping_interval_registry_and_what_a_ping_carries():
     cfg = SidescanConfig()
     assert cfg.range_m == 75 and cfg.bins == 1000 and cfg.horizontal_beam_deg == 0.3
-    assert cfg.slant_correction == "flat" and cfg.products == ("landmarks",)
+    assert cfg.slant_correction == "flat" and cfg.products == ("landmarks", "waterfall")
     sonar = SENSORS.get("sidescan")(cfg, _terrain(), np.random.default_rng(0))
     assert sonar.rate_hz == pytest.approx(1500.0 / 150.0)
     assert SidescanConfig(range_m=50, sound_speed_mps=1480).ping_interval_s == pytest.approx(100 / 1480)
