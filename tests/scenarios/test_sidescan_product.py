@@ -149,3 +149,75 @@ def test_discarding_landmarks_on_receipt_keeps_the_traffic_and_loses_the_gain(ti
     assert tiny_run.metrics["ate_m"] < off.metrics["ate_m"]
     with pytest.raises(ConfigError, match="server.discard_products"):
         scenario_from_dict(_tiny(discard_products=["sonar"]))
+
+
+class _View:
+    """The narrow server view a landmark ingest works through, over a plain dict graph."""
+
+    mission, codec_label, t_s = "m", "ido", 0.0
+
+    def __init__(self) -> None:
+        self.anchors, self.marks, self.obs, self.rows, self._state, self.optimised = {}, [], [], [], {}, 0
+
+    def add_anchor(self, vehicle, product, index, nav):  # noqa: ANN001, ANN201
+        key = (vehicle, product, index)
+        if key in self.anchors:
+            return None
+        self.anchors[key] = np.asarray(nav.anchor_dr, dtype=float)
+        return len(self.anchors)
+
+    def estimate(self, vehicle, product, index):  # noqa: ANN001, ANN201
+        return self.anchors[(vehicle, product, index)]
+
+    def node(self, vehicle, index):  # noqa: ANN001, ANN201
+        return (vehicle, index)
+
+    def add_landmark(self, xy):  # noqa: ANN001, ANN201
+        self.marks.append(np.asarray(xy, dtype=float))
+        return len(self.marks) - 1
+
+    def landmark(self, i):  # noqa: ANN001, ANN201
+        return self.marks[i]
+
+    def add_landmark_observation(self, node, lm, xy, cov, known_inlier=False):  # noqa: ANN001, ANN201
+        self.obs.append((node, lm, known_inlier))
+        return len(self.obs) - 1
+
+    def optimize(self) -> None:
+        self.optimised += 1
+
+    def put_product(self, sm) -> None:  # noqa: ANN001
+        self.rows.append(sm)
+
+    def state(self, product):  # noqa: ANN001, ANN201
+        return self._state.setdefault(product, {})
+
+
+def _received(index: int, pass_id: int, xy: list, desc: list, anchor=(100.0, 100.0, 0.0)):  # noqa: ANN001, ANN202
+    n = len(xy)
+    p = LandmarkSet("a", index, pass_id, float(index), np.array(anchor), np.diag([1.0, 1.0, 1e-4]),
+                    np.array(xy, dtype=float), np.tile(np.diag([0.04, 0.04]), (n, 1, 1)),
+                    np.array(desc, dtype=float), np.zeros(n), (0.0, 1.0))
+    return decode_landmarks(encode_landmarks(p, MessageContext(None, None)), MessageContext(None, None))
+
+
+def test_the_server_never_merges_within_a_pass_nor_unlike_descriptors():
+    from cslam_sim.mapping.products.sidescan import ingest_landmarks
+
+    view = _View()
+    box = [3.0, 1.0, -20.0]
+    # two detections 0.5 m apart on one pass: two landmarks, nothing associated
+    ingest_landmarks(_received(0, 4, [[10.0, 30.0], [10.5, 30.0]], [box, box]), "a", view)
+    assert len(view.marks) == 2 and all(inlier for _, _, inlier in view.obs) and view.optimised == 0
+    # the same spot on another pass, unlike in size and height: a third landmark
+    ingest_landmarks(_received(1, 5, [[10.2, 30.0]], [[0.8, 0.3, -35.0]]), "a", view)
+    assert len(view.marks) == 3 and view.optimised == 0
+    # alike, on a third pass: one robust observation of each landmark within the gate (GNC decides)
+    ingest_landmarks(_received(2, 6, [[10.25, 30.0]], [box]), "a", view)
+    robust = [(node, lm) for node, lm, inlier in view.obs if not inlier]
+    assert sorted(lm for _, lm in robust) == [0, 1] and view.optimised == 1
+    link = view.state("landmarks")["links"][("a", 2, 0)]
+    assert link.ambiguous and sorted(link.merged_with) == [("a", 0, 0), ("a", 0, 1)]
+    # far away (beyond the gate): new
+    ingest_landmarks(_received(3, 7, [[60.0, 30.0]], [box]), "a", view)
+    assert len(view.marks) == 4
