@@ -75,7 +75,7 @@ def product_bytes(out: Path) -> dict[str, dict[str, int]]:
     frames: dict[tuple, int] = {}
     with (out / "packets.csv").open() as fh:
         for r in csv.DictReader(fh):
-            if r["kind"] == "data" and r["product"]:
+            if r["kind"] == "data" and r["product"] and r["frame_idx"] != "":
                 frames.setdefault((r["src"], r["product"], r["msg_id"], r["frame_idx"]), int(r["bytes"]))
     total: dict[str, dict[str, int]] = {}
     for (src, product, _, _), n in frames.items():

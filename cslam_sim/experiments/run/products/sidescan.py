@@ -128,8 +128,8 @@ def _landmark_bytes(si: ScoringInput) -> tuple[int, int]:
     frames: dict[tuple, int] = {}
     messages: set = set()
     for row in si.pipeline.packet_rows():
-        if row.get("product") != "landmarks" or row.get("kind") != "data":
-            continue
+        if row.get("product") != "landmarks" or row.get("kind") != "data" or row.get("frame_idx") in (None, ""):
+            continue  # (a message that never became a frame has no bytes on air)
         frames.setdefault((row["src"], row["msg_id"], row["frame_idx"]), int(row["bytes"]))
         messages.add((row["src"], row["msg_id"]))
     return sum(frames.values()), len(messages)
