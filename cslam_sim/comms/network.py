@@ -79,6 +79,8 @@ class _Message:
     delivered_to: set[str]
     tag: tuple[str, int] | None = None
     """What the message carries, for ``packets.csv`` only: ``(product kind, index)``."""
+    map_dropped: bool = False
+    """Dropped by ``comms.map_loss`` before the link layer (a ``map_loss`` row per receiver)."""
 
 
 class _ArqState:
@@ -182,6 +184,7 @@ class Network:
             u = float(self._map_rng.random())
             if u < self.cfg.map_loss:
                 self.map_dropped += 1
+                msg.map_dropped = True
                 return msg.msg_id
         self._by_seq[(src, seq)] = msg
         for n in receivers:
@@ -315,7 +318,30 @@ class Network:
         for r in rows:
             tag = self._messages[r["msg_id"]].tag if r["kind"] == "data" else None
             r["product"], r["index"] = tag if tag is not None else (None, None)
-        return rows
+        return self._with_message_rows(rows)
+
+    def _with_message_rows(self, rows: list[dict]) -> list[dict]:
+        """``rows`` plus one row per (message, receiver) that never reached the air, so the
+        table accounts for every message offered: ``map_loss`` (dropped by
+        ``comms.map_loss``, at its offer time) and ``pending`` (no frame with an outcome by now,
+        the mission's end: still queued, or on its way). Their ``frame_idx`` is empty and ``bytes`` is the message's payload;
+        the frame counts of the summary do not include them."""
+        seen = {(r["msg_id"], r["dst"]) for r in rows if r["src"] == self._messages[r["msg_id"]].src}
+        extra = []
+        for msg in self._messages:
+            for n in msg.receivers:
+                if not msg.map_dropped and (msg.msg_id, n) in seen:
+                    continue
+                t = msg.t_sent_s if msg.map_dropped else float(self.env.now)
+                product, index = msg.tag if msg.tag is not None else (None, None)
+                extra.append({"t_tx_s": t, "t_rx_s": None, "src": msg.src, "dst": n, "msg_id": msg.msg_id,
+                              "frame_idx": None, "kind": msg.kind, "bytes": len(msg.payload),
+                              "range_m": self.medium.range_m(msg.src, n, t), "delivered": False,
+                              "cause": "map_loss" if msg.map_dropped else "pending",
+                              "product": product, "index": index})
+        if not extra:
+            return rows
+        return sorted(rows + extra, key=lambda r: r["t_tx_s"])  # stable: frame rows keep their order
 
     def write_packets_csv(self, path: str) -> None:
         """Write ``packets.csv`` (:func:`cslam_sim.io.tables.write_packets_csv`)."""

@@ -4,18 +4,19 @@ intended receiver.
 Columns ``t_tx_s, t_rx_s, src, dst, msg_id, frame_idx, kind, bytes, range_m, delivered,
 cause`` (the network adds ``product, index`` from the message a frame belongs to);
 ``t_rx_s`` empty when not received; ``delivered`` is ``true``/``false``; causes ``ok, loss,
-out_of_range, collision, half_duplex, crc, queue_drop``. Rows are kept as tuples while the
+out_of_range, collision, half_duplex, crc, queue_drop`` (the network adds the message rows
+``map_loss`` and ``pending``). Rows are kept as tuples while the
 simulation runs and sorted at the end by (t_tx_s, transmission sequence, dst) so the order
 does not depend on when each reception was resolved.
 """
 
 from __future__ import annotations
 
-from cslam_sim.io.tables import PACKET_CAUSES, PACKET_COLUMNS
+from cslam_sim.io.tables import FRAME_CAUSES, PACKET_COLUMNS
 
 COLUMNS = PACKET_COLUMNS[:PACKET_COLUMNS.index("cause") + 1]
 """The columns of a frame's row (``packets.csv`` without the message's product and index)."""
-CAUSES = PACKET_CAUSES
+CAUSES = FRAME_CAUSES
 
 
 class PacketTrace:

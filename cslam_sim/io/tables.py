@@ -1,5 +1,5 @@
 """CSV output tables of a run (columns in docs/outputs.md#csv-conventions): ``trajectories.csv``,
-``loop_closures.csv``, ``packets.csv``, and the generic deterministic writer.
+``loop_closures.csv``, ``packets.csv``, ``estimates.csv``, and the generic deterministic writer.
 
 Cell formatting (``format_cell``), the same for every table:
 booleans ``true``/``false``; ``None`` and NaN empty; floats with Python's shortest
@@ -33,7 +33,14 @@ PACKET_COLUMNS: tuple[str, ...] = (
     "delivered", "cause", "product", "index",
 )
 PACKET_KINDS = ("data", "control")
-PACKET_CAUSES = ("ok", "loss", "out_of_range", "collision", "half_duplex", "crc", "queue_drop")
+FRAME_CAUSES = ("ok", "loss", "out_of_range", "collision", "half_duplex", "crc", "queue_drop")
+"""What became of a frame offered to the modem (one ``packets.csv`` row per frame per receiver)."""
+MESSAGE_CAUSES = ("map_loss", "pending")
+"""Rows of a whole message none of whose frames has an outcome: dropped by ``comms.map_loss``
+before the modem, or ``pending`` — still queued or on its way when the mission ended (one row
+per message per receiver, ``frame_idx`` empty, ``bytes`` the message's payload)."""
+PACKET_CAUSES = FRAME_CAUSES + MESSAGE_CAUSES
+ESTIMATE_COLUMNS: tuple[str, ...] = ("t_s", "vehicle", "product", "index", "x_m", "y_m", "yaw_rad")
 LOOP_CLOSURE_KINDS = ("intra", "inter")
 
 Row = Mapping[str, Any] | Sequence[Any]
@@ -167,6 +174,12 @@ def write_packets_csv(path: str | Path, rows: Iterable[Row]) -> int:
         r = _check_enum(r, "kind", PACKET_KINDS, i)
         checked.append(_check_enum(r, "cause", PACKET_CAUSES, i))
     return write_csv(path, PACKET_COLUMNS, checked)
+
+
+def write_estimates_csv(path: str | Path, rows: Iterable[Row]) -> int:
+    """Write ``estimates.csv``: the server's anchor estimates after each optimisation (the
+    anchors that moved, and each new one)."""
+    return write_csv(path, ESTIMATE_COLUMNS, rows)
 
 
 def _check_enum(row: Row, column: str, allowed: tuple[str, ...], n: int) -> Row:

@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from cslam_sim.comms import frame_airtime_s
 from cslam_sim.comms.helpers import build_network, poisson_source
 from cslam_sim.core.rng import RngStreams
+from cslam_sim.io.tables import MESSAGE_CAUSES
 
 
 @settings(derandomize=True, deadline=None, max_examples=12)
@@ -29,7 +30,9 @@ def test_causes_agree_with_recomputed_overlaps(seed, mac, n_nodes, broadcast):
         env.process(poisson_source(env, net, n, dst, 1 / 40.0, int(rng.integers(10, 700)),
                                    streams.get(f"p/{n}"), 3000.0))
     env.run(until=20000)
-    rows = net.packet_rows()
+    # frame rows only: messages still queued at the end (TDMA with many nodes) get a
+    # message row each, which was never on the air
+    rows = [r for r in net.packet_rows() if r["cause"] not in MESSAGE_CAUSES]
     c = net.channel.sound_speed_mps
     tx = {}
     for r in rows:

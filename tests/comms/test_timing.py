@@ -140,6 +140,28 @@ def test_packet_rows_and_csv_follow_contract(tmp_path):
     assert s["energy_j"] > 0 and math.isfinite(s["energy_j"])
 
 
+def test_every_offered_message_has_a_row():
+    """Messages dropped by ``map_loss`` and messages pending at the end get one row per
+    receiver (``frame_idx`` empty, ``bytes`` = payload), so packets.csv accounts for every
+    offered (message, receiver) pair; the summary's frame counts do not include them."""
+    env, net = build_network({"map_loss": 0.5}, {"a": (0, 0, 0), "b": (2000, 0, 0), "c": (0, 3000, 0)}, seed=5)
+    for i in range(12):
+        net.send("a" if i % 2 else "b", "c", bytes(200 + i), droppable_map=True, tag=("bathy", i))
+    env.run(until=60.0)  # a 200 bps modem sends about four 200-byte messages in a minute
+    rows = net.packet_rows()
+    s = net.summary()
+    pairs = {(r["msg_id"], r["dst"]) for r in rows if r["src"] == ("a" if r["msg_id"] % 2 else "b")}
+    assert len(pairs) == s["offered"] == 12
+    lost = [r for r in rows if r["cause"] == "map_loss"]
+    pending = [r for r in rows if r["cause"] == "pending"]
+    assert len(lost) == s["map_dropped"] > 0 and pending
+    for r in lost + pending:
+        assert r["frame_idx"] is None and r["t_rx_s"] is None and not r["delivered"]
+        assert r["bytes"] == 200 + r["msg_id"] and (r["product"], r["index"]) == ("bathy", r["msg_id"])
+    assert all(r["t_tx_s"] == 60.0 for r in pending)
+    assert sum(s["frame_causes"].values()) == len(rows) - len(lost) - len(pending)
+
+
 def _run(seed):
     env, net = build_network({}, {"a": (0, 0, 0), "b": (2000, 0, 0), "c": (0, 3000, 0)}, seed=seed)
     rng = np.random.default_rng(99)
