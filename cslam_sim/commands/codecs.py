@@ -61,8 +61,7 @@ def _json_safe(v: object) -> object:
 
 
 def run(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
-
+    from cslam_sim.core.progress import progress_bar
     from cslam_sim.experiments.codec_bench.aggregate import aggregate
     from cslam_sim.experiments.codec_bench.pool import available_items, default_sweep, run_benchmark, submap_grids
     from cslam_sim.experiments.codec_bench.table import write_csv
@@ -97,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
     if not grids:
         raise ConfigError(str(scenario), "the scenario produced no usable submaps")
     t_gen = time.perf_counter() - start
-    with tqdm(total=len(grids), desc=f"{len(items)} settings x {len(grids)} submaps", unit="submap") as bar:
+    with progress_bar(len(grids), f"{len(items)} settings x {len(grids)} submaps", unit="submap") as bar:
         rows = run_benchmark(grids, items, workers=args.workers, progress=bar.update,
                                 features=args.features)
     failed = [r for r in rows if r.get("error")]

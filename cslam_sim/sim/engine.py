@@ -345,9 +345,9 @@ class Mission:
         if progress:
             import sys
 
-            from tqdm import tqdm
+            from cslam_sim.core.progress import progress_bar
 
-            bar = tqdm(total=int(until), unit="sim s", desc="mission", leave=False)
+            bar = progress_bar(int(until), "mission", unit="sim s", leave=False)
 
             def monitor():
                 step = max(until / 200.0, 1.0)

@@ -197,9 +197,9 @@ def execute(runs: list[RunSpec], out: Path, workers: int = 1, scheduler: str | N
     todo.sort(key=sensing_order)
     bar = None
     if progress:
-        from tqdm import tqdm
+        from cslam_sim.core.progress import progress_bar
 
-        bar = tqdm(total=len(runs), initial=len(runs) - len(todo), unit="run", desc="sweep")
+        bar = progress_bar(len(runs), "sweep", unit="run", initial=len(runs) - len(todo))
 
     def record(spec: RunSpec, outcome: dict) -> None:
         rec: dict[str, Any] = {"run_id": spec.run_id, "variant": spec.variant, "seed": spec.seed,
