@@ -63,6 +63,10 @@ class Anchor:
 PRIOR_COV = np.diag([0.5**2, 0.5**2, np.deg2rad(0.5) ** 2])
 """Initial pose prior: GNSS fix and compass at the surface."""
 KEY_CHARS = "abcdefghijklmnopqrstuvwxyz"
+ESTIMATE_MOVED_M = 0.01
+"""An anchor whose optimised position moved less than this (and its yaw less than
+``ESTIMATE_MOVED_RAD``) since its last ``estimate_rows`` entry gets no new row."""
+ESTIMATE_MOVED_RAD = 1e-4
 
 
 @dataclass
@@ -130,6 +134,10 @@ class Server:
         self.unknown_products: dict[int, int] = {}
         """Messages of an unknown product type, by type."""
         self.optimizations = 0
+        self.estimate_rows: list[dict] = []
+        """``estimates.csv``: after each optimisation, this mission's anchors that moved
+        (``ESTIMATE_MOVED_M``, ``ESTIMATE_MOVED_RAD``) or are new, as the server knew them."""
+        self._logged: dict[ProductKey, np.ndarray] = {}
         self.wall: dict[str, float] = {"decode": 0.0, "frontend": 0.0, "backend": 0.0}
         self.cpu_s = 0.0
         """Process CPU seconds spent receiving products (decode, front-end, back-end, store):
@@ -484,7 +492,22 @@ class Server:
         update.update({(self.mission, *key): (pose, self.anchors[key].anchor_cov)
                        for key, pose in self._anchor_estimate.items() if key in self._stored_products})
         self.store.update_anchors(update)
+        self._log_estimates()
         self._after_optimize()
+
+    def _log_estimates(self) -> None:
+        """Append the anchors this optimisation moved (or first estimated) to ``estimate_rows``."""
+        for key in self.anchors:
+            pose = self._optimised(key)
+            if pose is None:
+                continue
+            last = self._logged.get(key)
+            if last is not None and np.hypot(*(pose[:2] - last[:2])) < ESTIMATE_MOVED_M \
+                    and abs(float(se2.wrap_angle(pose[2] - last[2]))) < ESTIMATE_MOVED_RAD:
+                continue
+            self._logged[key] = pose
+            self.estimate_rows.append({"t_s": self.t_s, "vehicle": key[0], "product": key[1], "index": key[2],
+                                       "x_m": float(pose[0]), "y_m": float(pose[1]), "yaw_rad": float(pose[2])})
 
     def _after_optimize(self) -> None:
         """Each ingested kind's after-optimisation hook (a hook may optimise again; hooks

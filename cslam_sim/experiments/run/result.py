@@ -35,6 +35,8 @@ class RunResult:
     packet_rows: list[dict] = field(default_factory=list)
     loop_closure_rows: list[dict] = field(default_factory=list)
     loop_closure_segments: list[dict] = field(default_factory=list)
+    estimate_rows: list[dict] = field(default_factory=list)
+    """``estimates.csv``: the server's anchor estimates after each optimisation."""
     products: dict[str, dict[str, Any]] = field(default_factory=dict)
     """Per product kind, the plain data its scoring made for its files (the bathymetric
     submaps': ``dems``, ``consistency_maps``, ``consistency_bins``, ``error_grids``, ...)."""
