@@ -21,7 +21,7 @@ from collections.abc import Callable, Iterator
 from cslam_sim import __version__
 from cslam_sim.errors import ConfigError
 
-COMMAND_MODULES = ("codecs", "train_bow", "train_pca", "sweep", "report", "export")
+COMMAND_MODULES = ("codecs", "train_bow", "train_pca", "sweep", "report", "export", "replay", "export_bag")
 """Subcommands living in ``cslam_sim.commands.<name>`` (each has ``register(subparsers)``)."""
 
 
@@ -80,6 +80,10 @@ def _save_progress(enabled: bool, steps: int) -> tuple[Callable[[str], None] | N
     """A ``progress(name)`` callback showing a small "saving" bar, and a closer."""
     if not enabled:
         return None, lambda: None
+    from cslam_sim.core.progress import on_terminal
+
+    if not on_terminal():  # a log: one line per step, no bar refreshes
+        return (lambda name: print(f"saving {name}", file=sys.stderr, flush=True)), lambda: None
     from tqdm import tqdm
 
     bar = tqdm(total=steps, desc="saving", unit="step", leave=False)
@@ -113,9 +117,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     try:
         with _signals_as_interrupt():
             result = run_scenario(scenario, progress=not args.quiet, store_path=tmp / "map.sqlite")
-            progress, close = _save_progress(not args.quiet, 7 if figures else 6)
+            replay = scenario.outputs.replay
+            progress, close = _save_progress(not args.quiet, (7 if figures else 6) + int(replay))
             try:
-                save_run(result, tmp, figures=figures, progress=progress)
+                save_run(result, tmp, figures=figures, progress=progress, replay=replay)
             finally:
                 close()
             with _signals_blocked():

@@ -73,6 +73,8 @@ class OutputsConfig(BaseModel):
 
     figures: bool = Field(True, description="Write PNG figures (trajectories, maps, errors).")
     map_format: str = Field("tif", pattern="^(tif)$", description="Fused DEM format: tif (GeoTIFF).")
+    replay: bool = Field(True, description="Write replay.html, the self-contained page that replays the "
+                                           "mission over time (docs/outputs.md#replayhtml).")
 
 
 class Scenario(BaseModel):

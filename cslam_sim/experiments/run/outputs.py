@@ -26,6 +26,7 @@ import json
 import os
 import re
 import shutil
+import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -39,6 +40,7 @@ from cslam_sim.experiments.run.result import RunResult
 from cslam_sim.io.jsonsafe import write_json
 from cslam_sim.io.tables import (
     trajectory_columns,
+    write_estimates_csv,
     write_loop_closures_csv,
     write_packets_csv,
     write_trajectories_csv,
@@ -55,6 +57,7 @@ RUN_FILE_PATTERNS = (
     r"run\.json", r"metrics\.json", r"trajectories\.csv", r"packets\.csv", r"loop_closures\.csv",
     r"map\.(tif|nc)", r"server_map\.tif", r"map\.sqlite(-wal|-shm|-journal)?", r"graph\.g2o",
     r"landmarks\.csv", r"[^/]+\.png", r"tum", r"tum/[^/]+\.tum", r"sidescan", r"sidescan/[^/]+",
+    r"estimates\.csv", r"replay\.html",
 )
 """Names a run folder may hold; ``--overwrite`` refuses to delete a folder with anything
 else in it and without ``run.json`` (it is not a run folder)."""
@@ -219,18 +222,17 @@ def run_manifest(result: RunResult, files: list[str]) -> dict:
 
 
 def save_run(result: RunResult, out_dir: str | Path, figures: bool = True,
-             progress: Progress | None = None) -> list[Path]:
-    """Write metrics.json, trajectories.csv, tum/*.tum, packets.csv, loop_closures.csv,
+             progress: Progress | None = None, replay: bool = True) -> list[Path]:
+    """Write trajectories.csv, tum/*.tum, packets.csv, loop_closures.csv, estimates.csv,
     graph.g2o, (optionally) the trajectory figure, each product kind's files (its
-    ``PRODUCT_RUNS`` writer: map.tif and the map figures for the submaps), and finally
-    ``run.json`` listing every file of the folder. ``progress(name)`` is called before
-    each step. Returns the written paths."""
+    ``PRODUCT_RUNS`` writer: map.tif and the map figures for the submaps), (optionally)
+    replay.html — its generation time goes into ``timing.stages_s.replay`` —, then
+    metrics.json and finally ``run.json`` listing every file of the folder.
+    ``progress(name)`` is called before each step. Returns the written paths."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     say = progress or (lambda _name: None)
     written: list[Path] = []
-    say("metrics.json")
-    written.append(write_json(out / "metrics.json", result.metrics))
     say("trajectories.csv")
     blocks = [trajectory_columns(name, tr.t_s, tr.true, tr.dr, tr.est)
               for name, tr in result.trajectories.items()]
@@ -247,7 +249,8 @@ def save_run(result: RunResult, out_dir: str | Path, figures: bool = True,
     say("packets.csv, loop_closures.csv")
     write_packets_csv(out / "packets.csv", result.packet_rows)
     write_loop_closures_csv(out / "loop_closures.csv", result.loop_closure_rows)
-    written += [out / "packets.csv", out / "loop_closures.csv"]
+    write_estimates_csv(out / "estimates.csv", result.estimate_rows)
+    written += [out / "packets.csv", out / "loop_closures.csv", out / "estimates.csv"]
     if result.extras.get("graph_g2o"):
         (out / "graph.g2o").write_text(result.extras["graph_g2o"])
         written.append(out / "graph.g2o")
@@ -266,6 +269,18 @@ def save_run(result: RunResult, out_dir: str | Path, figures: bool = True,
         if writer is not None:
             say(f"{kind} files")
             written += writer(result, data, out, figures)
+    metrics = result.metrics
+    if replay:
+        say("replay.html")
+        from cslam_sim.experiments.run.replay import write_replay
+
+        t0 = time.perf_counter()
+        written.append(write_replay(out, metrics, result.scenario))
+        timing = dict(metrics.get("timing", {}))
+        timing["stages_s"] = {**timing.get("stages_s", {}), "replay": time.perf_counter() - t0}
+        metrics = {**metrics, "timing": timing}
+    say("metrics.json")
+    written.append(write_json(out / "metrics.json", metrics))
     say(RUN_JSON)
     files = [p.relative_to(out).as_posix() for p in sorted(out.rglob("*"))
              if p.is_file() and p.name != RUN_JSON]
