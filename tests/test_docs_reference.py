@@ -52,6 +52,7 @@ def test_every_output_file_and_run_json_key_is_documented():
     doc = (ROOT / "docs" / "outputs.md").read_text()
     for name in ("run.json", "metrics.json", "trajectories.csv", "packets.csv", "loop_closures.csv",
                  "map.tif", "trajectories.png", "map.png", "map_error.png", "consistency_hist.png",
+                 "estimates.csv", "replay.html",
                  ".partial-<pid>", ".replaced-<pid>"):
         assert f"`{name}" in doc or name in doc, name
     for key in ("status", "version", "scenario_name", "scenario_hash", "seed", "files", "scenario"):

@@ -34,14 +34,21 @@ from cslam_sim.errors import ConfigError
 
 REPLAY_FILE = "replay.html"
 TRACK_POINTS = 1500
-"""Points per vehicle and track drawn (the DR steps are decimated to at most this)."""
-ATE_MAX_STEPS = 20000
+"""Points per vehicle and track drawn (the DR steps are decimated to at most this).
+
+The limits below keep any run's page under 20 MB: tracks (~0.1 MB per vehicle), running
+ATE (~0.4 MB per vehicle), tiles (~4 KB each), frame rows (~120 B each) and estimate rows
+(~50 B each)."""
+ATE_MAX_STEPS = 5000
 """Per vehicle, the running ATE is kept at every DR step up to this many steps (beyond,
 at every k-th step so that at most this many remain)."""
-MAX_TILES = 1500
+MAX_TILES = 1000
 """Server-map tiles embedded at most (the latest held submaps beyond it are outlined only)."""
-FRAME_ROWS_MAX = 60000
+FRAME_ROWS_MAX = 40000
 """Frame rows embedded at most (a longer trace keeps every data row and thins control rows)."""
+ESTIMATE_ROWS_MAX = 60000
+"""``estimates.csv`` rows embedded at most: beyond, the rows of every k-th optimisation (and
+of the last) are kept, so the drawn online estimate updates less often."""
 LINK_HEADER_BYTES = 8
 """The link layer's header inside each frame's payload (``comms.link``)."""
 _LUT = np.array([[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]], dtype=float)
@@ -54,7 +61,7 @@ def _read_csv(path: Path, required: bool = True) -> pd.DataFrame | None:
             raise ConfigError(str(path), "missing: not a finished run folder")
         return None
     try:
-        return pd.read_csv(path, float_precision="round_trip")
+        return pd.read_csv(path)
     except (ValueError, OSError) as exc:
         raise ConfigError(str(path), f"cannot be read as a CSV table ({exc})") from None
 
@@ -251,6 +258,13 @@ def _estimates(est: pd.DataFrame | None) -> dict:
     out: dict[str, list] = {}
     if est is None or est.empty:
         return out
+    if len(est) > ESTIMATE_ROWS_MAX:
+        # every k-th optimisation (and the last): each anchor's latest row since the previous
+        # kept one, moved to the kept time — nothing is lost, updates come less often
+        times = np.unique(est["t_s"].to_numpy(float))
+        kept = np.sort(times[::-1][::math.ceil(len(est) / ESTIMATE_ROWS_MAX)])
+        est = est.assign(t_s=kept[np.searchsorted(kept, est["t_s"].to_numpy(float))])
+        est = est.groupby(["t_s", "vehicle", "product", "index"], sort=True, as_index=False).last()
     for r in est.itertuples(index=False):
         out.setdefault(f"{r.vehicle}|{r.product}|{int(r.index)}", []).append(
             [float(r.t_s), round(float(r.x_m), 3), round(float(r.y_m), 3), round(float(r.yaw_rad), 5)])

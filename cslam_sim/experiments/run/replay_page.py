@@ -5,7 +5,8 @@ inline JSON block. Everything else is inline too: no script, style, font or imag
 loaded from anywhere (the server-map tiles are ``data:`` PNGs inside the JSON).
 
 The script exposes ``window.replay`` for scripted checks: ``setTime(t)``, ``time()``,
-``state()`` (the counters and what is drawn at the current time), ``onlineTrack(v)`` (the
+``state()`` (the counters and what is drawn at the current time, with the canvas
+coordinates of each drawn frame and closure line), ``onlineTrack(v)`` (the
 drawn online estimate of vehicle ``v``: ``[[t, x, y], ...]``) and ``rowOf(kind, i)``
 (the row a hover shows).
 """
@@ -191,7 +192,8 @@ const leg=[['true track','#444',[]],['DR track','#444',[2,3]],['online estimate'
  '<div><span class="sw" style="background:#08306b"></span>closure: true</div><div><span class="sw" style="background:#d73027"></span>closure: false</div><div>dashed closure: rejected by GNC</div>';
 document.getElementById('legend').innerHTML=leg;
 window.replay={setTime,time:()=>T,counters:t=>counters(t===undefined?T:t),
- state:()=>({t:T,counters:counters(T),closures:drawn.closures.slice(),frames:drawn.frames.slice(),tiles:drawn.tiles.slice(),landmarks:drawn.landmarks}),
+ state:()=>({t:T,counters:counters(T),closures:drawn.closures.slice(),frames:drawn.frames.slice(),tiles:drawn.tiles.slice(),landmarks:drawn.landmarks,
+  segments:drawn.segments.map(s=>s.slice())}),
  onlineTrack:v=>onlineTrack(v,T),rowOf,meta:M};
 const h=/t=([0-9.]+)/.exec(location.hash);setTime(h?+h[1]:0);
 })();

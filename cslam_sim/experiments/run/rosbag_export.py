@@ -142,7 +142,7 @@ class _Topics:
 def _write_all(writer, store, run_dir: Path, scenario: dict, counts: dict[str, int]) -> None:  # noqa: ANN001
     T = store.types
     topics = _Topics(writer, store, counts)
-    traj = pd.read_csv(run_dir / "trajectories.csv", float_precision="round_trip")
+    traj = pd.read_csv(run_dir / "trajectories.csv")
     header = T["std_msgs/msg/Header"]
     for v, g in traj.groupby("vehicle", sort=False):
         cols = {k: g[c].to_numpy(float) for k, c in (
@@ -190,7 +190,7 @@ def _write_online(topics: _Topics, T, run_dir: Path, stored: list) -> None:  # n
     path = run_dir / "estimates.csv"
     if not path.is_file():
         return
-    est = pd.read_csv(path, float_precision="round_trip")
+    est = pd.read_csv(path)
     t_anchor = {(sm.vehicle, sm.product, int(sm.idx)): float(sm.t_anchor_s) for sm in stored}
     known: dict[str, dict[tuple, tuple]] = {}
     for (t, v), g in est.groupby(["t_s", "vehicle"], sort=True):
@@ -261,7 +261,7 @@ def _write_closures(topics: _Topics, T, run_dir: Path, stored: list) -> None:  #
 
 
 def _write_packets(topics: _Topics, T, run_dir: Path) -> None:  # noqa: ANN001
-    p = pd.read_csv(run_dir / "packets.csv", float_precision="round_trip")
+    p = pd.read_csv(run_dir / "packets.csv")
     P = T[PACKET_TYPE]
     for r in p.itertuples(index=False):
         t = float(r.t_tx_s)

@@ -128,6 +128,25 @@ def test_closures_drawn_are_exactly_the_accepted_rows_up_to_t(protocol_run, page
         assert got == want, t
 
 
+def test_hovering_a_closure_shows_its_row(protocol_run, page):
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+
+    end = page.execute_script("return replay.meta.t_end")
+    segments = [s for s in _set(page, end)["segments"] if s[0] == "closure"]
+    assert segments
+    kind, i, x0, y0, x1, y1 = segments[0]
+    canvas = page.find_element(By.ID, "map")
+    w, h = canvas.size["width"], canvas.size["height"]
+    ActionChains(page).move_to_element_with_offset(canvas, int((x0 + x1) / 2 - w / 2),
+                                                   int((y0 + y1) / 2 - h / 2)).perform()
+    tip = page.find_element(By.ID, "tip")
+    row = page.execute_script(f"return replay.rowOf('closure', {i})")
+    assert tip.is_displayed()
+    text = tip.text
+    assert text.startswith("closure") and f"va           {row['va']}" in text and f"a            {row['a']}" in text
+
+
 def _true_xy(run: Path, vehicle: str) -> tuple[np.ndarray, np.ndarray]:
     rows = [r for r in _rows(run / "trajectories.csv") if r["vehicle"] == vehicle]
     t = np.array([float(r["t_s"]) for r in rows])
