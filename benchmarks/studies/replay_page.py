@@ -30,7 +30,7 @@ def screenshots(page: Path, times: list[float], out: Path, stem: str) -> list[Pa
     from selenium.webdriver.chrome.service import Service
 
     opts = Options()
-    for arg in ("--headless=new", "--no-sandbox", "--disable-gpu", "--window-size=1200,900"):
+    for arg in ("--headless=new", "--no-sandbox", "--disable-gpu", "--window-size=1200,980"):
         opts.add_argument(arg)
     opts.binary_location = shutil.which("chromium") or shutil.which("chromium-browser") or "chromium"
     driver = webdriver.Chrome(service=Service(shutil.which("chromedriver") or "chromedriver"), options=opts)

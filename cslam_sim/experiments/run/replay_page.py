@@ -40,13 +40,14 @@ h3{margin:10px 0 4px;font-size:13px}
 <div id="bar"><button id="play">&#9654; play</button>
 <label>speed <select id="speed"><option>1</option><option>10</option><option selected>60</option><option>120</option><option>300</option><option>600</option></select>&times;</label>
 <input id="slider" type="range" min="0" step="any" value="0"><span id="tlabel" style="width:150px;text-align:right;font-variant-numeric:tabular-nums"></span></div>
-<div id="main"><div><canvas id="map" width="820" height="640"></canvas>
+<div id="main"><div><canvas id="map" width="820" height="600"></canvas>
 <canvas id="strip" width="820" height="120" style="margin-top:6px"></canvas></div>
 <div id="side"><h3>at t</h3><table class="c" id="counters"></table>
 <h3>legend</h3><div class="legend" id="legend"></div>
 <p style="color:#666">Tracks: thin = true, dotted = DR, thick = the server's estimate as it knew it at t.
 Lines between vehicles: frames on the air (faded: ended in the last minute). The strip shows each modem's
-transmissions (upper half, grey) and receptions (lower half, coloured by fate) in a 20-minute window.
+transmissions (upper half, grey) and receptions (lower half, coloured by fate) in a 20-minute window
+(the part after t faded).
 Hover a frame, closure or strip interval for its row.</p></div></div>
 <div id="tip"></div>
 <script type="application/json" id="replay-data">__DATA__</script>
@@ -55,7 +56,7 @@ Hover a frame, closure or strip interval for its row.</p></div></div>
 (function(){
 const D=JSON.parse(document.getElementById('replay-data').textContent);
 const M=D.meta, V=M.vehicles, T0=0, T1=M.t_end;
-const VC=['#1f77b4','#ff7f0e','#2ca02c','#9467bd','#8c564b','#e377c2','#17becf','#bcbd22','#7f7f7f','#d62728'];
+const VC=['#1f77b4','#6a3d9a','#b8860b','#4d4d4d','#0e7c86','#a6761d','#e7298a','#66a61e','#386cb0','#7570b3'];
 const CAUSE={ok:'#2ca02c',loss:'#ff7f0e',out_of_range:'#9467bd',collision:'#d62728',half_duplex:'#e377c2',
  crc:'#8c564b',queue_drop:'#7f7f7f',map_loss:'#17becf',pending:'#bcbd22'};
 const FADE=60, WIN=600, AIR={ok:1,loss:1,out_of_range:1,collision:1,half_duplex:1,crc:1};
@@ -152,6 +153,7 @@ function drawStrip(){sg.clearRect(0,0,strip.width,strip.height);stripBoxes=[];co
    sg.fillStyle='#555';sg.fillRect(x0,y+1,Math.max(1,x1-x0),h/2-3);stripBoxes.push([i,x0,y,x1,y+h/2])}
   if(rd>=0&&F.t_end[i]>=t0){const x0=SX(F.t_end[i]-F.air[i]),x1=SX(F.t_end[i]),y=4+rd*h+h/2-1;
    sg.fillStyle=CAUSE[F.cause[i]];sg.fillRect(x0,y,Math.max(1,x1-x0),h/2-3);stripBoxes.push([i,x0,y,x1,y+h/2])}}
+ sg.fillStyle='rgba(255,255,255,0.6)';sg.fillRect(SX(T),0,L+W-SX(T),strip.height-12); // what is still to come
  sg.strokeStyle='#000';sg.beginPath();sg.moveTo(SX(T),0);sg.lineTo(SX(T),strip.height-12);sg.stroke();
  sg.fillStyle='#444';sg.fillText((T-WIN).toFixed(0)+' s',L,strip.height-2);sg.fillText((T+WIN).toFixed(0)+' s',L+W-40,strip.height-2)}
 const fmt=(x,d)=>x===null||x===undefined?'n/a':x.toFixed(d);
@@ -186,7 +188,7 @@ function tick(ts){if(!playing)return;if(last!==null){const sp=+document.getEleme
  if(T>=T1){playing=false;btn.innerHTML='&#9654; play'}}last=ts;requestAnimationFrame(tick)}
 btn.addEventListener('click',()=>{playing=!playing;btn.innerHTML=playing?'&#10074;&#10074; pause':'&#9654; play';last=null;if(playing){if(T>=T1)T=0;requestAnimationFrame(tick)}});
 document.getElementById('sub').textContent=' seed '+M.seed+' · codec '+M.codec+' · channel '+M.channel+' · '+V.length+' vehicles · server '+M.server;
-const leg=[['true track','#444',[]],['DR track','#444',[2,3]],['online estimate','#444',[]]].map(x=>'<div><span class="sw" style="background:'+x[1]+'"></span>'+x[0]+'</div>').join('')+
+const leg=[['true track','1px solid'],['DR track','2px dotted'],['online estimate','4px solid']].map(x=>'<div><span class="sw" style="height:0;border-top:'+x[1]+' #444"></span>'+x[0]+'</div>').join('')+
  V.map(v=>'<div><span class="sw" style="background:'+vcol(v)+'"></span>'+v+'</div>').join('')+
  Object.entries(CAUSE).map(([k,c])=>'<div><span class="sw" style="background:'+c+'"></span>frame: '+k+'</div>').join('')+
  '<div><span class="sw" style="background:#08306b"></span>closure: true</div><div><span class="sw" style="background:#d73027"></span>closure: false</div><div>dashed closure: rejected by GNC</div>';

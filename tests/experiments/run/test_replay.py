@@ -217,3 +217,21 @@ def test_default_run_page_is_at_most_5_mb(tmp_path):
     metrics = json.loads((tmp_path / "d" / "metrics.json").read_text())
     assert size <= 5e6
     assert metrics["timing"]["stages_s"]["replay"] <= 0.1 * metrics["timing"]["wall_time_s"]
+
+
+def test_caps_thin_what_grows_with_the_mission_and_keep_its_end(protocol_run, monkeypatch):
+    """With tiny caps the page's data shrink — tracks to the cap, estimate rows to fewer
+    optimisations — while each anchor's last estimate and the counters' end stay exact."""
+    from cslam_sim.experiments.run import replay
+
+    full = replay.replay_data(protocol_run)
+    monkeypatch.setattr(replay, "TRACK_POINTS", 50)
+    monkeypatch.setattr(replay, "ESTIMATE_ROWS_MAX", 10)
+    monkeypatch.setattr(replay, "ATE_MAX_STEPS", 100)
+    thin = replay.replay_data(protocol_run)
+    assert all(len(tr["t"]) <= 50 for tr in thin["tracks"].values())
+    assert all(tr["t"][-1] == full["tracks"][v]["t"][-1] for v, tr in thin["tracks"].items())
+    assert sum(map(len, thin["estimates"].values())) < sum(map(len, full["estimates"].values()))
+    assert {k: v[-1][1:] for k, v in thin["estimates"].items()} == {k: v[-1][1:] for k, v in full["estimates"].items()}
+    for v, a in thin["ate"].items():
+        assert len(a["t"]) <= 100 and a["sq_est"][-1] == full["ate"][v]["sq_est"][-1]
