@@ -23,8 +23,9 @@ from cslam_sim.cli import main as cli
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def screenshots(page: Path, times: list[float], out: Path, stem: str) -> list[Path]:
-    """PNG screenshots of ``page`` at ``times`` with the system's headless Chromium."""
+def screenshots(page: Path, times: list[float | None], out: Path, stem: str) -> list[Path]:
+    """PNG screenshots of ``page`` at ``times`` (``None``: the slider's end) with the
+    system's headless Chromium."""
     from selenium import webdriver
     from selenium.webdriver.chrome.options import Options
     from selenium.webdriver.chrome.service import Service
@@ -38,13 +39,24 @@ def screenshots(page: Path, times: list[float], out: Path, stem: str) -> list[Pa
     try:
         driver.get(page.resolve().as_uri())
         for t in times:
+            t = driver.execute_script("return replay.meta.t_end") if t is None else t
             driver.execute_script(f"replay.setTime({t})")
             path = out / f"{stem}_t{int(t)}.png"
             driver.save_screenshot(str(path))
+            _shrink_png(path)
             paths.append(path)
     finally:
         driver.quit()
     return paths
+
+
+def _shrink_png(path: Path) -> None:
+    """Re-save a screenshot with a 256-colour palette (a fifth of the bytes, legend colours kept)."""
+    from PIL import Image
+
+    with Image.open(path) as im:
+        small = im.convert("RGB").quantize(colors=256, method=Image.Quantize.MAXCOVERAGE)
+    small.save(path, optimize=True)
 
 
 def measure(run: Path, bag_dir: Path) -> dict:
@@ -78,8 +90,7 @@ def main() -> int:
                             "--quiet", *extra]) == 0
                 rows.append((seed, channel, run, measure(run, tmp_path)))
                 if len(rows) == 1:
-                    end = json.loads((run / "metrics.json").read_text())["sim_time_s"]
-                    shots = screenshots(run / "replay.html", [1500.0, 3000.0, end], args.out, f"default_s{seed}")
+                    shots = screenshots(run / "replay.html", [1500.0, 3000.0, None], args.out, f"default_s{seed}")
     lines = ["# The replay page and the ROS 2 bag of the default run", "",
              "Made by `python benchmarks/studies/replay_page.py " + " ".join(
                  ["--seeds", *map(str, args.seeds)] + (["--ideal"] if args.ideal else [])) + "` "

@@ -45,7 +45,7 @@ def test_a_run_piped_to_a_file_logs_stages_not_bar_refreshes(tmp_path):
 
     (tmp_path / "s.yaml").write_text(yaml.safe_dump(TINY))
     res = subprocess.run([sys.executable, "-m", "cslam_sim.cli", "run", str(tmp_path / "s.yaml"), "--out",
-                          str(tmp_path / "run"), "--no-figures"], capture_output=True, text=True, timeout=300)
+                          str(tmp_path / "run"), "--no-figures"], capture_output=True, text=True, timeout=300, check=False)
     assert res.returncode == 0, res.stderr
     assert "\r" not in res.stderr and "%|" not in res.stderr
     lines = res.stderr.splitlines()

@@ -25,7 +25,6 @@ import base64
 import json
 import math
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -229,7 +228,7 @@ def _anchors_and_tiles(run_dir: Path, scenario: dict, messages: pd.DataFrame) ->
     server = scenario.get("server", {}).get("vehicle")
     got = messages[messages["delivered"].astype(bool) & (messages["dst"] == server)]
     t_got = {(r.src, str(r.product), int(r.index)): float(r.t_delivered_s)
-             for r in got.itertuples() if isinstance(r.product, str) and r.index == r.index}
+             for r in got.itertuples() if isinstance(r.product, str) and pd.notna(r.index)}
     span_s = float(scenario.get("submaps", {}).get("pings", 300)) / 2.0
     anchors, tiles = [], []
     grids = [sm for sm in rows if sm.grid is not None and sm.has_depth_grid]
@@ -298,20 +297,20 @@ def _frames(packets: pd.DataFrame, scenario: dict) -> dict:
     t_end = np.where(on_air, t_end, t_tx)
     return {"t_tx": _r(t_tx, 3), "t_end": _r(t_end, 3), "air": _r(np.where(on_air, air, 0.0), 3),
             "src": p["src"].tolist(), "dst": p["dst"].tolist(), "msg_id": [int(v) for v in p["msg_id"]],
-            "frame_idx": [None if v != v else int(v) for v in p["frame_idx"]], "kind": p["kind"].tolist(),
+            "frame_idx": [None if pd.isna(v) else int(v) for v in p["frame_idx"]], "kind": p["kind"].tolist(),
             "bytes": [int(v) for v in p["bytes"]], "range": _r(p["range_m"].to_numpy(float), 1),
             "cause": p["cause"].tolist(),
             "product": [v if isinstance(v, str) else None for v in p["product"]],
-            "index": [None if v != v else int(v) for v in p["index"]]}
+            "index": [None if pd.isna(v) else int(v) for v in p["index"]]}
 
 
 def _closures(lc: pd.DataFrame) -> list:
     acc = lc[lc["accepted"].astype(bool)].sort_values("t_s", kind="stable")
     out = []
     for r in acc.itertuples(index=False):
-        w = r.gnc_weight if r.gnc_weight == r.gnc_weight else None
+        w = r.gnc_weight if pd.notna(r.gnc_weight) else None
         out.append({"t": float(r.t_s), "va": r.vehicle_a, "a": int(r.submap_a), "vb": r.vehicle_b,
-                    "b": int(r.submap_b), "kind": r.kind, "score": None if r.score != r.score else round(r.score, 4),
+                    "b": int(r.submap_b), "kind": r.kind, "score": None if pd.isna(r.score) else round(r.score, 4),
                     "true_inlier": bool(r.true_inlier), "gnc_weight": w,
                     "dx": round(float(r.dx_m), 2), "dy": round(float(r.dy_m), 2),
                     "true_dx": round(float(r.true_dx_m), 2), "true_dy": round(float(r.true_dy_m), 2)})
@@ -322,7 +321,7 @@ def _landmarks(lm: pd.DataFrame | None) -> list:
     if lm is None or lm.empty:
         return []
     return [{"t": float(r.t_s), "vehicle": r.vehicle, "id": r.landmark_id, "x": round(float(r.x_est_m), 2),
-             "y": round(float(r.y_est_m), 2), "true": isinstance(r.object_id, str) or r.object_id == r.object_id}
+             "y": round(float(r.y_est_m), 2), "true": isinstance(r.object_id, str) or pd.notna(r.object_id)}
             for r in lm.itertuples(index=False)]
 
 
@@ -369,7 +368,7 @@ def replay_data(run_dir: str | Path, metrics: dict | None = None, scenario: dict
         "tracks": tracks, "ate": ate, "anchors": anchors, "estimates": _estimates(est), "tiles": tiles,
         "frames": _frames(packets, scenario),
         "messages": {"t_offered": [float(v) for v in messages["t_offered_s"]],
-                     "t_delivered": [None if v != v else float(v) for v in messages["t_delivered_s"]],
+                     "t_delivered": [None if pd.isna(v) else float(v) for v in messages["t_delivered_s"]],
                      "bytes": [int(v) for v in messages["payload_bytes"]]},
         "closures": _closures(lc), "landmarks": _landmarks(lm),
     }

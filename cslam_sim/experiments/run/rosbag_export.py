@@ -71,12 +71,12 @@ TOPICS = (
 
 
 def _stamp(types, t_s: float):  # noqa: ANN001, ANN202 - rosbags' generated classes
-    ns = int(round(float(t_s) * 1e9))
+    ns = round(float(t_s) * 1e9)
     return types["builtin_interfaces/msg/Time"](sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
 
 
 def _ns(t_s: float) -> int:
-    return int(round(float(t_s) * 1e9))
+    return round(float(t_s) * 1e9)
 
 
 def _typestore():  # noqa: ANN202
@@ -243,7 +243,7 @@ def _write_closures(topics: _Topics, T, run_dir: Path, stored: list) -> None:  #
         a, b = anchor.get((r.vehicle_a, int(r.submap_a))), anchor.get((r.vehicle_b, int(r.submap_b)))
         pts = [] if a is None or b is None else [T["geometry_msgs/msg/Point"](x=float(p[0]), y=float(p[1]), z=0.0)
                                                  for p in (a, b)]
-        rejected = r.gnc_weight == r.gnc_weight and r.gnc_weight < 0.5
+        rejected = pd.notna(r.gnc_weight) and r.gnc_weight < 0.5
         color = T["std_msgs/msg/ColorRGBA"](r=0.0 if r.true_inlier else 0.85, g=0.2, b=0.6 if r.true_inlier else 0.15,
                                             a=0.4 if rejected else 1.0)
         h = T["std_msgs/msg/Header"](stamp=_stamp(T, r.t_s), frame_id="map")
@@ -267,7 +267,7 @@ def _write_packets(topics: _Topics, T, run_dir: Path) -> None:  # noqa: ANN001
         t = float(r.t_tx_s)
         topics.write("/packets", PACKET_TYPE, t, P(
             header=T["std_msgs/msg/Header"](stamp=_stamp(T, t), frame_id="map"), t_tx_s=t,
-            t_rx_s=float(r.t_rx_s) if r.t_rx_s == r.t_rx_s else math.nan, src=str(r.src), dst=str(r.dst),
-            msg_id=int(r.msg_id), frame_idx=int(r.frame_idx) if r.frame_idx == r.frame_idx else -1, kind=str(r.kind),
+            t_rx_s=float(r.t_rx_s) if pd.notna(r.t_rx_s) else math.nan, src=str(r.src), dst=str(r.dst),
+            msg_id=int(r.msg_id), frame_idx=int(r.frame_idx) if pd.notna(r.frame_idx) else -1, kind=str(r.kind),
             bytes=int(r.bytes), range_m=float(r.range_m), delivered=bool(r.delivered), cause=str(r.cause),
-            product=r.product if isinstance(r.product, str) else "", index=int(r.index) if r.index == r.index else -1))
+            product=r.product if isinstance(r.product, str) else "", index=int(r.index) if pd.notna(r.index) else -1))

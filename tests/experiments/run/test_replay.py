@@ -135,7 +135,7 @@ def test_hovering_a_closure_shows_its_row(protocol_run, page):
     end = page.execute_script("return replay.meta.t_end")
     segments = [s for s in _set(page, end)["segments"] if s[0] == "closure"]
     assert segments
-    kind, i, x0, y0, x1, y1 = segments[0]
+    _kind, i, x0, y0, x1, y1 = segments[0]
     canvas = page.find_element(By.ID, "map")
     w, h = canvas.size["width"], canvas.size["height"]
     ActionChains(page).move_to_element_with_offset(canvas, int((x0 + x1) / 2 - w / 2),
