@@ -76,7 +76,8 @@ def read_run_scenario(run_dir: Path) -> dict:
 
 # -- messages from packets.csv --------------------------------------------------------
 
-def message_events(packets: pd.DataFrame, scenario: dict) -> pd.DataFrame:
+def message_events(packets: pd.DataFrame, scenario: dict,
+                   payload_sizes: dict[tuple[str, str, int], int] | None = None) -> pd.DataFrame:
     """One row per message and intended receiver (``src, dst, msg_id, product, index,
     t_offered_s, delivered, t_delivered_s, payload_bytes``) rebuilt from ``packets.csv``.
 
@@ -84,7 +85,10 @@ def message_events(packets: pd.DataFrame, scenario: dict) -> pd.DataFrame:
     drop, or its ``map_loss`` / ``pending`` row); it is delivered when every fragment it
     needs has an ``ok`` row at the receiver (all of them; with ``link.mode: erasure`` any
     ``k`` of them), at the latest of those fragments' first receptions. Its payload is
-    the frames' bytes less the modem and link headers (the ``bytes`` of a message row)."""
+    the frames' bytes less the modem and link headers (the ``bytes`` of a message row);
+    erasure coding pads the last data fragment, so there a product message's size comes
+    from ``payload_sizes`` (``(sender, product, index) -> bytes``: the navigation header
+    plus the payload the store keeps)."""
     comms = scenario.get("comms", {})
     link = comms.get("link", {})
     modem = comms.get("modem", {})
@@ -121,7 +125,9 @@ def message_events(packets: pd.DataFrame, scenario: dict) -> pd.DataFrame:
         n = len(body)
         if erasure:
             k = _erasure_data_fragments(n, extra)
-            payload = int(body.sort_index().iloc[:k].sum())
+            payload = int(body.sort_index().iloc[:k].sum())  # padded: an upper bound
+            if isinstance(product, str) and pd.notna(index):
+                payload = (payload_sizes or {}).get((src, product, int(index)), payload)
             delivered = len(ok) >= k
             t_del = float(np.sort(ok.to_numpy())[k - 1]) if delivered else math.nan
         else:
@@ -212,19 +218,25 @@ def _png_tile(z: np.ndarray, lo: float, hi: float) -> str:
     return base64.b64encode(buf.tobytes()).decode("ascii") if good else ""
 
 
-def _anchors_and_tiles(run_dir: Path, scenario: dict, messages: pd.DataFrame) -> tuple[list, list]:
-    """The stored products' anchors (DR pose, time, when the server got it) and the
-    bathymetric grids as tiles."""
+def stored_products(run_dir: Path) -> list:
+    """Every row of the run's ``map.sqlite`` (none without one)."""
     path = run_dir / "map.sqlite"
     if not path.is_file():
-        return [], []
+        return []
     from cslam_sim.mapping.store import open_store
 
     store = open_store(path, "r")
     try:
-        rows = [store.get(k) for k in store.keys()]
+        return [store.get(k) for k in store.keys()]
     finally:
         store.close()
+
+
+def _anchors_and_tiles(rows: list, scenario: dict, messages: pd.DataFrame) -> tuple[list, list]:
+    """The stored products' anchors (DR pose, time, when the server got it) and the
+    bathymetric grids as tiles."""
+    if not rows:
+        return [], []
     server = scenario.get("server", {}).get("vehicle")
     got = messages[messages["delivered"].astype(bool) & (messages["dst"] == server)]
     t_got = {(r.src, str(r.product), int(r.index)): float(r.t_delivered_s)
@@ -350,9 +362,15 @@ def replay_data(run_dir: str | Path, metrics: dict | None = None, scenario: dict
     lc = _read_csv(run_dir / "loop_closures.csv")
     est = _read_csv(run_dir / "estimates.csv", required=False)
     lm = _read_csv(run_dir / "landmarks.csv", required=False)
-    messages = message_events(packets, scenario)
+    stored = stored_products(run_dir)
+    from cslam_sim.mapping.products.navheader import NAV_HEADER_BYTES
+
+    # a product message is its navigation header followed by the payload the store keeps
+    sizes = {(sm.vehicle, sm.product, int(sm.idx)): NAV_HEADER_BYTES + len(sm.payload)
+             for sm in stored if sm.payload is not None}
+    messages = message_events(packets, scenario, sizes)
     tracks, ate = _tracks(traj)
-    anchors, tiles = _anchors_and_tiles(run_dir, scenario, messages)
+    anchors, tiles = _anchors_and_tiles(stored, scenario, messages)
     xs = [v for tr in tracks.values() for k in ("true", "dr") for v in tr[k][0] if v is not None]
     ys = [v for tr in tracks.values() for k in ("true", "dr") for v in tr[k][1] if v is not None]
     bounds = [min(xs), min(ys), max(xs), max(ys)] if xs else [0.0, 0.0, 1.0, 1.0]

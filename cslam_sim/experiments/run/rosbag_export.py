@@ -37,7 +37,7 @@ import numpy as np
 import pandas as pd
 
 from cslam_sim.errors import ConfigError
-from cslam_sim.experiments.run.replay import message_events, read_run_scenario
+from cslam_sim.experiments.run.replay import message_events, read_run_scenario, stored_products
 
 PACKET_TYPE = "cslam_sim_msgs/msg/Packet"
 PACKET_MSG = """\
@@ -166,24 +166,11 @@ def _write_all(writer, store, run_dir: Path, scenario: dict, counts: dict[str, i
                         translation=T["geometry_msgs/msg/Vector3"](x=pose.position.x, y=pose.position.y, z=0.0),
                         rotation=pose.orientation)))
             topics.write("/tf", "tf2_msgs/msg/TFMessage", t, T["tf2_msgs/msg/TFMessage"](transforms=tfs))
-    stored = _stored(run_dir)
+    stored = stored_products(run_dir)
     _write_online(topics, T, run_dir, stored)
     _write_server_map(topics, T, run_dir, scenario, stored)
     _write_closures(topics, T, run_dir, stored)
     _write_packets(topics, T, run_dir)
-
-
-def _stored(run_dir: Path) -> list:
-    path = run_dir / "map.sqlite"
-    if not path.is_file():
-        return []
-    from cslam_sim.mapping.store import open_store
-
-    s = open_store(path, "r")
-    try:
-        return [s.get(k) for k in s.keys()]
-    finally:
-        s.close()
 
 
 def _write_online(topics: _Topics, T, run_dir: Path, stored: list) -> None:  # noqa: ANN001

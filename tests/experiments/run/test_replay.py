@@ -235,3 +235,25 @@ def test_caps_thin_what_grows_with_the_mission_and_keep_its_end(protocol_run, mo
     assert {k: v[-1][1:] for k, v in thin["estimates"].items()} == {k: v[-1][1:] for k, v in full["estimates"].items()}
     for v, a in thin["ate"].items():
         assert len(a["t"]) <= 100 and a["sq_est"][-1] == full["ate"][v]["sq_est"][-1]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("override", ["comms.link.mode=arq", "comms.link.mode=erasure", "comms.map_loss=0.3",
+                                      "comms.channel.kind=ideal"])
+def test_message_counters_end_at_metrics_for_every_link_mode(override, tmp_path):
+    """ARQ (acknowledgements, retransmissions), erasure coding (any k of n fragments,
+    padded), map_loss rows and the ideal channel: the counters rebuilt from packets.csv end
+    at metrics.json's."""
+    from cslam_sim.experiments.run.replay import replay_data
+
+    scenario = yaml.safe_load((ROOT / "tests" / "scenarios" / "two_auv_protocol_ido.yaml").read_text())
+    scenario.pop("expect")
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump(scenario))
+    out = tmp_path / "run"
+    assert main(["run", str(tmp_path / "s.yaml"), "--out", str(out), "--quiet", "--no-figures",
+                 "--set", override]) == 0
+    data = replay_data(out)
+    pk = json.loads((out / "metrics.json").read_text())["packets"]
+    got = [(t, b) for t, b in zip(data["messages"]["t_delivered"], data["messages"]["bytes"]) if t is not None]
+    assert len(data["messages"]["t_offered"]) == pk["offered"]
+    assert (len(got), sum(b for _, b in got)) == (pk["delivered"], pk["bytes_delivered"])
