@@ -17,9 +17,10 @@ import shutil
 import signal
 import sys
 from collections.abc import Callable, Iterator
+from pathlib import Path
 
 from cslam_sim import __version__
-from cslam_sim.errors import ConfigError
+from cslam_sim.errors import ConfigError, OutputError
 
 COMMAND_MODULES = ("codecs", "train_bow", "train_pca", "sweep", "report", "export")
 """Subcommands living in ``cslam_sim.commands.<name>`` (each has ``register(subparsers)``)."""
@@ -95,19 +96,21 @@ def _save_progress(enabled: bool, steps: int) -> tuple[Callable[[str], None] | N
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    from cslam_sim.experiments.run.mission import run_scenario
     from cslam_sim.experiments.run.outputs import (
         check_output_folder,
         commit_run_folder,
         prepare_run_folder,
+        run_identity,
         save_run,
         summary_lines,
     )
-    from cslam_sim.experiments.run.mission import run_scenario
     from cslam_sim.scenario import load_scenario
 
     out = check_output_folder(args.out, args.overwrite)
     scenario = load_scenario(args.scenario, args.overrides, seed=args.seed)
     tmp = prepare_run_folder(out, args.overwrite)
+    replaces = run_identity(out)  # the run --overwrite may replace (None: there is none)
     figures = scenario.outputs.figures and not args.no_figures
     finished = False
     try:
@@ -120,17 +123,30 @@ def cmd_run(args: argparse.Namespace) -> int:
                 close()
             with _signals_blocked():
                 finished = True
-                out = commit_run_folder(tmp, out, overwrite=args.overwrite)
+                out = commit_run_folder(tmp, out, overwrite=args.overwrite, replaces=replaces)
     except BaseException as exc:
-        # a refused commit keeps the finished run in TMP (its message names it)
+        # a refused commit keeps the finished run in DIR.kept-<pid> (its message names it)
         if not (finished and isinstance(exc, ConfigError)):
             shutil.rmtree(tmp, ignore_errors=True)
+        if isinstance(exc, OutputError):
+            raise _unsaved(exc, tmp, out) from None
         raise
     if not args.quiet:
         for line in summary_lines(result):
             print(line)
         print(f"outputs in {out}/ (described in docs/outputs.md)")
     return 0
+
+
+def _unsaved(exc: OutputError, tmp: Path, out: Path) -> OutputError:
+    """``exc`` naming the file as the run folder's (not the deleted temporary one's), and
+    saying what became of the run and of ``out``."""
+    where = Path(exc.where)
+    with contextlib.suppress(ValueError):
+        where = where.relative_to(tmp)
+    name = out / where if not where.is_absolute() else where
+    before = f"{out} is as it was" if out.exists() else f"{out} was not created"
+    return OutputError(str(name), f"cannot be written: {exc.message}; this run was not saved and {before}")
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
@@ -201,6 +217,10 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except OutputError as exc:
+        _close_progress_bars()
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         _close_progress_bars()
         print("interrupted", file=sys.stderr)

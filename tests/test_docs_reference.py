@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from cslam_sim.commands.docgen import render_scenario_keys, scenario_sections
-from cslam_sim.experiments.run.outputs import RUN_FILE_PATTERNS
+from cslam_sim.experiments.run.outputs import KEPT_SUFFIX, PARTIAL_SUFFIX, REPLACED_SUFFIX
 
 ROOT = Path(__file__).resolve().parents[1]
 UNFOLLOWABLE = re.compile(r"CONTRACT|ARCHITECTURE\.md|\b[Ii]ssue[ -]\d+|\bissue (?:item|target)|\bthe issue's")
@@ -52,11 +52,10 @@ def test_every_output_file_and_run_json_key_is_documented():
     doc = (ROOT / "docs" / "outputs.md").read_text()
     for name in ("run.json", "metrics.json", "trajectories.csv", "packets.csv", "loop_closures.csv",
                  "map.tif", "trajectories.png", "map.png", "map_error.png", "consistency_hist.png",
-                 ".partial-<pid>", ".replaced-<pid>"):
+                 *(f"{suffix}<pid>" for suffix in (PARTIAL_SUFFIX, REPLACED_SUFFIX, KEPT_SUFFIX))):
         assert f"`{name}" in doc or name in doc, name
     for key in ("status", "version", "scenario_name", "scenario_hash", "seed", "files", "scenario"):
         assert f"| `{key}` |" in doc, key
-    assert RUN_FILE_PATTERNS  # the names --overwrite accepts are the documented ones
 
 
 @pytest.mark.parametrize("metric", [

@@ -8,6 +8,8 @@ figure is computed here from the mission's truth side table.
 
 from __future__ import annotations
 
+import contextlib
+import sqlite3
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -15,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from cslam_sim.codecs.config import codec_label
+from cslam_sim.errors import OutputError, write_failure
 from cslam_sim.core.allocator import keep_freed_memory
 from cslam_sim.experiments.run.closures import (
     loop_closure_metrics,
@@ -49,19 +52,31 @@ def run_scenario(scenario: Scenario, progress: bool = False, store_path: str | P
     wall0 = time.perf_counter()
     keep_freed_memory()  # big freed arrays are reused, not faulted in afresh
     mission = Mission(scenario, reuse_sensing=reuse_sensing)
-    store = SqliteStore(store_path, mode="w") if store_path is not None else None
+    try:
+        store = SqliteStore(store_path, mode="w") if store_path is not None else None
+    except (OSError, sqlite3.Error) as exc:
+        reason = write_failure(exc)
+        if reason is None:
+            raise
+        raise OutputError(str(store_path), reason) from exc
     hooks = {}
 
     def hook_for(owner: str):
         hooks[owner] = false_closure_hook(scenario.server, mission.streams, owner)
         return hooks[owner]
 
-    pipeline = attach_pipeline(mission, closure_hook_for=hook_for, store=store)
     try:
+        pipeline = attach_pipeline(mission, closure_hook_for=hook_for, store=store)
         return _run_and_score(scenario, mission, pipeline, hooks, progress, wall0, score_cache)
+    except (OSError, sqlite3.Error) as exc:
+        reason = write_failure(exc)
+        if reason is None or store_path is None:
+            raise
+        raise OutputError(str(store_path), reason) from exc
     finally:
         if store is not None:
-            store.close()
+            with contextlib.suppress(OSError, sqlite3.Error):  # a full disk: the error above says so
+                store.close()
 
 
 def _run_and_score(scenario: Scenario, mission: Mission, pipeline, hooks: dict, progress: bool,

@@ -37,7 +37,7 @@ import sqlite3
 import struct
 import zlib
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from pathlib import Path
 from typing import Self
 from urllib.parse import quote
@@ -45,7 +45,7 @@ from urllib.parse import quote
 import numpy as np
 
 from cslam_sim.core.grid import Grid
-from cslam_sim.errors import ConfigError
+from cslam_sim.errors import ConfigError, write_failure
 from cslam_sim.mapping.store.base import (
     FORMAT_VERSION,
     GRID_DTYPES,
@@ -211,7 +211,10 @@ class SqliteStore:
             self._rtree = self._has_rtree()
             self._select_sql = _select_submap(self.format_version)
         except sqlite3.DatabaseError as exc:
-            self.close()
+            with suppress(sqlite3.Error):
+                self.close()
+            if self.writable and write_failure(exc) is not None:
+                raise  # a full disk, not a bad file: the caller names what it was writing
             raise ConfigError(str(self.path), f"corrupted or unreadable store ({exc})") from None
         except ConfigError:
             self.close()
@@ -299,9 +302,15 @@ class SqliteStore:
         try:
             yield con
         except BaseException:
-            con.execute("ROLLBACK")
+            with suppress(sqlite3.Error):  # a full disk may have ended the transaction already
+                con.execute("ROLLBACK")
             raise
-        con.execute("COMMIT")
+        try:
+            con.execute("COMMIT")
+        except sqlite3.Error:
+            with suppress(sqlite3.Error):
+                con.execute("ROLLBACK")
+            raise
 
     # -- submaps ---------------------------------------------------------------------------
     def put(self, sm: StoredSubmap) -> None:
