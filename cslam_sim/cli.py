@@ -150,17 +150,12 @@ def _unsaved(exc: OutputError, tmp: Path, out: Path) -> OutputError:
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
+    from cslam_sim.experiments.run.preflight import check_before_mission
     from cslam_sim.scenario import load_scenario
-    from cslam_sim.sim.engine import Mission
 
     scenario = load_scenario(args.scenario, args.overrides, seed=args.seed)
-    # building the mission checks what needs the terrain (plans that leave it, files)
-    mission = Mission(scenario)
-    prior = scenario.server.prior_map
-    for path in [prior] if isinstance(prior, str) else (prior or []):
-        from cslam_sim.mapping.store import open_store
-
-        open_store(path, "r").close()  # exit 2 naming a missing, damaged or foreign file
+    # what run rejects before its mission: the terrain and plans over it, the prior stores
+    mission = check_before_mission(scenario)
     end = mission.end_time_s
     ends = "plans end" if end < scenario.duration_s else "duration_s"
     print(f"{args.scenario}: ok ({len(scenario.vehicles)} vehicles, mission ends at {end:.0f} s ({ends}), "
@@ -209,7 +204,17 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _one_line_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                      line: str | None = None) -> str:
+    """A warning as the command prints it: one line, ``warning: <message>`` (not Python's
+    two lines naming the source file and quoting its code)."""
+    return f"warning: {message}\n"
+
+
 def main(argv: list[str] | None = None) -> int:
+    import warnings
+
+    warnings.formatwarning = _one_line_warning
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

@@ -231,6 +231,36 @@ def config_error_from_validation(exc: ValidationError, data: Any) -> ConfigError
 
 # -- loading ---------------------------------------------------------------------------
 
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, refusing a mapping that holds one key twice (PyYAML keeps the
+    last silently, so a second ``codec:`` block would erase the first unseen)."""
+
+
+def _unique_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, deep: bool = False) -> dict:
+    loader.flatten_mapping(node)
+    seen: dict[object, int] = {}
+    for key_node, _value in node.value:
+        key = loader.construct_object(key_node, deep=True)
+        try:
+            first = seen.get(key)
+        except TypeError:  # an unhashable key: PyYAML's own error names it
+            break
+        if first is not None:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"duplicate key {key!r} (first on line {first + 1})", key_node.start_mark)
+        seen[key] = key_node.start_mark.line
+    return loader.construct_mapping(node, deep=deep)
+
+
+_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _unique_mapping)
+
+
+def load_yaml_text(text: str) -> object:
+    """``yaml.safe_load`` of ``text``, refusing duplicate keys (``yaml.YAMLError`` whose
+    ``problem_mark`` is the second occurrence)."""
+    return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
+
+
 def read_yaml(path: str | Path) -> dict:
     """The mapping of a scenario YAML file; ``ConfigError`` naming the file when it is
     missing, a folder, unreadable, not text, malformed, empty or not a mapping."""
@@ -250,11 +280,14 @@ def read_yaml(path: str | Path) -> dict:
     if "\x00" in text:
         raise ConfigError(str(p), "is not a text (YAML) file")
     try:
-        data = yaml.safe_load(text)
+        data = load_yaml_text(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"{p}:{mark.line + 1}" if mark is not None else str(p)
-        raise ConfigError(where, f"malformed YAML ({getattr(exc, 'problem', None) or exc})") from None
+        problem = str(getattr(exc, "problem", None) or exc)
+        if problem.startswith("duplicate key"):
+            raise ConfigError(where, f"{problem}: a key may appear once in a mapping") from None
+        raise ConfigError(where, f"malformed YAML ({problem})") from None
     if data is None:
         raise ConfigError(str(p), "is empty; a scenario needs at least one key (see docs/scenario.md)")
     if not isinstance(data, dict):

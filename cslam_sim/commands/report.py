@@ -1,9 +1,14 @@
 """``cslam-sim report DIR [--reference VARIANT] [--no-figures]``: ``DIR/report.md`` and
-``DIR/figures/*.png`` from a sweep's ``DIR/runs.csv`` (docs/sweeps.md)."""
+``DIR/figures/*.png`` from a sweep's ``DIR/runs.csv`` (docs/sweeps.md).
+
+Exit 0 with the report of the whole table; 1 with the report of its readable rows when
+some lines could not be read (each named on stderr and in ``report.md``); 2 when there is
+no table to read (missing, empty, not a runs table)."""
 
 from __future__ import annotations
 
 import argparse
+import sys
 
 
 def register(subparsers) -> None:
@@ -18,6 +23,9 @@ def register(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     from cslam_sim.experiments.sweep.report import write_report
 
-    path = write_report(args.dir, reference=args.reference, figures=not args.no_figures)
-    print(f"report -> {path}")
-    return 0
+    problems: list[str] = []
+    path = write_report(args.dir, reference=args.reference, figures=not args.no_figures, problems=problems)
+    for line in problems:
+        print(f"warning: {line}", file=sys.stderr)
+    print(f"report -> {path}" + (f" ({len(problems)} unreadable lines of runs.csv left out)" if problems else ""))
+    return 1 if problems else 0

@@ -63,8 +63,10 @@ def run(args: argparse.Namespace) -> int:
                                       retry_failed=args.retry_failed, score_cache=args.score_cache,
                                       started=started)
     except SweepInterrupted as exc:
-        print(f"interrupted by {exc}: finished runs are kept in {out / 'runs.jsonl'}; "
-              "run the same command again to resume", file=sys.stderr)
+        journal = out / "runs.jsonl"
+        kept = (f"finished runs are kept in {journal}" if journal.is_file() and journal.stat().st_size
+                else "no run had finished")
+        print(f"interrupted by {exc}: {kept}; run the same command again to resume", file=sys.stderr)
         return 128 + exc.signum
     failed = [r for r in records if r.get("status") != "ok"]
     if not args.quiet:

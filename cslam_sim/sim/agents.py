@@ -200,6 +200,9 @@ class CslamPipeline:
         for name, charges in self._charges.items():
             t = np.asarray(self.mission.pings[name].t_s)
             extra = np.zeros(len(t))
+            if len(t) == 0:  # a vehicle without sensors (a server that only listens)
+                out[name] = extra
+                continue
             for t_c, w in charges:
                 k = min(int(np.searchsorted(t, t_c - 1e-9)), len(t) - 1)
                 extra[k] += w

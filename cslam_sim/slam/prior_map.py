@@ -17,6 +17,7 @@ overconfident in them.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -25,6 +26,7 @@ from cslam_sim.core.grid import Grid
 from cslam_sim.errors import ConfigError
 from cslam_sim.mapping.bow import vocabulary_sha256
 from cslam_sim.mapping.store import META_BOW_VOCABULARY, META_TERRAIN, open_store
+from cslam_sim.mapping.store.base import DEPTH_PRODUCT
 
 PRIOR_KEY_CHARS = "0123456789@$%&+=?^~"
 """Graph key characters of prior vehicles (today's vehicles use lower case, their scan-lines
@@ -72,9 +74,66 @@ class PriorMap:
         return list(dict.fromkeys(sm.vehicle for sm in self.submaps))
 
 
-def read_prior_maps(paths: list[str], this_mission: str) -> PriorMap:
-    """Read the stores at ``paths`` (``ConfigError`` naming a bad file, or one that holds
-    ``this_mission`` itself)."""
+def prior_map_paths(prior_map: str | list[str] | None) -> list[str]:
+    """The store paths of ``server.prior_map`` (one path, a list of them, or none)."""
+    if not prior_map:
+        return []
+    return [prior_map] if isinstance(prior_map, str) else list(prior_map)
+
+
+def prior_field(paths: list[str], k: int, single: bool | None = None) -> str:
+    """The scenario field naming the ``k``-th prior store (``server.prior_map`` or
+    ``server.prior_map.<k>``)."""
+    return "server.prior_map" if (single if single is not None else len(paths) == 1) else f"server.prior_map.{k}"
+
+
+def check_prior_maps(paths: list[str], this_mission: str, single: bool | None = None) -> dict[str, str | None]:
+    """Everything about the prior stores that would stop a mission, checked before it
+    starts (``run``, ``validate`` and sweep planning call this one function): each opens
+    as a submap store (``ConfigError`` naming a missing, damaged or foreign file), none
+    holds ``this_mission`` itself, no store is listed twice — by another spelling of its
+    path or as a copy (the same mission in two stores would be loaded twice) — and the
+    prior vehicles fit the graph's key characters. ``single``: the field is one path, not
+    a list (default: guessed from ``len(paths)``). Returns each store's recorded seabed
+    hash (``PriorMap.seabeds``)."""
+    seabeds: dict[str, str | None] = {}
+    seen_files: list[tuple[int, str]] = []
+    owner: dict[str, tuple[int, str]] = {}
+    vehicles: set[tuple[str, str]] = set()
+    for k, path in enumerate(paths):
+        where = prior_field(paths, k, single)
+        for j, earlier in seen_files:
+            if os.path.exists(path) and os.path.samefile(path, earlier):
+                raise ConfigError(where, f"{path} is the same file as {prior_field(paths, j, single)} "
+                                         f"({earlier}): list each prior store once")
+        try:
+            store = open_store(path, "r")
+        except ConfigError as exc:
+            raise ConfigError(where, str(exc)) from None
+        try:
+            seabeds[str(path)] = store.get_meta(META_TERRAIN)
+            for mission in store.missions():
+                if mission == this_mission:
+                    raise ConfigError(where, f"{path}: holds this very mission ({mission!r})")
+                if mission in owner:
+                    j, earlier = owner[mission]
+                    raise ConfigError(where, f"{path} holds mission {mission!r}, which "
+                                             f"{prior_field(paths, j, single)} ({earlier}) holds too: "
+                                             "the same store listed twice (a copy?); list it once")
+                owner[mission] = (k, path)
+                vehicles |= {(mission, key[1]) for key in store.keys(mission, DEPTH_PRODUCT)}
+        finally:
+            store.close()
+        seen_files.append((k, path))
+    if len(vehicles) > len(PRIOR_KEY_CHARS):
+        raise ConfigError("server.prior_map", f"more than {len(PRIOR_KEY_CHARS)} prior vehicles")
+    return seabeds
+
+
+def read_prior_maps(paths: list[str], this_mission: str, single: bool | None = None) -> PriorMap:
+    """Read the stores at ``paths``, after :func:`check_prior_maps` (``ConfigError``
+    naming the field and the file of a store that cannot be a prior map)."""
+    check_prior_maps(paths, this_mission, single)
     vocab = vocabulary_sha256()
     out = PriorMap()
     for path in paths:
@@ -84,8 +143,6 @@ def read_prior_maps(paths: list[str], this_mission: str) -> PriorMap:
             out.seabeds[str(path)] = store.get_meta(META_TERRAIN)
             by_store: dict[tuple, tuple[str, int]] = {}
             for mission in store.missions():
-                if mission == this_mission:
-                    raise ConfigError("server.prior_map", f"{path}: holds this very mission ({mission!r})")
                 anchors = store.anchors(mission)
                 for store_key in store.keys(mission):
                     sm = store.get(store_key)

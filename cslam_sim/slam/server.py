@@ -44,7 +44,7 @@ from cslam_sim.mapping.store import Constraint, MemoryStore, StoredSubmap, Subma
 from cslam_sim.slam.backend import PoseGraph
 from cslam_sim.slam.config import ServerConfig
 from cslam_sim.slam.loop_closure import Attempt, FrontendView, MapEntry, make_frontend
-from cslam_sim.slam.prior_map import PRIOR_KEY_CHARS, PriorMap, read_prior_maps
+from cslam_sim.slam.prior_map import PRIOR_KEY_CHARS, PriorMap, prior_map_paths, read_prior_maps
 from cslam_sim.slam.trajectory import interpolate_trajectory
 from cslam_sim.slam.verify import relative_pose_covariance
 from cslam_sim.world.dr import relative_dr_covariance
@@ -156,8 +156,8 @@ class Server:
         self.prior_seabeds: dict[str, str | None] = {}
         """Seabed hash of each loaded prior map (for the mission's check; unused here)."""
         if cfg.prior_map:
-            paths = [cfg.prior_map] if isinstance(cfg.prior_map, str) else list(cfg.prior_map)
-            prior = read_prior_maps(paths, mission)
+            prior = read_prior_maps(prior_map_paths(cfg.prior_map), mission,
+                                    single=isinstance(cfg.prior_map, str))
             self.prior_seabeds = prior.seabeds
             self._add_prior_map(prior)
 

@@ -22,12 +22,15 @@ Each run's ``run_id`` is :func:`cslam_sim.experiments.run.identity.scenario_hash
 resolved, validated scenario (seed included), the same hash ``run.json`` records: editing a
 sweep file changes the ids of exactly the runs whose scenario it changes, so a resumed
 sweep redoes those and keeps the rest. Two runs of one plan with the same resolved scenario
-are an error (they would be one run).
+are an error (they would be one run). Planning also runs what ``cslam-sim run`` checks
+before its mission (``experiments.run.preflight``), so a run that could not start is an
+error of the plan, not a failed run.
 """
 
 from __future__ import annotations
 
 import itertools
+import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -36,7 +39,9 @@ import yaml
 
 from cslam_sim.errors import ConfigError
 from cslam_sim.experiments.run.identity import scenario_hash
-from cslam_sim.scenario import apply_override, read_yaml, resolve_paths, scenario_from_dict
+from cslam_sim.experiments.run.preflight import check_prior_stores, mission_checks_key
+from cslam_sim.scenario import Scenario, apply_override, read_yaml, resolve_paths, scenario_from_dict
+from cslam_sim.sim.engine import Mission
 
 SWEEP_KEYS = frozenset({"scenario", "seeds", "set", "variants", "grid"})
 """Keys a sweep file may hold."""
@@ -200,6 +205,7 @@ def plan_sweep(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) ->
 
     runs: list[RunSpec] = []
     seen: dict[str, str] = {}
+    checked: set[str] = set()
     for vname, vlist in variants.items():
         vname = str(vname)
         vovs = _override_list(vlist, f"variants.{vname}")
@@ -227,6 +233,7 @@ def plan_sweep(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) ->
                 label = _label(vname, point, seed)
                 try:
                     scenario = scenario_from_dict(seeded)
+                    _check_before_mission(scenario, seeded, checked)
                 except ConfigError as exc:
                     raise ConfigError(f"{label}: {exc.where}", exc.message) from None
                 run_id = scenario_hash(scenario)
@@ -236,6 +243,20 @@ def plan_sweep(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) ->
                 seen[run_id] = label
                 runs.append(RunSpec(run_id, vname, int(seed), point, seeded))
     return runs
+
+
+def _check_before_mission(scenario: Scenario, data: dict, checked: set[str]) -> None:
+    """What ``cslam-sim run`` rejects before its mission (``preflight``), once per distinct
+    input: the mission's checks once per seabed and fleet (``mission_checks_key``), the
+    prior stores once per list of stores and mission."""
+    prior = json.dumps(["prior", scenario.server.prior_map, scenario.name, scenario.seed])
+    if scenario.server.prior_map and prior not in checked:
+        check_prior_stores(scenario)
+        checked.add(prior)
+    key = mission_checks_key(data)
+    if key not in checked:
+        Mission(scenario)
+        checked.add(key)
 
 
 def _base_scenario(value: Any, sweep_path: Path) -> dict:

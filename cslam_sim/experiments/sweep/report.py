@@ -89,18 +89,69 @@ LEAD = ("run_id", "variant", "seed")
 # -- reading ---------------------------------------------------------------------------
 
 def read_runs(path: Path) -> tuple[pd.DataFrame, list[str]]:
-    """``runs.csv`` and its grid axes (the columns between ``seed`` and ``status``)."""
+    """``runs.csv`` and its grid axes (the columns between ``seed`` and ``status``); lines
+    that cannot be read are left out (:func:`read_runs_checked` says which)."""
+    df, axes, _problems = read_runs_checked(path)
+    return df, axes
+
+
+def read_runs_checked(path: Path) -> tuple[pd.DataFrame, list[str], list[str]]:
+    """``runs.csv`` read defensively: the table of its readable rows, its grid axes and one
+    line per row left out (``runs.csv:LINE: what is wrong``). A row is left out when its
+    number of cells differs from the header's, its ``seed`` is not an integer, its
+    ``status`` is neither ``ok`` nor ``failed``, or it is a last line without its line end
+    (cut short by a kill). A missing, empty or headerless file is a ``ConfigError``."""
+    import csv
+    import io
+
     if not path.exists():
         raise ConfigError(str(path), "file not found (run the sweep first)")
     try:
-        df = pd.read_csv(path)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        text = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError:
+        raise ConfigError(str(path), "not a text file, so not a runs table") from None
+    except OSError as exc:
+        raise ConfigError(str(path), f"cannot be read ({exc.strerror or exc})") from None
+    if not text.strip():
+        raise ConfigError(str(path), "is empty: not a sweep's runs table (it needs at least its header)")
+    lines = text.splitlines(keepends=True)
+    try:
+        head = next(csv.reader([lines[0]]))
+    except csv.Error as exc:
+        raise ConfigError(f"{path}:1", f"unreadable header ({exc})") from None
+    if head[:3] != list(LEAD) or "status" not in head:
+        raise ConfigError(str(path), "not a sweep's runs.csv (needs run_id, variant, seed, ..., status)")
+    status_at = head.index("status")
+    good, problems = [lines[0] if lines[0].endswith("\n") else lines[0] + "\n"], []
+    for number, line in enumerate(lines[1:], start=2):
+        if not line.strip():
+            continue
+        where = f"{path}:{number}"
+        if number == len(lines) and not line.endswith(("\n", "\r")):
+            problems.append(f"{where}: the last line has no line end (cut short by a kill?); left out")
+            continue
+        try:
+            cells = next(csv.reader([line]))
+        except csv.Error as exc:
+            problems.append(f"{where}: unreadable CSV ({exc}); left out")
+            continue
+        if len(cells) != len(head):
+            problems.append(f"{where}: {len(cells)} cells where the header has {len(head)}; left out")
+            continue
+        if not cells[2].strip().lstrip("-").isdigit():
+            problems.append(f"{where}: seed {cells[2]!r} is not an integer; left out")
+            continue
+        if cells[status_at] not in ("ok", "failed"):
+            problems.append(f"{where}: status {cells[status_at]!r} is neither ok nor failed; left out")
+            continue
+        good.append(line)
+    try:
+        df = pd.read_csv(io.StringIO("".join(good)))
+    except (pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
         raise ConfigError(str(path), f"not a readable runs table ({exc})") from None
     cols = list(df.columns)
-    if cols[:3] != list(LEAD) or "status" not in cols:
-        raise ConfigError(str(path), "not a sweep's runs.csv (needs run_id, variant, seed, ..., status)")
     axes = cols[3:cols.index("status")]
-    return df, axes
+    return df, axes, problems
 
 
 def add_derived(df: pd.DataFrame) -> pd.DataFrame:
@@ -191,10 +242,15 @@ def _point_label(axes: list[str], point: tuple) -> str:
     return ", ".join(f"{a}={v}" for a, v in zip(axes, point)) if axes else "all runs"
 
 
-def write_report(run_dir: str | Path, reference: str | None = None, figures: bool = True) -> Path:
-    """Write ``report.md`` (and the figures) for the sweep in ``run_dir``; returns its path."""
+def write_report(run_dir: str | Path, reference: str | None = None, figures: bool = True,
+                 problems: list[str] | None = None) -> Path:
+    """Write ``report.md`` (and the figures) for the sweep in ``run_dir``; returns its path.
+    Rows of ``runs.csv`` that cannot be read are left out and named in ``report.md`` and
+    in ``problems`` (when given, it is extended)."""
     run_dir = Path(run_dir)
-    df, axes = read_runs(run_dir / "runs.csv")
+    df, axes, skipped = read_runs_checked(run_dir / "runs.csv")
+    if problems is not None:
+        problems.extend(skipped)
     df = add_derived(df)
     ok = df[df["status"] == "ok"]
     variants = list(df["variant"].drop_duplicates())
@@ -218,6 +274,11 @@ def write_report(run_dir: str | Path, reference: str | None = None, figures: boo
              + (f"Grid: {'; '.join(f'`{a}` = {sorted(df[a].unique().tolist())}' for a in axes)}. "
                 if axes else "No grid axes. ")
              + f"Seeds per cell: {_seeds_per_cell(df, axes)}.", ""]
+    if skipped:
+        lines += [f"Lines of `runs.csv` left out ({len(skipped)}; the report holds the readable rows):", ""]
+        lines += [f"- {p}" for p in skipped] + [""]
+    if df.empty:
+        lines += ["No run in `runs.csv` yet: nothing to report.", ""]
     if n_failed:
         lines += ["Failed runs (not in the statistics; tracebacks in `failed/`):", ""]
         for _, r in df[df["status"] != "ok"].iterrows():
@@ -269,6 +330,8 @@ def write_report(run_dir: str | Path, reference: str | None = None, figures: boo
 
 
 def _seeds_per_cell(df: pd.DataFrame, axes: list[str]) -> str:
+    if df.empty:
+        return "0"
     counts = df.groupby(["variant", *axes], sort=False)["seed"].nunique()
     lo, hi = int(counts.min()), int(counts.max())
     return str(lo) if lo == hi else f"{lo}-{hi}"

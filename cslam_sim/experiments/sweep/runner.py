@@ -19,9 +19,11 @@ tables:
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import json
 import os
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -66,6 +68,40 @@ SUMMARY_METRICS = (
 
 SCORE_CACHE_DIR = "score_cache"
 """Folder of the sweep's shared score cache, under its output folder."""
+
+
+# -- one sweep per folder ---------------------------------------------------------------
+
+LOCK_FILE = "sweep.lock"
+"""Held (``flock``) by the sweep running into the folder; it holds that sweep's pid."""
+
+
+@contextlib.contextmanager
+def sweep_lock(out: Path) -> Iterator[None]:
+    """Keep a second sweep out of ``out`` while this one runs: an exclusive ``flock`` on
+    ``out/sweep.lock`` (released by the kernel if the sweep is killed), which holds the
+    holder's pid. A second sweep gets ``ConfigError`` naming that pid (exit 2)."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        fd = os.open(out / LOCK_FILE, os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError as exc:
+        raise ConfigError(str(out), f"cannot write the sweep folder ({exc.strerror or exc})") from None
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 32, 0).decode("ascii", "replace").strip() or "unknown"
+            raise ConfigError(str(out), f"another sweep (pid {holder}) is running into this folder; "
+                                        "wait for it to finish or choose another --out") from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        try:
+            yield
+        finally:
+            with contextlib.suppress(OSError):
+                os.ftruncate(fd, 0)
+    finally:
+        os.close(fd)
 
 
 # -- the journal -----------------------------------------------------------------------
@@ -331,6 +367,14 @@ def run_sweep(path: str | Path, out: str | Path, overrides: list[str] | tuple[st
     """Plan, execute and tabulate a sweep; returns the plan and the finished records.
     If interrupted, the tables of what finished are written before the interrupt goes on."""
     out = Path(out)
+    with sweep_lock(out):
+        return _run_locked(path, out, overrides, workers, scheduler, progress, retry_failed,
+                           score_cache, started)
+
+
+def _run_locked(path: str | Path, out: Path, overrides: list[str] | tuple[str, ...], workers: int,
+                scheduler: str | None, progress: bool, retry_failed: bool, score_cache: bool,
+                started: list | None) -> tuple[list[RunSpec], list[dict]]:
     runs = plan_sweep(path, overrides)
     records: list[dict] = []
     try:

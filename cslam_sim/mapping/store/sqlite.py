@@ -594,6 +594,18 @@ def _fold_log(path: Path) -> None:
         con.close()
 
 
+def _log_left_behind(path: Path) -> bool:
+    """True when ``path`` is in WAL mode (header bytes 18-19 = 2) with no ``-wal`` beside
+    it: what copying a store without its log, while its writer runs or after a kill, gives."""
+    try:
+        with path.open("rb") as fh:
+            head = fh.read(20)
+    except OSError:
+        return False
+    wal = Path(f"{path}-wal")
+    return head[18:20] == b"\x02\x02" and (not wal.exists() or wal.stat().st_size == 0)
+
+
 def _check_contents(con: sqlite3.Connection, path: Path) -> int:
     """SQLite-level checks: structural integrity, our tables, a readable format version
     (which it returns)."""
@@ -604,6 +616,10 @@ def _check_contents(con: sqlite3.Connection, path: Path) -> int:
     if result != ["ok"]:
         raise ConfigError(str(path), f"corrupted ({'; '.join(map(str, result[:3]))})")
     names = {r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+    if "meta" not in names and _log_left_behind(path):
+        raise ConfigError(str(path), "holds no tables yet: a store in write-ahead-log mode copied "
+                          "without its log, where a running or killed writer keeps its commits; "
+                          f"copy the log with it (as {path.name}-wal), or copy the store once its run has ended")
     if "meta" not in names:
         raise ConfigError(str(path), "not a cslam_sim submap store (no meta table)")
     row = con.execute("SELECT value FROM meta WHERE key = 'format_version'").fetchone()

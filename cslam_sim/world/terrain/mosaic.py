@@ -62,10 +62,14 @@ def resolve_paths(path: str | list[str], base_dir: Path | None = None) -> list[s
         else:
             p = Path(entry).expanduser()
             pattern = str(p if p.is_absolute() else base / p)
-        if globlib.has_magic(pattern):
+        if Path(pattern).is_file():  # a path naming a file is that file, "[" "]" or "*" in it or not
+            found.append(pattern)
+        elif globlib.has_magic(pattern):
             matches = sorted(globlib.glob(pattern))
             if not matches:
-                raise ConfigError("terrain.path", f"glob {entry!r} matches no files")
+                raise ConfigError("terrain.path", f"glob {entry!r} matches no files (a literal "
+                                  "'[', '*' or '?' in a file name is written '[[]', '[*]', '[?]'; "
+                                  "docs/terrain.md)")
             found.extend(matches)
         elif Path(pattern).is_file():
             found.append(pattern)
