@@ -191,6 +191,7 @@ class SqliteStore:
         self.mode = mode
         self.writable = mode != "r"
         self._con: sqlite3.Connection | None = None
+        before = set(side_files(self.path))
         self.format_version = FORMAT_VERSION
         """The file's layout version (1: the bathymetry-only store, read-only)."""
         try:
@@ -218,6 +219,8 @@ class SqliteStore:
             raise ConfigError(str(self.path), f"corrupted or unreadable store ({exc})") from None
         except ConfigError:
             self.close()
+            if mode == "r":
+                _drop_empty_side_files(self.path, before)
             raise
 
     # -- opening and closing ---------------------------------------------------------------
@@ -581,6 +584,9 @@ def _fold_log(path: Path) -> None:
     files. Skipped quietly when the file is not writable or another writer holds it."""
     if not side_files(path) or not os.access(path, os.W_OK) or not os.access(path.parent, os.W_OK):
         return
+    wal, journal = Path(f"{path}-wal"), Path(f"{path}-journal")
+    if not journal.exists() and (not wal.exists() or wal.stat().st_size == 0):
+        return  # an empty log holds nothing to recover (and folding would rewrite the file's mode)
     try:
         con = sqlite3.connect(str(path), isolation_level=None, timeout=0.1)
     except sqlite3.Error:
@@ -592,6 +598,16 @@ def _fold_log(path: Path) -> None:
         pass  # busy (a live writer) or not a database: the checks that follow decide
     finally:
         con.close()
+
+
+def _drop_empty_side_files(path: Path, before: set[Path]) -> None:
+    """Remove the empty ``-wal``/``-shm`` files a refused read-only open left beside
+    ``path`` (SQLite makes them to read a write-ahead-log file; they were not there)."""
+    for p in side_files(path):
+        if p not in before:
+            with suppress(OSError):
+                if not p.name.endswith("-wal") or p.stat().st_size == 0:
+                    p.unlink()
 
 
 def _log_left_behind(path: Path) -> bool:
