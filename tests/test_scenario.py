@@ -117,3 +117,20 @@ def test_cli_schema_is_json_schema():
 def test_shipped_scenarios_validate(name):
     sc = load_scenario(ROOT / "scenarios" / name)
     assert sc.name == Path(name).stem
+
+
+@pytest.mark.parametrize("text, key, line, first", [
+    ("name: a\nseed: 1\nname: b\n", "name", 3, 1),
+    ("name: a\ncodec:\n  kind: png\n  step_m: 0.1\n  step_m: 0.2\n", "step_m", 5, 4),
+    ("vehicles:\n  - name: x\n    speed_mps: 1\n    speed_mps: 2\n", "speed_mps", 4, 3),
+])
+def test_a_duplicate_yaml_key_is_refused_naming_it_and_its_lines(tmp_path, text, key, line, first):
+    """PyYAML keeps the last of two equal keys silently; a scenario file refuses them."""
+    from cslam_sim.scenario import read_yaml
+
+    f = tmp_path / "dup.yaml"
+    f.write_text(text)
+    with pytest.raises(ConfigError) as err:
+        read_yaml(f)
+    assert err.value.where == f"{f}:{line}"
+    assert err.value.message.startswith(f"duplicate key {key!r} (first on line {first})")

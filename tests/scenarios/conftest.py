@@ -3,6 +3,7 @@ it, and a plan that leaves the seabed."""
 
 from pathlib import Path
 
+import pytest
 import yaml
 
 TINY = {
@@ -18,7 +19,30 @@ TINY = {
 """One AUV for five simulated minutes over an 800 m seabed: about a second per run."""
 
 OFF_MAP = "vehicles.0.plan.origin=[5000, 5000]"
-"""Valid as a scenario, but its plan leaves the terrain: the run raises when it starts."""
+"""Valid as a scenario, but its plan leaves the terrain: refused before the mission (by
+``run``, ``validate`` and sweep planning alike)."""
+
+BROKEN = "name=broken"
+"""A variant whose mission fails while it runs, under the ``broken_missions`` fixture."""
+
+FAULT = "simulated fault in the mission"
+"""The error a ``broken`` mission raises."""
+
+
+@pytest.fixture
+def broken_missions(monkeypatch):
+    """Missions of scenarios named ``broken`` raise ``RuntimeError(FAULT)`` once started
+    (in this process: sweeps on one worker): a failure no check before the mission sees."""
+    from cslam_sim.experiments.run import mission
+
+    real = mission.run_scenario
+
+    def run_scenario(scenario, *args, **kwargs):
+        if scenario.name == "broken":
+            raise RuntimeError(FAULT)
+        return real(scenario, *args, **kwargs)
+
+    monkeypatch.setattr(mission, "run_scenario", run_scenario)
 
 
 def tiny_sweep(tmp_path: Path, seeds: list[int], variants: dict | None = None) -> Path:

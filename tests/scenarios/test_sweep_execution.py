@@ -20,7 +20,7 @@ from cslam_sim.cli import main
 from cslam_sim.experiments.sweep.executors import WORKER_NAME, early_workers
 from cslam_sim.experiments.sweep.runner import execute, load_journal, run_sweep, untimed_rows
 from cslam_sim.experiments.sweep.plan import plan_sweep
-from tests.scenarios.conftest import OFF_MAP, TINY, tiny_sweep
+from tests.scenarios.conftest import BROKEN, FAULT, OFF_MAP, TINY, tiny_sweep
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -61,10 +61,10 @@ def _env() -> dict:
     return {**os.environ, "PYTHONPATH": str(ROOT)}
 
 
-def test_failing_variant_is_recorded_and_the_others_complete(tmp_path, capsys):
+def test_failing_variant_is_recorded_and_the_others_complete(tmp_path, capsys, broken_missions):
     """A run that raises is recorded as failed (one-line error, traceback file) and the
     sweep goes on; the exit status is 1; a rerun skips it unless --retry-failed."""
-    sweep = tiny_sweep(tmp_path, [1, 2], {"ok": [], "broken": [OFF_MAP]})
+    sweep = tiny_sweep(tmp_path, [1, 2], {"ok": [], "broken": [BROKEN]})
     out = tmp_path / "out"
     assert main(["sweep", str(sweep), "--out", str(out), "--quiet"]) == 1
     assert "2 of 4 runs failed" in capsys.readouterr().err
@@ -72,7 +72,7 @@ def test_failing_variant_is_recorded_and_the_others_complete(tmp_path, capsys):
     assert sorted(r["status"] for r in recs.values()) == ["failed", "failed", "ok", "ok"]
     bad = [r for r in recs.values() if r["status"] == "failed"]
     for r in bad:
-        assert "leaves the terrain" in r["error"] and "\n" not in r["error"]
+        assert FAULT in r["error"] and "\n" not in r["error"]
         assert r["metrics"] is None
         assert "Traceback" in (out / r["traceback"]).read_text()
     df = pd.read_csv(out / "runs.csv")
@@ -246,15 +246,26 @@ def test_bad_scheduler_and_workers_are_config_errors(tmp_path, capsys):
         execute(plan_sweep(sweep), tmp_path / "o", workers=0, progress=False)
 
 
-def test_a_folder_with_only_runs_csv_resumes_from_it(tmp_path):
+def test_planning_refuses_a_run_that_could_not_start(tmp_path, capsys):
+    """A variant whose plan leaves the terrain is refused when the sweep is planned, as
+    ``run`` and ``validate`` refuse it: exit 2 naming the run and the field, nothing run."""
+    sweep = tiny_sweep(tmp_path, [1, 2], {"ok": [], "off": [OFF_MAP]})
+    out = tmp_path / "out"
+    assert main(["sweep", str(sweep), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: run (off, seed 1): vehicles.0")
+    assert not (out / "runs.jsonl").exists()
+
+
+def test_a_folder_with_only_runs_csv_resumes_from_it(tmp_path, broken_missions):
     """A reference result ships runs.csv without its journal: running a larger sweep into
     the folder keeps those rows (byte for byte) and runs only the new runs."""
     out = tmp_path / "out"
-    small = tiny_sweep(tmp_path, [1, 2], {"ok": [], "broken": [OFF_MAP]})
+    small = tiny_sweep(tmp_path, [1, 2], {"ok": [], "broken": [BROKEN]})
     run_sweep(small, out, progress=False)
     before = (out / "runs.csv").read_text().splitlines()
     (out / "runs.jsonl").unlink()
-    big = tiny_sweep(tmp_path, [1, 2, 3], {"ok": [], "broken": [OFF_MAP]})
+    big = tiny_sweep(tmp_path, [1, 2, 3], {"ok": [], "broken": [BROKEN]})
     runs, records = run_sweep(big, out, progress=False)
     assert len(records) == 6
     fresh = [r for r in records if not r.get("from_table")]
