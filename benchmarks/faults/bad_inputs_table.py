@@ -14,18 +14,9 @@ from pathlib import Path
 
 import yaml
 
+from cslam_sim.testing.edge_cases import SMALL, bad_input_commands
+
 ROOT = Path(__file__).resolve().parents[2]
-SMALL = {
-    "name": "small", "seed": 3, "duration_s": 1500,
-    "terrain": {"kind": "fractal", "extent_m": [1600, 1600], "mean_depth_m": 120, "relief_m": 60},
-    "vehicles": [
-        {"name": "a", "plan": {"kind": "lawnmower", "origin": [250, 300], "leg_length_m": 1000,
-                               "spacing_m": 180, "legs": 4}, "altitude_m": 60},
-        {"name": "b", "plan": {"kind": "lawnmower", "origin": [350, 1350], "heading_deg": -90,
-                               "leg_length_m": 1000, "spacing_m": 180, "legs": 4}, "altitude_m": 60},
-    ],
-    "submaps": {"pings": 150, "resolution_m": 5, "min_final_pings": 100},
-}
 
 
 def main() -> int:
@@ -34,34 +25,10 @@ def main() -> int:
     args = ap.parse_args()
     with tempfile.TemporaryDirectory(prefix="cslam-bad-") as tmp:
         t = Path(tmp)
-        s = t / "s.yaml"
-        s.write_text(yaml.safe_dump(SMALL))
-        (t / "empty.yaml").write_text("")
-        (t / "binary.yaml").write_bytes(Path(sys.executable).resolve().read_bytes()[:4096])
-        (t / "afolder").mkdir()
-        (t / "afile").write_text("x")
-        done = t / "done"
-        done.mkdir()
-        (done / "run.json").write_text("{}")
-        sweep = ROOT / "benchmarks" / "cslam" / "ideal.sweep.yaml"
-        cases = [
-            ("`vehicles.0.start_time_s=1e6`", ["run", s, "--out", t / "o", "--set", "vehicles.0.start_time_s=1e6"]),
-            ("`submaps.resolution_m=1000`", ["run", s, "--out", t / "o", "--set", "submaps.resolution_m=1000"]),
-            ("`submaps.resolution_m=0.01`", ["run", s, "--out", t / "o", "--set", "submaps.resolution_m=0.01"]),
-            ("`duration_s=inf`", ["run", s, "--out", t / "o", "--set", "duration_s=inf"]),
-            ("`duration_s=.nan`", ["validate", s, "--set", "duration_s=.nan"]),
-            ("a binary file as the scenario", ["run", t / "binary.yaml", "--out", t / "o"]),
-            ("a folder as the scenario", ["run", t / "afolder", "--out", t / "o"]),
-            ("an empty scenario file", ["run", t / "empty.yaml", "--out", t / "o"]),
-            ("`run --out \"\"`", ["run", s, "--out", ""]),
-            ("`run --out` an existing run", ["run", s, "--out", done]),
-            ("`run --out` an existing file", ["run", s, "--out", t / "afile"]),
-            ("`sweep --out` an existing file", ["sweep", sweep, "--out", t / "afile", "--dry-run"]),
-            ("`codecs --submaps 0`", ["codecs", "--submaps", "0", "--out", t / "c"]),
-        ]
+        cases = bad_input_commands(t, ROOT / "benchmarks" / "papers" / "cslam" / "ideal.sweep.yaml")
         rows, ok_all = [], True
         for name, cmd in cases:
-            res = subprocess.run([sys.executable, "-m", "cslam_sim", *map(str, cmd)], capture_output=True,
+            res = subprocess.run([sys.executable, "-m", "cslam_sim", *cmd], capture_output=True,
                                  text=True, cwd=ROOT, timeout=600, check=False)
             lines = res.stderr.strip().splitlines()
             ok = res.returncode == 2 and len(lines) == 1 and "Traceback" not in res.stderr

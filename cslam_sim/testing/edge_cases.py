@@ -199,3 +199,50 @@ EDGE_CASES: tuple[EdgeCase, ...] = (
     EdgeCase("a plan off the terrain", _with(_plan_off_terrain), 2, "vehicles.0"),
 )
 """The edge scenarios, each judged alike by ``validate`` and ``run``."""
+
+
+SMALL = {
+    "name": "small", "seed": 3, "duration_s": 1500,
+    "terrain": {"kind": "fractal", "extent_m": [1600, 1600], "mean_depth_m": 120, "relief_m": 60},
+    "vehicles": [
+        {"name": "a", "plan": {"kind": "lawnmower", "origin": [250, 300], "leg_length_m": 1000,
+                               "spacing_m": 180, "legs": 4}, "altitude_m": 60},
+        {"name": "b", "plan": {"kind": "lawnmower", "origin": [350, 1350], "heading_deg": -90,
+                               "leg_length_m": 1000, "spacing_m": 180, "legs": 4}, "altitude_m": 60},
+    ],
+    "submaps": {"pings": 150, "resolution_m": 5, "min_final_pings": 100},
+}
+"""Two AUVs, 25 minutes: the scenario of the command-line bad-input cases."""
+
+
+def bad_input_commands(folder: Path, sweep_file: Path) -> list[tuple[str, list[str]]]:
+    """The command-line bad-input cases (each must exit 2 with one line): ``(name,
+    arguments after cslam-sim)``, their files made in ``folder``."""
+    import sys
+
+    t = folder
+    s = write_scenario(t, SMALL, "s.yaml")
+    (t / "empty.yaml").write_text("")
+    (t / "binary.yaml").write_bytes(Path(sys.executable).resolve().read_bytes()[:4096])
+    (t / "afolder").mkdir(exist_ok=True)
+    (t / "afile").write_text("x")
+    done = t / "done"
+    done.mkdir(exist_ok=True)
+    (done / "run.json").write_text("{}")
+    o = str(t / "o")
+    cases = [
+        ("`vehicles.0.start_time_s=1e6`", ["run", s, "--out", o, "--set", "vehicles.0.start_time_s=1e6"]),
+        ("`submaps.resolution_m=1000`", ["run", s, "--out", o, "--set", "submaps.resolution_m=1000"]),
+        ("`submaps.resolution_m=0.01`", ["run", s, "--out", o, "--set", "submaps.resolution_m=0.01"]),
+        ("`duration_s=inf`", ["run", s, "--out", o, "--set", "duration_s=inf"]),
+        ("`duration_s=.nan`", ["validate", s, "--set", "duration_s=.nan"]),
+        ("a binary file as the scenario", ["run", t / "binary.yaml", "--out", o]),
+        ("a folder as the scenario", ["run", t / "afolder", "--out", o]),
+        ("an empty scenario file", ["run", t / "empty.yaml", "--out", o]),
+        ("`run --out \"\"`", ["run", s, "--out", ""]),
+        ("`run --out` an existing run", ["run", s, "--out", done]),
+        ("`run --out` an existing file", ["run", s, "--out", t / "afile"]),
+        ("`sweep --out` an existing file", ["sweep", sweep_file, "--out", t / "afile", "--dry-run"]),
+        ("`codecs --submaps 0`", ["codecs", "--submaps", "0", "--out", t / "c"]),
+    ]
+    return [(name, [str(a) for a in args]) for name, args in cases]

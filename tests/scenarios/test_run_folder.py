@@ -207,3 +207,36 @@ def test_sigkill_at_random_moments_leaves_nothing_or_a_complete_run(tmp_path, sh
     res = run_cli(short_file, out, "--quiet", "--overwrite")
     assert res.returncode == 0, res.stderr
     assert is_complete_run(out) and siblings(out) == []
+
+
+def test_two_runs_racing_for_one_out_both_survive(tmp_path):
+    """Two runs started at once into one --out (a tiny mission, so they finish together):
+    one is in place, the other is complete where its message says; nothing else is left."""
+    from cslam_sim.testing.edge_cases import tiny_scenario, write_scenario
+    from cslam_sim.testing.run_races import race_pair
+
+    scenario = write_scenario(tmp_path, tiny_scenario())
+    (tmp_path / "out").mkdir()
+    outcome = race_pair(scenario, tmp_path / "out" / "run", cwd=ROOT)
+    assert outcome.kind in ("in place + kept", "in place + refused"), outcome
+    assert outcome.leftovers == []
+
+
+@pytest.mark.slow
+def test_fifty_racing_pairs_lose_no_finished_run(tmp_path):
+    """The target: 50 pairs of runs started at the same moment into one --out; every
+    finished run in place or kept under the name its message gives (the benchmark
+    benchmarks/faults/field_cases.py writes the same counts to results/outputs/)."""
+    from collections import Counter
+
+    from cslam_sim.testing.edge_cases import tiny_scenario, write_scenario
+    from cslam_sim.testing.run_races import race_pair
+
+    scenario = write_scenario(tmp_path, tiny_scenario())
+    kinds: Counter = Counter()
+    for k in range(50):
+        (tmp_path / f"p{k}").mkdir()
+        outcome = race_pair(scenario, tmp_path / f"p{k}" / "run", (2 * k + 1, 2 * k + 2), cwd=ROOT)
+        assert outcome.leftovers == [], outcome
+        kinds[outcome.kind] += 1
+    assert kinds["LOST"] == 0, kinds

@@ -275,3 +275,48 @@ def test_a_folder_with_only_runs_csv_resumes_from_it(tmp_path, broken_missions):
     assert set(before[1:]) <= set(after[1:])  # the old rows, unchanged
     failed = [r for r in records if r["status"] == "failed" and r.get("from_table")]
     assert len(failed) == 2 and all(r["metrics"] is None for r in failed)
+
+
+def test_an_interrupt_turned_into_another_error_stops_the_sweep(tmp_path, monkeypatch):
+    """A signal landing in a library's C code can come out as another exception: the run
+    was stopped, not failed, so it is not recorded (a failed record would skip it on resume)."""
+    from cslam_sim.experiments.run import mission
+    from cslam_sim.experiments.sweep import executors
+
+    def interrupted(*args, **kwargs):
+        executors._RECEIVED.append(signal.SIGTERM)  # what the handler records before raising
+        raise ValueError("a library's error raised from inside its C code")
+
+    monkeypatch.setattr(mission, "run_scenario", interrupted)
+    sweep = tiny_sweep(tmp_path, [1, 2])
+    with pytest.raises(executors.SweepInterrupted):
+        run_sweep(sweep, tmp_path / "out", progress=False)
+    assert not (tmp_path / "out" / "runs.jsonl").exists()
+    assert (tmp_path / "out" / "runs.csv").read_text().strip().count("\n") == 0  # the header only
+
+
+def test_sigterm_before_the_first_run_names_no_missing_file(tmp_path):
+    """SIGTERM while the first run is under way: exit 143, the message does not name a
+    runs.jsonl that does not exist, and the header-only runs.csv left behind reports."""
+    from cslam_sim.testing.edge_cases import tiny_scenario
+
+    data = tiny_scenario()  # 1.6 km seabed: a 25-minute survey takes seconds to run
+    data["duration_s"] = 1500
+    sweep = tmp_path / "long.sweep.yaml"
+    sweep.write_text(yaml.safe_dump({"scenario": data, "seeds": [1, 2]}))
+    out = tmp_path / "out"
+    proc = subprocess.Popen(_sweep_cmd(sweep, out), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                            text=True, cwd=ROOT, env=_env())
+    t0 = time.monotonic()
+    while not (out / "plan.yaml").exists():
+        assert proc.poll() is None and time.monotonic() - t0 < 120
+        time.sleep(0.05)
+    time.sleep(0.5)
+    proc.send_signal(signal.SIGTERM)
+    err = proc.communicate(timeout=120)[1]
+    assert proc.returncode == 128 + signal.SIGTERM, err
+    assert err.strip().splitlines() == ["interrupted by SIGTERM: no run had finished; "
+                                        "run the same command again to resume"]
+    assert not (out / "runs.jsonl").exists()
+    assert main(["report", str(out), "--no-figures"]) == 0
+    assert "No run in `runs.csv` yet" in (out / "report.md").read_text()

@@ -87,6 +87,10 @@ def run_task(data: dict, cache_dir: str | None = None) -> dict:
             metrics = run_scenario(scenario_from_dict(data), score_cache=cache, reuse_sensing=True).metrics
         out: dict = {"status": "ok", "metrics": to_jsonable(metrics)}
     except Exception as exc:  # noqa: BLE001 - a failed run is recorded, not fatal
+        if _RECEIVED:
+            # the interrupt landed in a library's C code, which turned it into another
+            # error: the run was stopped, it did not fail (recording it would skip it on resume)
+            raise SweepInterrupted(_RECEIVED[-1]) from exc
         out = {"status": "failed", "error": one_line_error(exc), "traceback": traceback.format_exc()}
     out["cpu_s"] = time.process_time() - cpu0
     out["wall_s"] = time.perf_counter() - wall0
@@ -107,6 +111,10 @@ def failed(error: str) -> dict:
 
 # -- signals ---------------------------------------------------------------------------
 
+_RECEIVED: list[int] = []
+"""Signals :func:`stop_on_signals` caught in this process (cleared when it is entered)."""
+
+
 @contextlib.contextmanager
 def stop_on_signals() -> Iterator[None]:
     """Turn SIGTERM (and SIGINT) into :class:`SweepInterrupted` in the main thread, so the
@@ -116,8 +124,10 @@ def stop_on_signals() -> Iterator[None]:
         return
 
     def handler(signum: int, frame: Any) -> None:
+        _RECEIVED.append(signum)
         raise SweepInterrupted(signum)
 
+    _RECEIVED.clear()
     previous = {s: signal.signal(s, handler) for s in (signal.SIGTERM, signal.SIGINT)}
     try:
         yield
