@@ -196,8 +196,10 @@ def check_output_folder(out_dir: str | Path, overwrite: bool) -> Path:
         if out.name == "":
             raise ConfigError(str(out_dir), "is the file-system root; give a folder to write")
     remove_stale_siblings(out)
-    if out.exists() or out.is_symlink():
-        if not out.is_dir() or out.is_symlink():
+    if out.is_symlink():
+        raise ConfigError(str(out), "is a symbolic link; give the folder it points to as --out")
+    if out.exists():
+        if not out.is_dir():
             raise ConfigError(str(out), "exists and is not a folder")
         if any(out.iterdir()):
             if not overwrite:
@@ -255,12 +257,7 @@ def parent_lock(out: Path) -> Iterator[None]:
 
 def keep_aside(tmp: Path, out: Path) -> Path:
     """Rename a finished run that cannot take ``out`` to a free ``DIR.kept-<pid>[-n]``."""
-    base = f"{out.name}{KEPT_SUFFIX}{os.getpid()}"
-    kept = out.with_name(base)
-    n = 1
-    while kept.exists() or kept.is_symlink():
-        n += 1
-        kept = out.with_name(f"{base}-{n}")
+    kept = _free_name(out, KEPT_SUFFIX)
     os.rename(tmp, kept)
     return kept
 
@@ -281,27 +278,45 @@ def commit_run_folder(tmp_dir: str | Path, out_dir: str | Path, overwrite: bool 
     with parent_lock(out):
         reason = _commit_refusal(out, overwrite, replaces)
         aside: Path | None = None
-        if reason is None and out.is_dir() and any(out.iterdir()):
-            aside = out.with_name(f"{out.name}{REPLACED_SUFFIX}{os.getpid()}")
-            if aside.exists():
-                remove_run_files(aside)
-            os.rename(out, aside)
-        elif reason is None and out.is_dir():
-            with contextlib.suppress(OSError):
-                out.rmdir()
-        if reason is None:
-            try:
-                os.rename(tmp, out)
-            except OSError as exc:
-                if exc.errno not in (errno.ENOTEMPTY, errno.EEXIST, errno.ENOTDIR, errno.EISDIR):
-                    raise
-                reason = "was taken by another run during this one"
+        try:
+            if reason is None and out.is_dir() and any(out.iterdir()):
+                aside = _free_name(out, REPLACED_SUFFIX)
+                os.rename(out, aside)
+            elif reason is None and out.is_dir():
+                with contextlib.suppress(OSError):
+                    out.rmdir()
+            if reason is None:
+                try:
+                    os.rename(tmp, out)
+                except OSError as exc:
+                    if exc.errno not in (errno.ENOTEMPTY, errno.EEXIST, errno.ENOTDIR, errno.EISDIR):
+                        raise
+                    reason = "was taken by another run during this one"
+        except OSError as exc:  # the file system refused a rename: put back what moved, keep the run
+            if aside is not None and not out.exists():
+                with contextlib.suppress(OSError):
+                    os.rename(aside, out)
+            reason = f"cannot be put in place ({exc.strerror or exc})"
+            aside = None
         if reason is not None:
-            kept = keep_aside(tmp, out)
+            try:
+                kept = keep_aside(tmp, out)
+            except OSError:
+                kept = tmp
             raise ConfigError(str(out), f"{reason}; this run is kept in {kept}")
     if aside is not None:
         remove_run_files(aside)  # anything left in it was not the old run's: it stays
     return out
+
+
+def _free_name(out: Path, suffix: str) -> Path:
+    """``DIR<suffix><pid>``, or ``-2``, ``-3``, ... after it when taken."""
+    base = f"{out.name}{suffix}{os.getpid()}"
+    name, n = out.with_name(base), 1
+    while name.exists() or name.is_symlink():
+        n += 1
+        name = out.with_name(f"{base}-{n}")
+    return name
 
 
 def _commit_refusal(out: Path, overwrite: bool, replaces: tuple[int, int] | None | object) -> str | None:

@@ -172,3 +172,15 @@ def test_foreign_entry_names_the_first_in_sorted_order(tmp_path):
     os.symlink(out / "metrics.json", out / "tum" / "link.tum")
     (out / "aa.txt").unlink()
     assert foreign_entry(out) == "tum/link.tum"
+
+
+def test_a_symlinked_out_is_refused_before_the_mission(tmp_path):
+    """The rename into place would replace the link, not fill the folder it names: refused
+    up front (it used to be refused only after the mission)."""
+    target = tmp_path / "real"
+    target.mkdir()
+    link = tmp_path / "link"
+    link.symlink_to(target)
+    with pytest.raises(ConfigError, match="is a symbolic link"):
+        check_output_folder(link, overwrite=True)
+    assert link.is_symlink() and target.is_dir()
