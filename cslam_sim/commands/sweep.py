@@ -12,7 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from cslam_sim.errors import ConfigError
+from cslam_sim.errors import ConfigError, OutputError, write_failure
 
 
 def register(subparsers) -> None:
@@ -62,6 +62,13 @@ def run(args: argparse.Namespace) -> int:
                                       scheduler=args.scheduler, progress=not args.quiet,
                                       retry_failed=args.retry_failed, score_cache=args.score_cache,
                                       started=started)
+    except OSError as exc:
+        reason = write_failure(exc)
+        if reason is None:
+            raise
+        where = exc.filename if isinstance(exc.filename, str) else str(out)
+        raise OutputError(where, f"cannot be written: {reason}; the runs recorded in runs.jsonl "
+                                 "are kept and the same command resumes") from None
     except SweepInterrupted as exc:
         journal = out / "runs.jsonl"
         kept = (f"finished runs are kept in {journal}" if journal.is_file() and journal.stat().st_size

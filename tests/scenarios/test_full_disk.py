@@ -130,3 +130,31 @@ def test_full_while_overwriting_keeps_the_old_run(disk, scenario, capsys, monkey
     monkeypatch.undo()
     assert run(capsys, scenario, out, "--overwrite", "--seed", "8")[0] == 0  # space again: it goes
     assert read_run_json(out)["seed"] == 8 and left(disk) == ["run"]
+
+
+def test_full_while_a_sweep_records_a_run(disk, tmp_path, capsys, monkeypatch):
+    """The journal's append meets a full disk: one line naming runs.jsonl, exit 1, the runs
+    recorded before kept, no half record; with space again the same command resumes."""
+    from cslam_sim.experiments.sweep import runner
+
+    sweep = tmp_path / "s.sweep.yaml"
+    sweep.write_text(yaml.safe_dump({"scenario": tiny_scenario(), "seeds": [1, 2, 3]}))
+    real_append, calls = runner._append, []
+
+    def append(path, *recs):
+        calls.append(1)
+        if len(calls) == 2:
+            fill(disk)
+        return real_append(path, *recs)
+
+    monkeypatch.setattr(runner, "_append", append)
+    out = disk / "out"
+    code = main(["sweep", str(sweep), "--out", str(out), "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 1 and err == [f"error: {out}/runs.jsonl: cannot be written: the disk is full; the runs "
+                                 "recorded before are kept and the same command resumes"]
+    assert (out / "runs.jsonl").read_text().count("\n") == 1
+    os.unlink(disk / "filler")
+    monkeypatch.undo()
+    assert main(["sweep", str(sweep), "--out", str(out), "--quiet"]) == 0
+    assert (out / "runs.jsonl").read_text().count("\n") == 3  # the first run was not redone

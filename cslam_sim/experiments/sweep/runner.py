@@ -20,16 +20,18 @@ tables:
 from __future__ import annotations
 
 import contextlib
+import errno
 import fcntl
 import json
 import os
+import sys
 from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from cslam_sim.errors import ConfigError
+from cslam_sim.errors import ConfigError, OutputError, write_failure
 from cslam_sim.experiments.sweep.executors import (
     run_dask,
     run_inline,
@@ -193,12 +195,26 @@ def _cell_value(text: str) -> Any:
 def _append(path: Path, *recs: dict) -> None:
     """Append records as a single write, then fsync: a kill leaves at most a cut last line."""
     data = "".join(json.dumps(rec, allow_nan=False) + "\n" for rec in recs).encode("utf-8")
-    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
     try:
-        os.write(fd, data)
-        os.fsync(fd)
-    finally:
-        os.close(fd)
+        fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+        try:
+            size = os.fstat(fd).st_size
+            try:
+                if os.write(fd, data) != len(data):
+                    raise OSError(errno.ENOSPC, "short write")
+                os.fsync(fd)
+            except OSError:
+                with contextlib.suppress(OSError):
+                    os.ftruncate(fd, size)  # no half record: the run is redone on resume
+                raise
+        finally:
+            os.close(fd)
+    except OSError as exc:
+        reason = write_failure(exc)
+        if reason is None:
+            raise
+        raise OutputError(str(path), f"cannot be written: {reason}; the runs recorded before are kept "
+                                     "and the same command resumes") from exc
 
 
 def sensing_order(spec: RunSpec) -> tuple[int, str]:
@@ -387,5 +403,10 @@ def _run_locked(path: str | Path, out: Path, overrides: list[str] | tuple[str, .
             done = load_journal(out) if (out / "runs.jsonl").exists() else {}
             records = [done[r.run_id] for r in runs if r.run_id in done]
         if out.is_dir():  # else the folder could not be made: that error goes on
-            write_tables(runs, records, out)
+            failing = sys.exc_info()[0] is not None
+            try:
+                write_tables(runs, records, out)
+            except OSError:
+                if not failing:
+                    raise  # else the error already on its way (a full disk) names the first file
     return runs, records
