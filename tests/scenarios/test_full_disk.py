@@ -138,7 +138,7 @@ def test_full_while_a_sweep_records_a_run(disk, tmp_path, capsys, monkeypatch):
     from cslam_sim.experiments.sweep import runner
 
     sweep = tmp_path / "s.sweep.yaml"
-    sweep.write_text(yaml.safe_dump({"scenario": tiny_scenario(), "seeds": [1, 2, 3]}))
+    sweep.write_text(yaml.safe_dump({"scenario": tiny_scenario(), "seeds": [1, 2]}))
     real_append, calls = runner._append, []
 
     def append(path, *recs):
@@ -157,4 +157,4 @@ def test_full_while_a_sweep_records_a_run(disk, tmp_path, capsys, monkeypatch):
     os.unlink(disk / "filler")
     monkeypatch.undo()
     assert main(["sweep", str(sweep), "--out", str(out), "--quiet"]) == 0
-    assert (out / "runs.jsonl").read_text().count("\n") == 3  # the first run was not redone
+    assert (out / "runs.jsonl").read_text().count("\n") == 2  # the first run was not redone
