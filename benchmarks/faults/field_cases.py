@@ -274,7 +274,16 @@ def fill():
         except OSError as exc:
             assert exc.errno == errno.ENOSPC
 
-if moment == "commits":
+if moment == "journal":
+    from cslam_sim.experiments.sweep import runner
+    append, calls = runner._append, []
+    def filling_append(path, *recs):
+        calls.append(1)
+        if len(calls) == 2:
+            fill()
+        return append(path, *recs)
+    runner._append = filling_append
+elif moment == "commits":
     put = store_sqlite.SqliteStore.put
     def filling_put(self, sm):
         fill()
@@ -318,6 +327,21 @@ def full_disk(t: Table, tmp: Path, scenario: Path) -> None:
             ok = clean_exit(r, 1) and ((after == before and left.count("`") == 2) if old else left == "nothing")
             t.add("full disk", name, r.returncode, last_line(r), left + (" (old run byte for byte)"
                                                                          if old and after == before else ""), ok)
+        for p in mnt.iterdir():
+            shutil.rmtree(p) if p.is_dir() else p.unlink()
+        sweep = tmp / "disk.sweep.yaml"
+        sweep.write_text(yaml.safe_dump({"scenario": tiny_scenario(), "seeds": [1, 2]}))
+        r = subprocess.run([sys.executable, "-c", FILL, str(mnt), "journal", "sweep", str(sweep), "--out",
+                            str(mnt / "out"), "--quiet"], capture_output=True, text=True, cwd=ROOT, timeout=600,
+                           check=False)
+        (mnt / "filler").unlink()
+        recorded = (mnt / "out" / "runs.jsonl").read_text().count("\n")
+        resume = cli("sweep", sweep, "--out", mnt / "out", "--quiet")
+        after = (mnt / "out" / "runs.jsonl").read_text().count("\n")
+        t.add("full disk", "while a sweep records its second run", r.returncode, last_line(r),
+              f"`runs.jsonl` with {recorded} record(s), no half line; with space again the same command: "
+              f"exit {resume.returncode}, {after} records", clean_exit(r, 1) and recorded == 1 and after == 2
+              and resume.returncode == 0)
     finally:
         subprocess.run(["umount", "-l", str(mnt)], check=False)
 
