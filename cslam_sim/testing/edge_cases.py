@@ -67,11 +67,12 @@ def mission_store(data: dict, path: Path) -> Path:
 
 
 def make_prior_store(path: Path) -> Path:
-    """A submap store of another mission over the tiny seabed (name ``earlier``): what
-    ``server.prior_map`` takes."""
+    """A submap store of another mission (name ``earlier``) over a seabed of the tiny
+    mission's extent but another draw: what ``server.prior_map`` takes, with the one-line
+    warning that it was made over another seabed."""
     data = tiny_scenario()
     data["name"] = "earlier"
-    data["terrain"]["seed"] = 3
+    data["terrain"]["seed"] = 3  # another seabed than the tiny mission's: a valid prior, warned about
     return mission_store(data, path)
 
 
