@@ -19,15 +19,19 @@ tables:
 
 from __future__ import annotations
 
+import contextlib
+import errno
+import fcntl
 import json
 import os
-from collections.abc import Iterable
+import sys
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from cslam_sim.errors import ConfigError
+from cslam_sim.errors import ConfigError, OutputError, write_failure
 from cslam_sim.experiments.sweep.executors import (
     run_dask,
     run_inline,
@@ -66,6 +70,40 @@ SUMMARY_METRICS = (
 
 SCORE_CACHE_DIR = "score_cache"
 """Folder of the sweep's shared score cache, under its output folder."""
+
+
+# -- one sweep per folder ---------------------------------------------------------------
+
+LOCK_FILE = "sweep.lock"
+"""Held (``flock``) by the sweep running into the folder; it holds that sweep's pid."""
+
+
+@contextlib.contextmanager
+def sweep_lock(out: Path) -> Iterator[None]:
+    """Keep a second sweep out of ``out`` while this one runs: an exclusive ``flock`` on
+    ``out/sweep.lock`` (released by the kernel if the sweep is killed), which holds the
+    holder's pid. A second sweep gets ``ConfigError`` naming that pid (exit 2)."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        fd = os.open(out / LOCK_FILE, os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError as exc:
+        raise ConfigError(str(out), f"cannot write the sweep folder ({exc.strerror or exc})") from None
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 32, 0).decode("ascii", "replace").strip() or "unknown"
+            raise ConfigError(str(out), f"another sweep (pid {holder}) is running into this folder; "
+                                        "wait for it to finish or choose another --out") from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        try:
+            yield
+        finally:
+            with contextlib.suppress(OSError):
+                os.ftruncate(fd, 0)
+    finally:
+        os.close(fd)
 
 
 # -- the journal -----------------------------------------------------------------------
@@ -157,12 +195,26 @@ def _cell_value(text: str) -> Any:
 def _append(path: Path, *recs: dict) -> None:
     """Append records as a single write, then fsync: a kill leaves at most a cut last line."""
     data = "".join(json.dumps(rec, allow_nan=False) + "\n" for rec in recs).encode("utf-8")
-    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
     try:
-        os.write(fd, data)
-        os.fsync(fd)
-    finally:
-        os.close(fd)
+        fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+        try:
+            size = os.fstat(fd).st_size
+            try:
+                if os.write(fd, data) != len(data):
+                    raise OSError(errno.ENOSPC, "short write")
+                os.fsync(fd)
+            except OSError:
+                with contextlib.suppress(OSError):
+                    os.ftruncate(fd, size)  # no half record: the run is redone on resume
+                raise
+        finally:
+            os.close(fd)
+    except OSError as exc:
+        reason = write_failure(exc)
+        if reason is None:
+            raise
+        raise OutputError(str(path), f"cannot be written: {reason}; the runs recorded before are kept "
+                                     "and the same command resumes") from exc
 
 
 def sensing_order(spec: RunSpec) -> tuple[int, str]:
@@ -331,6 +383,14 @@ def run_sweep(path: str | Path, out: str | Path, overrides: list[str] | tuple[st
     """Plan, execute and tabulate a sweep; returns the plan and the finished records.
     If interrupted, the tables of what finished are written before the interrupt goes on."""
     out = Path(out)
+    with sweep_lock(out):
+        return _run_locked(path, out, overrides, workers, scheduler, progress, retry_failed,
+                           score_cache, started)
+
+
+def _run_locked(path: str | Path, out: Path, overrides: list[str] | tuple[str, ...], workers: int,
+                scheduler: str | None, progress: bool, retry_failed: bool, score_cache: bool,
+                started: list | None) -> tuple[list[RunSpec], list[dict]]:
     runs = plan_sweep(path, overrides)
     records: list[dict] = []
     try:
@@ -343,5 +403,10 @@ def run_sweep(path: str | Path, out: str | Path, overrides: list[str] | tuple[st
             done = load_journal(out) if (out / "runs.jsonl").exists() else {}
             records = [done[r.run_id] for r in runs if r.run_id in done]
         if out.is_dir():  # else the folder could not be made: that error goes on
-            write_tables(runs, records, out)
+            failing = sys.exc_info()[0] is not None
+            try:
+                write_tables(runs, records, out)
+            except OSError:
+                if not failing:
+                    raise  # else the error already on its way (a full disk) names the first file
     return runs, records

@@ -37,7 +37,7 @@ import sqlite3
 import struct
 import zlib
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from pathlib import Path
 from typing import Self
 from urllib.parse import quote
@@ -45,7 +45,7 @@ from urllib.parse import quote
 import numpy as np
 
 from cslam_sim.core.grid import Grid
-from cslam_sim.errors import ConfigError
+from cslam_sim.errors import ConfigError, write_failure
 from cslam_sim.mapping.store.base import (
     FORMAT_VERSION,
     GRID_DTYPES,
@@ -191,6 +191,7 @@ class SqliteStore:
         self.mode = mode
         self.writable = mode != "r"
         self._con: sqlite3.Connection | None = None
+        before = set(side_files(self.path))
         self.format_version = FORMAT_VERSION
         """The file's layout version (1: the bathymetry-only store, read-only)."""
         try:
@@ -211,10 +212,15 @@ class SqliteStore:
             self._rtree = self._has_rtree()
             self._select_sql = _select_submap(self.format_version)
         except sqlite3.DatabaseError as exc:
-            self.close()
+            with suppress(sqlite3.Error):
+                self.close()
+            if self.writable and write_failure(exc) is not None:
+                raise  # a full disk, not a bad file: the caller names what it was writing
             raise ConfigError(str(self.path), f"corrupted or unreadable store ({exc})") from None
         except ConfigError:
             self.close()
+            if mode == "r":
+                _drop_empty_side_files(self.path, before)
             raise
 
     # -- opening and closing ---------------------------------------------------------------
@@ -299,9 +305,15 @@ class SqliteStore:
         try:
             yield con
         except BaseException:
-            con.execute("ROLLBACK")
+            with suppress(sqlite3.Error):  # a full disk may have ended the transaction already
+                con.execute("ROLLBACK")
             raise
-        con.execute("COMMIT")
+        try:
+            con.execute("COMMIT")
+        except sqlite3.Error:
+            with suppress(sqlite3.Error):
+                con.execute("ROLLBACK")
+            raise
 
     # -- submaps ---------------------------------------------------------------------------
     def put(self, sm: StoredSubmap) -> None:
@@ -572,6 +584,9 @@ def _fold_log(path: Path) -> None:
     files. Skipped quietly when the file is not writable or another writer holds it."""
     if not side_files(path) or not os.access(path, os.W_OK) or not os.access(path.parent, os.W_OK):
         return
+    wal, journal = Path(f"{path}-wal"), Path(f"{path}-journal")
+    if not journal.exists() and (not wal.exists() or wal.stat().st_size == 0):
+        return  # an empty log holds nothing to recover (and folding would rewrite the file's mode)
     try:
         con = sqlite3.connect(str(path), isolation_level=None, timeout=0.1)
     except sqlite3.Error:
@@ -585,6 +600,28 @@ def _fold_log(path: Path) -> None:
         con.close()
 
 
+def _drop_empty_side_files(path: Path, before: set[Path]) -> None:
+    """Remove the empty ``-wal``/``-shm`` files a refused read-only open left beside
+    ``path`` (SQLite makes them to read a write-ahead-log file; they were not there)."""
+    for p in side_files(path):
+        if p not in before:
+            with suppress(OSError):
+                if not p.name.endswith("-wal") or p.stat().st_size == 0:
+                    p.unlink()
+
+
+def _log_left_behind(path: Path) -> bool:
+    """True when ``path`` is in WAL mode (header bytes 18-19 = 2) with no ``-wal`` beside
+    it: what copying a store without its log, while its writer runs or after a kill, gives."""
+    try:
+        with path.open("rb") as fh:
+            head = fh.read(20)
+    except OSError:
+        return False
+    wal = Path(f"{path}-wal")
+    return head[18:20] == b"\x02\x02" and (not wal.exists() or wal.stat().st_size == 0)
+
+
 def _check_contents(con: sqlite3.Connection, path: Path) -> int:
     """SQLite-level checks: structural integrity, our tables, a readable format version
     (which it returns)."""
@@ -595,6 +632,10 @@ def _check_contents(con: sqlite3.Connection, path: Path) -> int:
     if result != ["ok"]:
         raise ConfigError(str(path), f"corrupted ({'; '.join(map(str, result[:3]))})")
     names = {r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+    if "meta" not in names and _log_left_behind(path):
+        raise ConfigError(str(path), "holds no tables yet: a store in write-ahead-log mode copied "
+                          "without its log, where a running or killed writer keeps its commits; "
+                          f"copy the log with it (as {path.name}-wal), or copy the store once its run has ended")
     if "meta" not in names:
         raise ConfigError(str(path), "not a cslam_sim submap store (no meta table)")
     row = con.execute("SELECT value FROM meta WHERE key = 'format_version'").fetchone()
