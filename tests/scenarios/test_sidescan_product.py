@@ -14,7 +14,7 @@ import pytest
 
 from cslam_sim.errors import ConfigError, DecodeError
 from cslam_sim.experiments.run import mission as run_mission
-from cslam_sim.experiments.run.outputs import save_run
+from cslam_sim.experiments.run.outputs import save_run, summary_lines
 from cslam_sim.experiments.run.products import sidescan as scoring
 from cslam_sim.mapping.products.base import MessageContext
 from cslam_sim.mapping.products.navheader import NAV_HEADER_BYTES
@@ -117,6 +117,7 @@ def test_sidescan_mission_end_to_end(tiny_run, tmp_path):
     for name in ("mosaic.tif", "mosaic.png"):
         assert (tmp_path / "sidescan" / name).stat().st_size > 1000
     assert (tmp_path / "landmarks_pr.png").exists()
+    assert any(line.startswith("landmarks") for line in summary_lines(tiny_run))  # no submap scores to print
     listed = json.loads((tmp_path / "run.json").read_text())["files"]
     assert "landmarks.csv" in listed and "sidescan/mosaic.tif" in listed
 

@@ -191,14 +191,23 @@ def summary_lines(result: RunResult) -> list[str]:
     lc = m["loop_closures"]
     pk = m["packets"]
     t = m["timing"]
-    return [
+    lines = [
         f"scenario {m['scenario']} seed {m['seed']}: {len(result.trajectories)} vehicles, "
-        f"{m['submaps']} submaps, codec {m['codec']}, {m['sim_time_s']:.0f} s simulated",
+        f"{m.get('submaps', 0)} submaps, codec {m['codec']}, {m['sim_time_s']:.0f} s simulated",
         f"ATE            est {f(m['ate_m'])}   DR {f(m['dr_ate_m'])}",
-        f"consistency    est {f(m['consistency_error_m'])}   DR {f(m['dr_consistency_error_m'])}   "
-        f"true poses {f(m['truepose_consistency_error_m'])}",
-        f"map error      est {f(m['map_error_m'])}   DR {f(m['dr_map_error_m'])}   "
-        f"true poses {f(m['truepose_map_error_m'])}   coverage {f(m['map_coverage'], '')}",
+    ]
+    if "consistency_error_m" in m:  # the bathymetric submaps' scores
+        lines += [
+            f"consistency    est {f(m['consistency_error_m'])}   DR {f(m['dr_consistency_error_m'])}   "
+            f"true poses {f(m['truepose_consistency_error_m'])}",
+            f"map error      est {f(m['map_error_m'])}   DR {f(m['dr_map_error_m'])}   "
+            f"true poses {f(m['truepose_map_error_m'])}   coverage {f(m['map_coverage'], '')}",
+        ]
+    if "landmarks" in m:
+        lm = m["landmarks"]
+        lines.append(f"landmarks      {lm['detections']} detected, precision {f(lm['precision'], '')}, recall "
+                     f"{f(lm['recall'], '')}, {lm['associations']} associated, {lm['constraints']} factors kept")
+    lines += [
         f"loop closures  {lc['intra']} intra + {lc['inter']} inter accepted of {lc['candidates']} "
         f"candidates, inlier rate {f(lc['inlier_rate'], '')}",
         f"packets        {pk['delivered']}/{pk['offered']} messages delivered, "
@@ -209,3 +218,4 @@ def summary_lines(result: RunResult) -> list[str]:
         f"timing         {t['wall_time_s']:.1f} s wall, realtime factor "
         f"{f(t['realtime_factor'], 'x')}, realtime ratio {f(t['realtime_ratio'], '')}",
     ]
+    return lines
