@@ -1,10 +1,11 @@
 # Mixed sonars, one graph: two MBES AUVs and a third AUV carrying an MBES and a side-scan
-# survey a 600 m x 600 m hilly seabed with objects. All three send their bathymetric
-# submaps (ID(O) over the 200 bps modem); the third also sends its side-scan landmarks
-# through the same modem. The server (auv1) closes MBES loops and adds landmark nodes and
-# vehicle-landmark factors to one GNC pose graph (docs/sidescan.md, "Mixed fleets").
-# Its ablation: --set server.discard_products=[landmarks] (same traffic, landmarks
-# dropped on receipt).
+# survey a 600 m x 600 m hilly seabed with objects; auv3 flies lines 60 m apart at 10 m
+# altitude, so its side-scan sees most objects from two or three lines. All three send
+# their bathymetric submaps (ID(O) over the 200 bps modem); the third also sends its
+# side-scan landmarks through the same modem. The server (auv1) closes MBES loops and adds
+# landmark nodes and vehicle-landmark factors to one GNC pose graph (docs/sidescan.md,
+# "Scenarios"). Its ablation: --set server.discard_products=[landmarks] (same traffic,
+# landmarks dropped on receipt).
 name: mixed
 seed: 1
 duration_s: 2700
@@ -18,9 +19,9 @@ terrain:
   mean_depth_m: 60
   seabed_backscatter: 0.003
   components:
-    - {kind: sine, amplitude_m: 6, wavelength_m: 120, direction_deg: 30}
-    - {kind: sine, amplitude_m: 4, wavelength_m: 90, direction_deg: 110}
-    - {kind: canyon, relief_m: 0, width_m: 150, depth_m: 25, direction_deg: 60, meander_amplitude_m: 80, meander_wavelength_m: 500}
+    - {kind: sine, amplitude_m: 3, wavelength_m: 120, direction_deg: 30}
+    - {kind: sine, amplitude_m: 2, wavelength_m: 90, direction_deg: 110}
+    - {kind: canyon, relief_m: 0, width_m: 150, depth_m: 15, direction_deg: 60, meander_amplitude_m: 80, meander_wavelength_m: 500}
     - {kind: ripples, relief_m: 0, wavelength_m: 3, amplitude_m: 0.03, direction_deg: 10}
   objects:
     - {kind: random_field, count: 30, region_m: [20, 580, 20, 580]}            # targets
@@ -38,9 +39,9 @@ vehicles:
     altitude_m: 30
     dr: {noise_level: 0.01}
   - name: auv3
-    plan: {kind: lawnmower, origin: [30, 540], heading_deg: 0, leg_length_m: 540, spacing_m: 100, legs: 6, turn: right}
+    plan: {kind: lawnmower, origin: [30, 560], heading_deg: 0, leg_length_m: 540, spacing_m: 60, legs: 8, turn: right}
     speed_mps: 1.5
-    altitude_m: 12
+    altitude_m: 10
     sensors: [{kind: mbes}, {kind: sidescan}]
     dr: {noise_level: 0.01}
 submaps:

@@ -33,7 +33,12 @@ SIDESCAN_VEHICLE = "auv3"
 
 
 def run(scenario: str, seed: int, out: Path, extra: list[str]) -> dict:
-    """One run in a child process: its metrics, per-vehicle ATE, bytes and resources."""
+    """One run in a child process: its metrics, per-vehicle ATE, bytes and resources (a
+    complete run folder already at ``out`` is read instead, with the resources it
+    recorded)."""
+    if (out / "run.json").exists() and (out / "resources.json").exists():
+        return {"metrics": json.loads((out / "metrics.json").read_text()), "ate": vehicle_ate(out),
+                "km": vehicle_km(out), "bytes": product_bytes(out), **json.loads((out / "resources.json").read_text())}
     cmd = [sys.executable, "-m", "cslam_sim.cli", "run", str(ROOT / "scenarios" / f"{scenario}.yaml"),
            "--seed", str(seed), "--out", str(out), "--overwrite", "--quiet", *extra]
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
@@ -42,8 +47,9 @@ def run(scenario: str, seed: int, out: Path, extra: list[str]) -> dict:
     if status != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed: {err.strip().splitlines()[-1:]}")
     m = json.loads((out / "metrics.json").read_text())
-    return {"metrics": m, "ate": vehicle_ate(out), "km": vehicle_km(out), "bytes": product_bytes(out),
-            "rss_gb": usage.ru_maxrss / 1024 ** 2, "cpu_s": usage.ru_utime + usage.ru_stime}
+    resources = {"rss_gb": usage.ru_maxrss / 1024 ** 2, "cpu_s": usage.ru_utime + usage.ru_stime}
+    (out / "resources.json").write_text(json.dumps(resources))
+    return {"metrics": m, "ate": vehicle_ate(out), "km": vehicle_km(out), "bytes": product_bytes(out), **resources}
 
 
 def vehicle_ate(out: Path) -> dict[str, float]:
@@ -88,13 +94,16 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--keep", type=Path, default=None,
+                    help="keep the run folders here and reuse those already complete (default: a temporary folder)")
     args = ap.parse_args()
     jobs = []
     for s in args.seeds:
         jobs += [("sidescan_targets", s, []), ("mixed", s, []),
                  ("mixed", s, ["--set", "server.discard_products=[landmarks]"])]
     with tempfile.TemporaryDirectory() as tmp, ThreadPoolExecutor(args.jobs) as pool:
-        futures = {(sc, s, bool(x)): pool.submit(run, sc, s, Path(tmp) / f"{sc}-{s}-{int(bool(x))}", x)
+        where = args.keep if args.keep is not None else Path(tmp)
+        futures = {(sc, s, bool(x)): pool.submit(run, sc, s, where / f"{sc}-{s}-{int(bool(x))}", x)
                    for sc, s, x in jobs}
         res = {k: f.result() for k, f in futures.items()}
     OUT.mkdir(parents=True, exist_ok=True)
@@ -104,6 +113,10 @@ def main() -> None:
     (OUT / "runs.json").write_text(json.dumps(plain, indent=1, default=float) + "\n")
     (OUT / "runs.md").write_text(report(res, args.seeds))
     print((OUT / "runs.md").read_text())
+
+
+def _realtime(sim_s: float, cpu_s: float | None) -> str:
+    return "–" if cpu_s is None else f"{sim_s / cpu_s:.0f}x"
 
 
 def _f(x: float | None, nd: int = 2) -> str:
@@ -134,8 +147,9 @@ def report(res: dict, seeds: list[int]) -> str:
                      f"{lm['visible']} / {lm['found']} | {lm['associations']} ({lm['inter_vehicle_associations']}) | "
                      f"{_f(lm['association_precision'])} | {_f(lm['association_recall'])} | {_f(m['ate_m'])} | "
                      f"{_f(m['dr_ate_m'])} | {_f(ratio)} | {lm['bytes_on_air']} | {_f(lm['bytes_per_landmark'], 1)} | "
-                     f"{_f(lm['bytes_per_constraint'], 1)} | {m['sim_time_s'] / r['cpu_s']:.0f}x | "
-                     f"{m['timing']['realtime_factor']:.0f}x | {r['rss_gb']:.2f} |")
+                     f"{_f(lm['bytes_per_constraint'], 1)} | "
+                     f"{_realtime(m['sim_time_s'], r['cpu_s'])} | "
+                     f"{m['timing']['realtime_factor']:.0f}x | {_f(r['rss_gb'])} |")
     lines += ["", f"Mean over seeds: precision {np.mean(prec):.2f}, recall {np.mean(rec):.2f}, "
               f"ATE / DR {np.mean(ratios):.2f} (per seed {', '.join(f'{x:.2f}' for x in ratios)}).", "",
               "Precision-recall over the Canny high threshold (low = high / 2.25), per seed "
