@@ -210,7 +210,7 @@ class ScanFormation:
     def add_lines(self, lines: Sequence[ScanLineLike]) -> None:
         """Append scan-lines (in order of their index)."""
         for line in lines:
-            if not np.isclose(line.bin_m, self.bin_m):
+            if abs(line.bin_m - self.bin_m) > 1e-9 * max(abs(self.bin_m), 1.0):
                 raise ValueError(f"line bin {line.bin_m} m differs from the formation's {self.bin_m} m")
             self._gamma.append(float(line.gamma_rad))
             self._intensity.append(np.asarray(line.intensity, dtype=np.float32))

@@ -45,6 +45,7 @@ centred on the reference pose (``cslam_sim.mapping.ssf.ScanGrid``). The result
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -96,10 +97,18 @@ class Registration:
 
 
 def radial_hann(n: int) -> np.ndarray:
-    """(n, n) raised cosine of the distance from the image centre, 0 beyond n/2."""
+    """(n, n) raised cosine of the distance from the image centre, 0 beyond n/2 (made once
+    per size; read-only)."""
+    return _radial_hann(int(n))
+
+
+@functools.lru_cache(maxsize=8)
+def _radial_hann(n: int) -> np.ndarray:
     c = 0.5 * n - 0.5
     r = np.hypot(*np.meshgrid(np.arange(n) - c, np.arange(n) - c)) / (0.5 * n)
-    return np.where(r < 1.0, 0.5 * (1.0 + np.cos(np.pi * r)), 0.0)
+    w = np.where(r < 1.0, 0.5 * (1.0 + np.cos(np.pi * r)), 0.0)
+    w.setflags(write=False)
+    return w
 
 
 def _prepare(img: np.ndarray, params: FourierParams) -> np.ndarray:

@@ -148,6 +148,10 @@ class Server:
         self._in_hooks = False
         self.t_s = 0.0
         """Simulated time of the delivery being ingested."""
+        self._start_poses = {n: np.asarray(start_poses[n], dtype=float) for n in self.vehicles}
+        self._start_times = {n: float(start_times[n]) for n in self.vehicles}
+        self._siblings: dict[str, Server] = {}
+        """Servers of the same vehicles a kind asked for (``sibling``)."""
         for k, name in enumerate(self.vehicles):
             self.graph.add_vehicle(name, KEY_CHARS[k], start_poses[name], PRIOR_COV)
             self.last[name] = (0, np.asarray(start_poses[name], dtype=float), float(start_times[name]))
@@ -321,8 +325,20 @@ class Server:
     def add_scanline(self, vehicle: str, index: int, initial: np.ndarray):  # noqa: ANN201 - a NodeLabel
         return self.graph.add_scanline(vehicle, index, initial)
 
-    def add_between(self, a, b, delta: np.ndarray, cov: np.ndarray, known_inlier: bool = True) -> int:  # noqa: ANN001
-        return self.graph.add_pose_between(a, b, delta, cov, known_inlier)
+    def add_between(self, a, b, delta: np.ndarray, cov: np.ndarray, known_inlier: bool = True,  # noqa: ANN001
+                    replaces: int | None = None) -> int:
+        return self.graph.add_pose_between(a, b, delta, cov, known_inlier, replaces=replaces)
+
+    def sibling(self, name: str) -> Server:
+        """Another server over the same vehicles, start poses and back-end, with its own
+        empty graph and memory store (made once per name): a kind that compares methods on
+        the same data runs each in its own graph. Its kinds' hooks never run."""
+        if name not in self._siblings:
+            self._siblings[name] = Server(
+                self.cfg.model_copy(update={"prior_map": None}), self.codec, self.vehicles, self._start_poses,
+                self._start_times, self.noise, self.streams, owner=f"{self.owner}/{name}", store=MemoryStore(),
+                mission=self.mission, codec_label=self.codec_label)
+        return self._siblings[name]
 
     def node(self, vehicle: str, index: int) -> tuple[str, int]:
         return (vehicle, int(index))

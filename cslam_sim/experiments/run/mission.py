@@ -179,7 +179,10 @@ def _metrics(scenario: Scenario, mission: Mission, pipeline, trajs: dict[str, Ve
         "packets": pipeline.packet_metrics(),
     }
     for score in scored.products.values():
-        parts.update(score.metrics)
+        part = dict(score.metrics)
+        for key, value in part.pop("timing", {}).items():  # a kind's wall-clock figures
+            timing[key] = value
+        parts.update(part)
     metrics = {k: parts.pop(k) for k in METRICS_ORDER if k in parts}
     metrics.update(parts)
     metrics["sim_time_s"] = mission.end_time_s

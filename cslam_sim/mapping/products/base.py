@@ -152,8 +152,14 @@ class IngestView(Protocol):
         ...
 
     def add_between(self, a: NodeLabel, b: NodeLabel, delta: np.ndarray, cov: np.ndarray,
-                    known_inlier: bool = True) -> int:
-        """A between factor ``between(a, b) ≈ delta`` on any two pose nodes."""
+                    known_inlier: bool = True, replaces: int | None = None) -> int:
+        """A between factor ``between(a, b) ≈ delta`` on any two pose nodes; ``replaces``:
+        the id an earlier call returned, whose factor this one replaces (same id)."""
+        ...
+
+    def sibling(self, name: str) -> IngestView:
+        """Another view over the same vehicles and back-end with its own empty graph (one
+        per name): a kind comparing methods on the same data runs each in its own."""
         ...
 
     def node(self, vehicle: str, index: int) -> NodeLabel:

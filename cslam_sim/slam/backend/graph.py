@@ -535,17 +535,21 @@ class PoseGraph:
         groups: dict[tuple[str | None, str], list[_Node]] = {}
         for node in self._nodes.values():
             groups.setdefault((node.vehicle, node.kind), []).append(node)
+        skip = skip or set()
         for (vehicle, _kind), nodes in groups.items():
             correction = np.zeros(3)
+            latest: _Node | None = None  # optimised, its correction not computed yet
             for node in sorted(nodes, key=lambda n: n.label[1]) if vehicle else nodes:  # type: ignore[index]
                 if node.key in self._estimate:
-                    start[node.key] = self._estimate[node.key]
-                    if vehicle:
-                        correction = se2.compose(self._estimate[node.key], se2.inverse(node.dr))
-                else:
+                    latest = node
+                    if node.key not in skip:
+                        start[node.key] = self._estimate[node.key]
+                elif node.key not in skip:
+                    # the correction only where a node needs a start (iSAM2 skips most nodes)
+                    if vehicle and latest is not None:
+                        correction = se2.compose(self._estimate[latest.key], se2.inverse(latest.dr))
+                        latest = None
                     start[node.key] = se2.compose(correction, node.dr) if vehicle else node.dr
-        if skip:
-            start = {k: v for k, v in start.items() if k not in skip}
         return self._values(start)
 
     def _values(self, estimates: dict[int, np.ndarray]) -> gtsam.Values:

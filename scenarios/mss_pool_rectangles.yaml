@@ -1,11 +1,14 @@
-# MSS pool run "circles" (MSS paper section VI, Table 2): three laps of a 0.6 m circle
-# round the tank's centre (11.3 m, 226 s), flown by the gantry at 0.05 m/s in a 4 m x 2
-# m walled tank, the sonar at Table 1's setting A. Not runnable end to end yet: the
-# mss_scan product is not wired into the product path (docs/mss.md, "Status");
-# benchmarks/studies/mss_dr.py reads its terrain and vehicle.
-name: mss_pool_circles
+# MSS pool run "rectangles" (MSS paper section VI, Table 2): an exploration pattern of
+# rectangles: the outer 2.8 m x 1.2 m lap, then across to the inner 1.8 m x 0.6 m one
+# (13.4 m, 268 s), flown by the gantry at 0.05 m/s in a 4 m x 2 m walled tank, the sonar at
+# Table 1's setting A. The server runs the three methods dr, sota and ssf on the same scan-lines (docs/mss.md);
+# metrics.json's methods gives their errors.
+name: mss_pool_rectangles
 seed: 1
 duration_s: 600
+server:
+  frontend: none              # scans are registered by the mss_scan kind itself
+  backend: {kind: isam2}      # incremental: a re-registered scan's factor is replaced
 terrain:
   # the tank: 4 m x 2 m inside its walls (local frame: the terrain's south-west corner),
   # 1.5 m of water over a flat floor; three small objects near the walls break its
@@ -25,8 +28,8 @@ terrain:
 vehicles:
   - name: rov
     # the sensors ride the pool's CNC gantry: constant heading, sharp corners
-    plan: {kind: gantry, heading_deg: 0, loop: true, laps: 3,
-           points: [[2.300, 0.700], [2.404, 0.709], [2.505, 0.736], [2.600, 0.780], [2.686, 0.840], [2.760, 0.914], [2.820, 1.000], [2.864, 1.095], [2.891, 1.196], [2.900, 1.300], [2.891, 1.404], [2.864, 1.505], [2.820, 1.600], [2.760, 1.686], [2.686, 1.760], [2.600, 1.820], [2.505, 1.864], [2.404, 1.891], [2.300, 1.900], [2.196, 1.891], [2.095, 1.864], [2.000, 1.820], [1.914, 1.760], [1.840, 1.686], [1.780, 1.600], [1.736, 1.505], [1.709, 1.404], [1.700, 1.300], [1.709, 1.196], [1.736, 1.095], [1.780, 1.000], [1.840, 0.914], [1.914, 0.840], [2.000, 0.780], [2.095, 0.736], [2.196, 0.709]]}
+    plan: {kind: gantry, heading_deg: 0,
+           points: [[0.9, 0.7], [3.7, 0.7], [3.7, 1.9], [0.9, 1.9], [0.9, 0.7], [1.4, 1.0], [3.2, 1.0], [3.2, 1.6], [1.4, 1.6], [1.4, 1.0]]}
     speed_mps: 0.05
     depth_m: 0.75
     # one DR setting for every pool run and the basin, fixed before any method is scored

@@ -1,10 +1,13 @@
 # MSS in a large walled basin (MSS paper section VII, the submarine basin; Table 1's
 # setting C): about 50 m x 30 m inside its walls, 8 m deep, with a row of pillars; an ROV
-# mows it at 2 m depth for 20 minutes. Not runnable end to end yet: the mss_scan product
-# is not wired into the product path (docs/mss.md, "Status").
+# mows it at 2 m depth for 20 minutes. The server runs the three methods dr, sota and ssf
+# on the same scan-lines (docs/mss.md); metrics.json's methods gives their errors.
 name: mss_basin
 seed: 1
 duration_s: 1200
+server:
+  frontend: none              # scans are registered by the mss_scan kind itself
+  backend: {kind: isam2}      # incremental: a re-registered scan's factor is replaced
 terrain:
   kind: plane
   slope_deg: 0.0

@@ -1,11 +1,14 @@
 # MSS pool run "scurves" (MSS paper section VI, Table 2): S-curves along the tank and
 # back, twice (two sine periods of 0.55 m amplitude; 21.9 m, 439 s), flown by the gantry
-# at 0.05 m/s in a 4 m x 2 m walled tank, the sonar at Table 1's setting A. Not runnable
-# end to end yet: the mss_scan product is not wired into the product path (docs/mss.md,
-# "Status"); benchmarks/studies/mss_dr.py reads its terrain and vehicle.
+# at 0.05 m/s in a 4 m x 2 m walled tank, the sonar at Table 1's setting A. The server
+# runs the three methods dr, sota and ssf on the same scan-lines (docs/mss.md);
+# metrics.json's methods gives their errors.
 name: mss_pool_scurves
 seed: 1
 duration_s: 600
+server:
+  frontend: none              # scans are registered by the mss_scan kind itself
+  backend: {kind: isam2}      # incremental: a re-registered scan's factor is replaced
 terrain:
   # the tank: 4 m x 2 m inside its walls (local frame: the terrain's south-west corner),
   # 1.5 m of water over a flat floor; three small objects near the walls break its
