@@ -43,9 +43,9 @@ def punch_holes(z: np.ndarray, resolution_m: float, fraction: float, seed: int) 
 
 @pytest.fixture(scope="session")
 def mss_pool():
-    """The MSS pool scene of ``tests/data/mss/mss_pool_rectangles.yaml``: its terrain (the 4 m x
-    2 m walled tank with three objects), its vehicle and its sonar (Table 1, setting A).
-    Read part by part: the scenario's ``mss_scan`` product is not in the product path yet."""
+    """The MSS pool scene of ``scenarios/mss_pool_rectangles.yaml``: its terrain (the 4 m x
+    2 m walled tank with three objects), its vehicle and its sonar (Table 1, setting A),
+    read part by part for the unit tests of the sensor and the scan formation."""
     from pathlib import Path
 
     import numpy as np
@@ -55,7 +55,7 @@ def mss_pool():
     from cslam_sim.world.terrain import build_terrain
     from cslam_sim.world.vehicles import VehicleConfig
 
-    data = read_yaml(Path(__file__).resolve().parent / "data" / "mss" / "mss_pool_rectangles.yaml")
+    data = read_yaml(Path(__file__).resolve().parents[1] / "scenarios" / "mss_pool_rectangles.yaml")
     spec = data["vehicles"][0]
     terrain = build_terrain(data["terrain"], np.random.default_rng(0))
     vehicle = VehicleConfig(**{k: v for k, v in spec.items() if k != "sensors"})

@@ -1,16 +1,15 @@
 """Dead-reckoning error of the MSS pool runs against the MSS paper's Table 2 (dr column).
 
-For each pool scenario (circles, S-curves, rectangles: ``tests/data/mss/mss_pool_*.yaml``) and
+For each pool scenario (circles, S-curves, rectangles: ``scenarios/mss_pool_*.yaml``) and
 each seed, the vehicle's true track and DR are built exactly as a mission builds them
 (the terrain from the ``terrain`` stream, DR from ``vehicle/<name>/dr`` at ``dr.rate_hz``)
 and the Euclidean DR error is averaged over the scan-line poses (the sonar's line times,
 DR interpolated between its steps): the error Table 2 reports per run, and
 ``metrics.json``'s ``methods.dr.mean_error_m``. The table gives the mean over seeds of
 each run's mean (and its spread over seeds), and the mean within-run standard deviation,
-beside Table 2's ``mean ± std``; the basin (``tests/data/mss/mss_basin.yaml``) is listed for
-the same DR setting. The scenarios are read part by part (terrain, vehicle, sonar):
-their ``mss_scan`` product is not in the product path yet, so a whole scenario does not
-load.
+beside Table 2's ``mean ± std``; the basin (``scenarios/mss_basin.yaml``) is listed for
+the same DR setting. The scenarios are read part by part (terrain, vehicle, sonar): the
+DR needs no mission (benchmarks/studies/mss_methods.py runs the whole scenarios).
 
 Writes ``results/mss/dr.md``.
 """
@@ -32,11 +31,11 @@ from cslam_sim.world.vehicles import VehicleConfig, build_track
 ROOT = Path(__file__).resolve().parents[2]
 OUT = ROOT / "results" / "mss" / "dr.md"
 RUNS = {  # trajectory -> (scenario, Table 2's dr mean and std, m)
-    "circles": ("tests/data/mss/mss_pool_circles.yaml", 0.2899, 0.1986),
-    "S-curves": ("tests/data/mss/mss_pool_scurves.yaml", 0.4030, 0.2782),
-    "rectangles": ("tests/data/mss/mss_pool_rectangles.yaml", 0.3836, 0.2155),
+    "circles": ("scenarios/mss_pool_circles.yaml", 0.2899, 0.1986),
+    "S-curves": ("scenarios/mss_pool_scurves.yaml", 0.4030, 0.2782),
+    "rectangles": ("scenarios/mss_pool_rectangles.yaml", 0.3836, 0.2155),
 }
-BASIN = "tests/data/mss/mss_basin.yaml"
+BASIN = "scenarios/mss_basin.yaml"
 BAND = 0.30
 """The agreement asked of the DR setting: each run's mean within ±30 % of Table 2's."""
 
@@ -95,7 +94,7 @@ scan-line (Table 2's error), averaged per run; the table gives the mean over see
 {", ".join(map(str, args.seeds))} of those run means (sd over seeds), the mean within-run
 standard deviation, and the ratio to Table 2's mean (agreement asked: within ±{BAND:.0%}).
 The gantry flies each pattern at 0.05 m/s; the run length follows from the pattern
-(tests/data/mss/mss_pool_*.yaml). A random walk's mean error grows as the square root of the
+(scenarios/mss_pool_*.yaml). A random walk's mean error grows as the square root of the
 run length (≈ 0.0205 m·s^-½ · √T at this level), so the runs differ by their lengths only;
 for one seed they also share the DR noise sequence (one vehicle name, hence one stream,
 and a constant heading), so a shorter run's error path is the start of a longer one's.

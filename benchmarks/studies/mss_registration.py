@@ -5,7 +5,7 @@ scans of the pool and the basin (docs/mss.md).
    scene (its own noise), registered without a prior and with the DR gate (prior =
    truth + noise: yaw N(0, 5°), gate ±20°; position N(0, 0.1 m) per axis, gate 0.3 m in
    the pool, N(0, 0.5 m), 2 m in the basin); errors of the relative pose against the truth.
-2. **Under way** (the pool's rectangles run, tests/data/mss/mss_pool_rectangles.yaml):
+2. **Under way** (the pool's rectangles run, scenarios/mss_pool_rectangles.yaml):
    consecutive overlapping scans (400 lines, a new one every 100 lines) formed with the
    true line poses and with DR (the scenario's DR setting), each registered onto the
    next, without a prior and gated by the DR relative pose; errors against the true
@@ -38,8 +38,8 @@ ROOT = Path(__file__).resolve().parents[2]
 OUT = ROOT / "results" / "mss" / "registration.md"
 SCENES = {  # scene -> (scenario, region of poses [x0, x1, y0, y1] m, largest pair offset m,
     #                   sd of the prior's position (m), translation gate (m))
-    "pool": ("tests/data/mss/mss_pool_rectangles.yaml", (0.9, 3.7, 0.7, 1.9), 1.0, 0.1, 0.3),
-    "basin": ("tests/data/mss/mss_basin.yaml", (8.0, 48.0, 7.0, 29.0), 8.0, 0.5, 2.0),
+    "pool": ("scenarios/mss_pool_rectangles.yaml", (0.9, 3.7, 0.7, 1.9), 1.0, 0.1, 0.3),
+    "basin": ("scenarios/mss_basin.yaml", (8.0, 48.0, 7.0, 29.0), 8.0, 0.5, 2.0),
 }
 PRIOR_YAW_SD_RAD = np.deg2rad(5.0)
 ROTATION_GATE_RAD = np.deg2rad(20.0)

@@ -12,12 +12,12 @@ needs the registration and the back-end, is registered at the SLAM floor). Its t
 The message: the 44-byte navigation header (its anchor: the block's first line, its DR
 pose, time and cumulative DR covariance), then a 20-byte block header (``<IHHHHff``:
 first line number, lines in the block, lines per scan, range bins, a spare zero, bin
-length in metres, the vehicle's DR noise level) and per line 16 bytes — its time after
+length in metres, the vehicle's DR noise level) and per line 20 bytes — its time after
 the anchor (f32 s), its DR pose relative to the anchor (3 × f32: m, m, rad) and its beam
 angle (u16, 2π/65536 rad) with a spare u16 — followed by its intensities quantised to
 8 bits (0..255 for 0..1). The range keeps the sonar's own bins (``max_range_m / bins``,
 1.5 cm at setting A): no further range quantisation. At setting A a block of 100 lines
-is about 21.7 kB; that is a lot for a 200 bps modem, so a vehicle that is the server
+is about 22 kB; that is a lot for a 200 bps modem, so a vehicle that is the server
 hands its blocks over uncompressed (``own``) and only what crosses the channel is coded.
 """
 
