@@ -69,6 +69,13 @@ GLOBAL_PER_SCAN = 2
 """Global candidates tried per new scan (nearest first)."""
 GLOBAL_MIN_GAP = 2
 """Global candidates are at least this many rotations older than the new scan."""
+YAW_SIGMA_MIN_RAD = float(np.deg2rad(2.0))
+"""Floor of a registration's rotation standard deviation in the graph (rad): scans smeared
+by DR register with rotation errors of 2-3° (the DR heading itself drifts by hundredths of
+a degree per scan) while the angular peak stays narrow."""
+XY_SIGMA_MIN_CELLS = 1.0
+"""Floor of its translation standard deviation, in image cells (4.7 cm at setting A): the
+peak's shape does not see the smear (docs/mss.md, "Fourier registration")."""
 COV_SCALE = 1.0
 """Factor on the registration's peak covariance in the graph."""
 REREGISTER_PER_BLOCK = 4
@@ -261,6 +268,15 @@ class Method:
                              prior_yaw_rad=float(prior[2]), prior_xy_m=prior[:2])
         return reg, fa.labels[sa.ref_index], fb.labels[sb.ref_index]
 
+    def _cov(self, reg: Registration) -> np.ndarray:
+        """The factor's covariance: the registration's, its rotation no tighter than
+        ``YAW_SIGMA_MIN_RAD`` and its translation no tighter than ``XY_SIGMA_MIN_CELLS``."""
+        cov = COV_SCALE * np.array(reg.cov, dtype=float)
+        cell = next(iter(self.vehicles.values())).formation.grid.cell_m
+        cov[:2, :2] += np.eye(2) * max((XY_SIGMA_MIN_CELLS * cell) ** 2 - float(np.min(np.linalg.eigvalsh(cov[:2, :2]))), 0.0)
+        cov[2, 2] = max(cov[2, 2], YAW_SIGMA_MIN_RAD**2)
+        return cov
+
     def _register_new(self, vehicle: str, scan_id: int, t_s: float) -> None:
         assert self.view is not None
         for other, sid, kind in self._candidates(vehicle, scan_id):
@@ -273,7 +289,7 @@ class Method:
             lc = None
             if ok:
                 self.accepted += 1
-                lc = self.view.add_between(la, lb, reg.delta, COV_SCALE * reg.cov, known_inlier=False)
+                lc = self.view.add_between(la, lb, reg.delta, self._cov(reg), known_inlier=False)
             versions = (self.vehicles[other].formation.scans[sid].version,
                         self.vehicles[vehicle].formation.scans[scan_id].version)
             self.pairs[(other, sid, vehicle, scan_id)] = PairRecord(
@@ -303,10 +319,10 @@ class Method:
                 continue  # keep the constraint it has (if any)
             if p.lc_id is None:
                 self.accepted += 1
-                p.lc_id = self.view.add_between(la, lb, reg.delta, COV_SCALE * reg.cov, known_inlier=False)
+                p.lc_id = self.view.add_between(la, lb, reg.delta, self._cov(reg), known_inlier=False)
             else:
                 self.replaced += 1
-                self.view.add_between(la, lb, reg.delta, COV_SCALE * reg.cov, known_inlier=False, replaces=p.lc_id)
+                self.view.add_between(la, lb, reg.delta, self._cov(reg), known_inlier=False, replaces=p.lc_id)
             p.delta, p.peak = reg.delta, reg.peak
 
     # -- results ----------------------------------------------------------------------
