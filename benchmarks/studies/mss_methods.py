@@ -6,15 +6,15 @@ Each scenario (``scenarios/mss_pool_{circles,scurves,rectangles}.yaml``,
 each seed's mean line error and its within-run standard deviation per method (Table 2's
 form), the mean over seeds, the targets' ratios, the wall and CPU seconds per scan beside
 the sonar's scan time (Table 3's form) and, where the scene has walls, the wall RMS.
-Writes ``results/mss/methods.md`` and the raw per-run figures ``results/mss/methods.json``.
+Each run is recorded in ``results/mss/methods_<scenario>.json`` as it finishes (one
+process per scenario can run at once); ``--report`` writes ``results/mss/methods.md`` from
+them.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import shlex
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -93,35 +93,22 @@ def table(runs: list[dict], seeds: list[int]) -> str:
     return "\n".join(lines)
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n", 1)[0])
-    parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
-    parser.add_argument("--only", nargs="+", choices=list(SCENARIOS), default=list(SCENARIOS))
-    parser.add_argument("--workers", type=int, default=1, help="processes (default 1)")
-    parser.add_argument("--out", type=Path, default=OUT, help="Markdown table to write")
-    args = parser.parse_args(argv)
-    command = "python benchmarks/studies/mss_methods.py"
-    if args.seeds != [1, 2, 3, 4, 5]:
-        command += " --seeds " + " ".join(map(str, args.seeds))
-    if args.only != list(SCENARIOS):
-        command += " --only " + " ".join(shlex.quote(o) for o in args.only)
-    if args.workers != 1:
-        command += f" --workers {args.workers}"
-    jobs = [(name, SCENARIOS[name][0], seed) for name in args.only for seed in args.seeds]
-    raw = args.out.with_suffix(".json")
-    runs: list[dict] = json.loads(raw.read_text()) if raw.exists() else []
-    runs = [r for r in runs if (r["name"], r["seed"]) not in {(j[0], j[2]) for j in jobs}]
-    with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        for r in pool.map(run_one, jobs):
-            runs.append(r)
-            print(r["name"], r["seed"], {k: round(r["methods"][k]["mean_error_m"], 3) for k in METHODS}, flush=True)
+def _slug(name: str) -> str:
+    return name.lower().replace("-", "")
+
+
+def write_report(out: Path, command: str) -> None:
+    """``methods.md`` from every per-scenario record ``methods_<scenario>.json`` beside it."""
+    runs: list[dict] = []
+    for name in SCENARIOS:
+        raw = out.parent / f"{out.stem}_{_slug(name)}.json"
+        if raw.exists():
+            runs += json.loads(raw.read_text())
     runs.sort(key=lambda r: (list(SCENARIOS).index(r["name"]), r["seed"]))
-    raw.parent.mkdir(parents=True, exist_ok=True)
-    raw.write_text(json.dumps(runs, indent=1) + "\n")
     text = f"""# MSS: the three methods on the pool runs and the basin (Tables 2 and 3)
 
-`{command}` (docs/mss.md, "Three methods"); raw figures in `{raw.name}`. The rows of one
-scenario come from the runs recorded there (a later `--only` run replaces its own rows).
+`{command}` (docs/mss.md, "Three methods"), one process per scenario; each run is recorded
+in `{out.stem}_<scenario>.json` as it finishes, and `--report` writes this table from them.
 
 Error = Euclidean distance of each scan-line's final pose to the truth; per seed its mean
 and its standard deviation over the run's lines (Table 2's mean ± std), then the mean over
@@ -132,9 +119,31 @@ inflated by other processes) beside the sonar's own time for one scan (Table 3's
 Wall RMS: each line's strongest return above 0.3 placed with the method's final line pose,
 its distance to the nearest true wall face, clipped at 1 m.
 
-{table(runs, args.seeds)}"""
-    args.out.write_text(text)
-    print(f"wrote {args.out}\ncommand: {command}")
+{table(runs, sorted({r["seed"] for r in runs}))}"""
+    out.write_text(text)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n", 1)[0])
+    parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
+    parser.add_argument("--only", nargs="+", choices=list(SCENARIOS), default=list(SCENARIOS))
+    parser.add_argument("--report", action="store_true", help="only write the table from the recorded runs")
+    parser.add_argument("--out", type=Path, default=OUT, help="Markdown table to write")
+    args = parser.parse_args(argv)
+    command = "python benchmarks/studies/mss_methods.py --only SCENARIO; ...; --report"
+    if not args.report:
+        for name in args.only:
+            raw = args.out.parent / f"{args.out.stem}_{_slug(name)}.json"
+            runs: list[dict] = json.loads(raw.read_text()) if raw.exists() else []
+            for seed in args.seeds:
+                r = run_one((name, SCENARIOS[name][0], seed))
+                runs = [x for x in runs if x["seed"] != seed] + [r]
+                runs.sort(key=lambda x: x["seed"])
+                raw.parent.mkdir(parents=True, exist_ok=True)
+                raw.write_text(json.dumps(runs, indent=1) + "\n")
+                print(name, seed, {k: round(r["methods"][k]["mean_error_m"], 3) for k in METHODS}, flush=True)
+    write_report(args.out, command)
+    print(f"wrote {args.out}")
     return 0
 
 
