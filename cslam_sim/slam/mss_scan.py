@@ -17,8 +17,10 @@ ingested by three methods, each in its own graph:
 ``ssf`` works in the server's own graph (so the run's estimated trajectory is SSF's),
 ``sota`` in a sibling server's graph of the same back-end (``IngestView.sibling``). Both
 have the same graph structure — the block's anchor in its vehicle's chain (odometry from
-the previous block), every line a scan-line node hanging from it by a chain of DR between
-factors — and share everything else: the registration (:func:`cslam_sim.slam.fourier.register_scans`
+the previous block), every line a scan-line node, the first tied to the anchor, all of a
+vehicle's lines one chain of DR between factors (across blocks too, when no block was
+lost: without that link a scan rendered from the estimates could tear at every block
+boundary) — and share everything else: the registration (:func:`cslam_sim.slam.fourier.register_scans`
 with the DR gates), its acceptance threshold, the candidate selection and the back-end.
 Only how a scan's image is formed differs.
 
@@ -133,6 +135,10 @@ class VehicleLines:
     """(block index, first row) of each received block."""
     poses: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     """Current estimate of each line (row = received line)."""
+    next_line: int = 0
+    """Number of the line after the last one received."""
+    last_t_s: float = 0.0
+    """Time of the last line received."""
 
     def dr_array(self) -> np.ndarray:
         return np.array(self.dr).reshape(-1, 3)
@@ -188,13 +194,19 @@ class Method:
             node = view.add_anchor(vehicle, KIND, b.index, rx.nav)
             if node is None:
                 return
-            est0 = view.estimate(vehicle, KIND, b.index)
-            initial = se2.compose(est0[None, :], rel)
+            follows = bool(v.labels) and v.next_line == b.first_line
+            if follows:  # the chain goes on from the vehicle's last line
+                initial = se2.compose(v.poses[-1][None, :], se2.between(v.dr[-1][None, :], b.dr))
+            else:
+                initial = se2.compose(view.estimate(vehicle, KIND, b.index)[None, :], rel)
             prev = view.node(vehicle, node)
             for j in range(b.n_lines):
                 label = view.add_scanline(vehicle, b.first_line + j, initial[j])
                 if j == 0:
                     view.add_between(prev, label, np.zeros(3), ANCHOR_LINK_COV)
+                    if follows:
+                        view.add_between(v.labels[-1], label, se2.between(v.dr[-1], b.dr[0]),
+                                         line_between_cov(b.t_s[0] - v.last_t_s, b.noise_level))
                 else:
                     view.add_between(prev, label, se2.between(b.dr[j - 1], b.dr[j]),
                                      line_between_cov(b.t_s[j] - b.t_s[j - 1], b.noise_level))
@@ -203,6 +215,7 @@ class Method:
         else:
             initial = b.dr
         v.blocks.append((b.index, len(v.dr)))
+        v.next_line, v.last_t_s = b.first_line + b.n_lines, float(b.t_s[-1])
         v.dr.extend(np.asarray(b.dr, dtype=float))
         v.poses = np.vstack([v.poses, initial])
         v.formation.add_lines([_Line(float(g), i, b.bin_m) for g, i in zip(b.gamma_rad, b.intensity)])
