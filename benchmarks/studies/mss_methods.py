@@ -107,8 +107,8 @@ def write_report(out: Path, command: str) -> None:
     runs.sort(key=lambda r: (list(SCENARIOS).index(r["name"]), r["seed"]))
     text = f"""# MSS: the three methods on the pool runs and the basin (Tables 2 and 3)
 
-`{command}` (docs/mss.md, "Three methods"), one process per scenario; each run is recorded
-in `{out.stem}_<scenario>.json` as it finishes, and `--report` writes this table from them.
+`{command}` (docs/mss.md, "Three methods"); each run is recorded in
+`{out.stem}_<scenario>.json` as it finishes, and `--report` writes this table from them.
 
 Error = Euclidean distance of each scan-line's final pose to the truth; per seed its mean
 and its standard deviation over the run's lines (Table 2's mean ± std), then the mean over
@@ -130,7 +130,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--report", action="store_true", help="only write the table from the recorded runs")
     parser.add_argument("--out", type=Path, default=OUT, help="Markdown table to write")
     args = parser.parse_args(argv)
-    command = "python benchmarks/studies/mss_methods.py --only SCENARIO; ...; --report"
+    command = ("python benchmarks/studies/mss_methods.py --only circles` (likewise `S-curves`, `rectangles`, "
+               "`basin`, one process each; a seed alone with `--seeds N`), then "
+               "`python benchmarks/studies/mss_methods.py --report")
     if not args.report:
         for name in args.only:
             raw = args.out.parent / f"{args.out.stem}_{_slug(name)}.json"

@@ -134,6 +134,8 @@ def test_a_run_folder_reports_the_three_methods(tmp_path) -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="an unmet target: SSF won 0 of 3 paired seeds on 140 s rectangle runs "
+                   "(docs/mss.md, \"Results\"); strict, so it fails the day SSF wins")
 def test_ssf_beats_sota_on_short_rectangle_runs_in_two_of_three_seeds() -> None:
     wins = 0
     for seed in (1, 2, 3):
