@@ -37,8 +37,9 @@ def run(scenario: str, seed: int, out: Path, extra: list[str]) -> dict:
     complete run folder already at ``out`` is read instead, with the resources it
     recorded)."""
     if (out / "run.json").exists() and (out / "resources.json").exists():
-        return {"metrics": json.loads((out / "metrics.json").read_text()), "ate": vehicle_ate(out),
-                "km": vehicle_km(out), "bytes": product_bytes(out), **json.loads((out / "resources.json").read_text())}
+        m = json.loads((out / "metrics.json").read_text())
+        return {"metrics": m, "ate": vehicle_ate(out), "km": vehicle_km(out), "bytes": product_bytes(out),
+                "offered": landmarks_offered(out, m), **json.loads((out / "resources.json").read_text())}
     cmd = [sys.executable, "-m", "cslam_sim.cli", "run", str(ROOT / "scenarios" / f"{scenario}.yaml"),
            "--seed", str(seed), "--out", str(out), "--overwrite", "--quiet", *extra]
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
@@ -49,7 +50,8 @@ def run(scenario: str, seed: int, out: Path, extra: list[str]) -> dict:
     m = json.loads((out / "metrics.json").read_text())
     resources = {"rss_gb": usage.ru_maxrss / 1024 ** 2, "cpu_s": usage.ru_utime + usage.ru_stime}
     (out / "resources.json").write_text(json.dumps(resources))
-    return {"metrics": m, "ate": vehicle_ate(out), "km": vehicle_km(out), "bytes": product_bytes(out), **resources}
+    return {"metrics": m, "ate": vehicle_ate(out), "km": vehicle_km(out), "bytes": product_bytes(out),
+            "offered": landmarks_offered(out, m), **resources}
 
 
 def vehicle_ate(out: Path) -> dict[str, float]:
@@ -66,6 +68,14 @@ def vehicle_ate(out: Path) -> dict[str, float]:
         ate[v] = float(np.sqrt(np.mean(e))) if e else float("nan")
         ate[f"{v}_dr"] = float(np.sqrt(np.mean(d)))
     return ate
+
+
+def landmarks_offered(out: Path, metrics: dict) -> int:
+    """Landmarks the vehicles other than the server detected: what they offer the modem
+    (the server's own cross no channel)."""
+    server = json.loads((out / "run.json").read_text())["scenario"]["server"]["vehicle"]
+    with (out / "landmarks.csv").open() as fh:
+        return sum(1 for r in csv.DictReader(fh) if r["vehicle"] != server)
 
 
 def vehicle_km(out: Path) -> dict[str, float]:
@@ -132,9 +142,10 @@ def report(res: dict, seeds: list[int]) -> str:
              "## sidescan_targets", "",
              "| seed | detections | precision | recall | targets seen / found (pass pairs) | associations "
              "(inter-vehicle) | assoc. precision | assoc. recall | ATE (m) | DR ATE (m) | ATE / DR | "
-             "landmark bytes on air | bytes / landmark | bytes / factor | real time (sim s / CPU s) | "
+             "landmark bytes on air | bytes / landmark received | bytes / landmark offered | bytes / factor | "
+             "real time (sim s / CPU s) | "
              "real time (metrics) | peak RSS (GB) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     ratios, prec, rec = [], [], []
     for s in seeds:
         r = res[("sidescan_targets", s, False)]
@@ -147,6 +158,7 @@ def report(res: dict, seeds: list[int]) -> str:
                      f"{lm['visible']} / {lm['found']} | {lm['associations']} ({lm['inter_vehicle_associations']}) | "
                      f"{_f(lm['association_precision'])} | {_f(lm['association_recall'])} | {_f(m['ate_m'])} | "
                      f"{_f(m['dr_ate_m'])} | {_f(ratio)} | {lm['bytes_on_air']} | {_f(lm['bytes_per_landmark'], 1)} | "
+                     f"{_f(lm['bytes_on_air'] / r['offered'] if r['offered'] else None, 1)} | "
                      f"{_f(lm['bytes_per_constraint'], 1)} | "
                      f"{_realtime(m['sim_time_s'], r['cpu_s'])} | "
                      f"{m['timing']['realtime_factor']:.0f}x | {_f(r['rss_gb'])} |")
@@ -162,8 +174,9 @@ def report(res: dict, seeds: list[int]) -> str:
               "(`server.discard_products=[landmarks]`), so both runs have the same traffic.", "",
               f"| seed | {SIDESCAN_VEHICLE} ATE with / without landmarks (m) | ratio | MBES vehicles' ATE ratio | "
               "landmark detections / precision / associations | landmark B/km | IDO B/km | ratio | "
-              "bytes / landmark on air | bytes / landmark factor | bytes / accepted submap closure |",
-              "|---|---|---|---|---|---|---|---|---|---|---|"]
+              "bytes / landmark received | bytes / landmark offered | bytes / landmark factor | "
+              "bytes / accepted submap closure |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for s in seeds:
         a, b = res[("mixed", s, False)], res[("mixed", s, True)]
         lm = a["metrics"]["landmarks"]
@@ -179,6 +192,7 @@ def report(res: dict, seeds: list[int]) -> str:
         lines.append(f"| {s} | {_f(a['ate'][v])} / {_f(b['ate'][v])} | {_f(a['ate'][v] / b['ate'][v])} | {mbes} | "
                      f"{lm['detections']} / {_f(lm['precision'])} / {lm['associations']} | {lmk:.0f} | {ido:.0f} | "
                      f"{_f(lmk / ido if ido else None)} | {_f(lm['bytes_per_landmark'], 1)} | "
+                     f"{_f(lm['bytes_on_air'] / a['offered'] if a['offered'] else None, 1)} | "
                      f"{_f(lm['bytes_per_constraint'], 1)} | {_f(bathy_all / closures if closures else None, 0)} |")
     return "\n".join(lines) + "\n"
 
