@@ -94,7 +94,8 @@ def test_full_while_saving(disk, scenario, capsys, monkeypatch):
     out = disk / "run"
     code, err = run(capsys, scenario, out)
     assert code == 1 and len(err) == 1
-    assert err[0].startswith(f"error: {out}/metrics.json: cannot be written: the disk is full")
+    # the first file save_run writes (metrics.json comes last, after the replay page's timing)
+    assert err[0].startswith(f"error: {out}/trajectories.csv: cannot be written: the disk is full")
     assert left(disk) == []
 
 
