@@ -37,9 +37,7 @@ def run(scenario: str, seed: int, out: Path, extra: list[str]) -> dict:
     complete run folder already at ``out`` is read instead, with the resources it
     recorded)."""
     if (out / "run.json").exists() and (out / "resources.json").exists():
-        m = json.loads((out / "metrics.json").read_text())
-        return {"metrics": m, "ate": vehicle_ate(out), "km": vehicle_km(out), "bytes": product_bytes(out),
-                "offered": landmarks_offered(out, m), **json.loads((out / "resources.json").read_text())}
+        return _read(out, json.loads((out / "resources.json").read_text()))
     cmd = [sys.executable, "-m", "cslam_sim.cli", "run", str(ROOT / "scenarios" / f"{scenario}.yaml"),
            "--seed", str(seed), "--out", str(out), "--overwrite", "--quiet", *extra]
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
@@ -47,20 +45,31 @@ def run(scenario: str, seed: int, out: Path, extra: list[str]) -> dict:
     err = proc.stderr.read().decode() if proc.stderr else ""
     if status != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed: {err.strip().splitlines()[-1:]}")
-    m = json.loads((out / "metrics.json").read_text())
     resources = {"rss_gb": usage.ru_maxrss / 1024 ** 2, "cpu_s": usage.ru_utime + usage.ru_stime}
     (out / "resources.json").write_text(json.dumps(resources))
-    return {"metrics": m, "ate": vehicle_ate(out), "km": vehicle_km(out), "bytes": product_bytes(out),
+    return _read(out, resources)
+
+
+def _read(out: Path, resources: dict) -> dict:
+    """What the report needs of one complete run folder."""
+    m = json.loads((out / "metrics.json").read_text())
+    tracks = _tracks(out)
+    return {"metrics": m, "ate": vehicle_ate(tracks), "km": vehicle_km(tracks), "bytes": product_bytes(out),
             "offered": landmarks_offered(out, m), **resources}
 
 
-def vehicle_ate(out: Path) -> dict[str, float]:
+def _tracks(out: Path) -> dict[str, list[dict]]:
+    """``trajectories.csv``'s rows per vehicle (read once per run)."""
     rows: dict[str, list] = {}
     with (out / "trajectories.csv").open() as fh:
         for r in csv.DictReader(fh):
             rows.setdefault(r["vehicle"], []).append(r)
+    return rows
+
+
+def vehicle_ate(tracks: dict[str, list[dict]]) -> dict[str, float]:
     ate = {}
-    for v, rs in rows.items():
+    for v, rs in tracks.items():
         e = [(float(r["x_est_m"]) - float(r["x_true_m"])) ** 2 + (float(r["y_est_m"]) - float(r["y_true_m"])) ** 2
              for r in rs if r["x_est_m"] not in ("", "nan")]
         d = [(float(r["x_dr_m"]) - float(r["x_true_m"])) ** 2 + (float(r["y_dr_m"]) - float(r["y_true_m"])) ** 2
@@ -78,12 +87,9 @@ def landmarks_offered(out: Path, metrics: dict) -> int:
         return sum(1 for r in csv.DictReader(fh) if r["vehicle"] != server)
 
 
-def vehicle_km(out: Path) -> dict[str, float]:
-    xy: dict[str, list] = {}
-    with (out / "trajectories.csv").open() as fh:
-        for r in csv.DictReader(fh):
-            xy.setdefault(r["vehicle"], []).append((float(r["x_true_m"]), float(r["y_true_m"])))
-    return {v: float(np.sum(np.hypot(*np.diff(np.array(p), axis=0).T))) / 1000.0 for v, p in xy.items()}
+def vehicle_km(tracks: dict[str, list[dict]]) -> dict[str, float]:
+    return {v: float(np.sum(np.hypot(*np.diff(np.array([(float(r["x_true_m"]), float(r["y_true_m"])) for r in rs]),
+                                                axis=0).T))) / 1000.0 for v, rs in tracks.items()}
 
 
 def product_bytes(out: Path) -> dict[str, dict[str, int]]:

@@ -249,7 +249,7 @@ def build_mosaic(waterfalls: Sequence[Waterfall], resolution_m: float = 0.25,
     rows = int(np.floor((hi[1] - y0) / r)) + 1
     total = np.zeros(rows * cols)
     count = np.zeros(rows * cols, dtype=np.int64)
-    for pw, x, y, _ in _mosaic_samples(waterfalls, slant_correction, depth_fn, vehicle_depths_m):
+    for pw, x, y in _mosaic_samples(waterfalls, slant_correction, depth_fn, vehicle_depths_m):
         j = np.minimum(((x - x0) / r).astype(np.intp), cols - 1)
         i = np.minimum(((y - y0) / r).astype(np.intp), rows - 1)
         flat = i * cols + j
@@ -264,7 +264,7 @@ def build_mosaic(waterfalls: Sequence[Waterfall], resolution_m: float = 0.25,
 
 def _mosaic_samples(waterfalls: Sequence[Waterfall], slant_correction: Literal["flat", "bathymetry"],
                     depth_fn: DepthFn | None, vehicle_depths_m: Sequence[np.ndarray] | None):  # noqa: ANN202
-    """``(power, x, y, side)`` of every seen bin, a chunk of pings of one side at a time."""
+    """``(power, x, y)`` of every seen bin, a chunk of pings of one side at a time."""
     for k, wf in enumerate(waterfalls):
         depth = vehicle_depths_m[k] if vehicle_depths_m is not None else None
         for a in range(0, len(wf), MOSAIC_CHUNK_PINGS):
@@ -277,7 +277,7 @@ def _mosaic_samples(waterfalls: Sequence[Waterfall], slant_correction: Literal["
                 yaw = part.poses[:, 2:3]
                 px = part.poses[:, 0:1] - np.sin(yaw) * sign * g
                 py = part.poses[:, 1:2] + np.cos(yaw) * sign * g
-                yield power[ok], px[ok], py[ok], side
+                yield power[ok], px[ok], py[ok]
 
 
 def write_mosaic_geotiff(path: str | Path, mosaic: Mosaic, geo: dict | None = None) -> None:

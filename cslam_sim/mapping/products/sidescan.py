@@ -291,8 +291,12 @@ def _quantised(p: LandmarkSet) -> bytes:
     """The landmarks' bytes (pass id, count, then ``ITEM_BYTES`` each)."""
     if len(p.xy) > 255:
         raise ValueError(f"{p.vehicle}'s landmark product {p.index} holds {len(p.xy)} landmarks; at most 255 fit")
-    out = [_HEAD.pack(p.pass_id & 0xFFFF, len(p.xy))]
-    for xy, cov, d in zip(p.xy, p.cov, p.descriptor):
+    return _pack(p.pass_id, p.xy, p.cov, p.descriptor)
+
+
+def _pack(pass_id: int, xys: np.ndarray, covs: np.ndarray, descriptors: np.ndarray) -> bytes:
+    out = [_HEAD.pack(pass_id & 0xFFFF, len(xys))]
+    for xy, cov, d in zip(xys, covs, descriptors):
         lim = 32767 * POS_STEP_M
         if np.any(np.abs(xy) > lim):
             raise ValueError(f"landmark at {xy} m from its anchor is beyond the message's ±{lim:.0f} m")
@@ -453,17 +457,9 @@ def ingest_landmarks(rx: Received, vehicle: str, view: IngestView) -> None:
         mission=view.mission, vehicle=vehicle, idx=nav.index, product="landmarks", codec="landmarks",
         payload=rx.payload, grid=None, t_anchor_s=float(nav.t_anchor_s), anchor_dr=np.asarray(nav.anchor_dr),
         anchor_dr_cov=np.asarray(nav.anchor_cov), anchor=view.estimate(vehicle, "landmarks", nav.index),
-        anchor_cov=np.asarray(nav.anchor_cov), content=rx.payload if rx.payload is not None else _quantised_own(c),
+        anchor_cov=np.asarray(nav.anchor_cov), content=rx.payload if rx.payload is not None else _pack(c["pass_id"], c["xy"], c["cov"], c["descriptor"]),
         footprint=(float(world[:, 0].min()), float(world[:, 0].max()), float(world[:, 1].min()),
                    float(world[:, 1].max()))))
-
-
-def _quantised_own(c: dict) -> bytes:
-    """What the store keeps of the server vehicle's own landmarks: their message bytes."""
-    n = len(c["xy"])
-    p = LandmarkSet("", 0, c["pass_id"], 0.0, np.zeros(3), np.eye(3), c["xy"], c["cov"], c["descriptor"],
-                    np.zeros(n), (0.0, 0.0))
-    return _quantised(p)
 
 
 def build_landmarks(ctx: BuildContext) -> LandmarksBuilder:

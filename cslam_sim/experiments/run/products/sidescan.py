@@ -23,7 +23,12 @@ from pathlib import Path
 import numpy as np
 
 from cslam_sim.core import se2
-from cslam_sim.experiments.run.products.base import PRODUCT_RUNS, ProductRun, ProductScore, ScoringInput
+from cslam_sim.experiments.run.products.base import (
+    PRODUCT_RUNS,
+    ProductRun,
+    ProductScore,
+    ScoringInput,
+)
 from cslam_sim.experiments.run.result import RunResult, VehicleTrajectory
 from cslam_sim.mapping.landmarks import DetectorConfig, detect_landmarks_at
 from cslam_sim.mapping.products.sidescan import MARGIN_PINGS, Link, PassWaterfall
@@ -207,16 +212,13 @@ def score_landmarks(si: ScoringInput) -> ProductScore:
     for key, link in links.items():
         link: Link
         r = rows[ids[key]] if key in ids else None
-        for first, obs in zip(link.merged_with, link.observations):
-            w = weights(obs)
-            kept = w is None or w >= 0.5
-            accepted += int(kept)
-            f = rows[ids[first]] if first in ids else None
-            if r is not None and f is not None:
-                merges.append((r, f, kept))
+        kept = [(w := weights(obs)) is None or w >= 0.5 for obs in link.observations]
+        accepted += sum(kept)
+        for first, ok in zip(link.merged_with, kept):
+            if r is not None and first in ids:
+                merges.append((r, rows[ids[first]], ok))
         if r is not None and link.merged_with:
-            best = next((rows[ids[f]] for f, o in zip(link.merged_with, link.observations)
-                         if f in ids and (weights(o) is None or weights(o) >= 0.5)), None)
+            best = next((rows[ids[f]] for f, ok in zip(link.merged_with, kept) if ok and f in ids), None)
             r["associated_to"] = best["landmark_id"] if best is not None else None
     received = [r for r in rows if r["_key"] in links]
     true_merges = [m for m in merges if m[0]["object_id"] is not None and m[0]["object_id"] == m[1]["object_id"]]
@@ -319,7 +321,12 @@ def write_waterfalls(result: RunResult, data: dict, out: Path, figures: bool) ->
     """``sidescan/<vehicle>_pass<NNN>.png`` per straight pass, ``sidescan/<vehicle>.xtf``,
     ``sidescan/mosaic.tif`` and, with ``figures``, ``sidescan/mosaic.png`` with the
     landmarks marked true and false."""
-    from cslam_sim.mapping.sidescan_io import build_mosaic, write_mosaic_geotiff, write_waterfall_png, write_xtf
+    from cslam_sim.mapping.sidescan_io import (
+        build_mosaic,
+        write_mosaic_geotiff,
+        write_waterfall_png,
+        write_xtf,
+    )
 
     folder = out / "sidescan"
     folder.mkdir(exist_ok=True)
