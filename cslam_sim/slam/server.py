@@ -547,7 +547,7 @@ class Server:
     def finish(self) -> None:
         """End of mission: final anchors with their marginal covariances and the graph's
         constraints between this mission's products go to the store."""
-        poses = self.graph.poses()
+        poses = self.final_poses()
         update = {}
         for key, anchor in self.anchors.items():
             if key not in self._stored_products:
@@ -590,21 +590,42 @@ class Server:
         """This mission's grids (without those loaded from prior maps)."""
         return {k: e for k, e in self.entries.items() if k not in self.prior_keys}
 
+    def final_poses(self) -> dict:
+        """The graph's poses, with every anchor added since the last optimisation at its
+        prediction instead of its initial DR value: the correction of its vehicle's latest
+        optimised anchor before it, carried along its DR (``_predict_anchor``). Such an
+        anchor is joined to the optimised graph only by odometry (an accepted closure or an
+        associated landmark would have optimised it), so this is the value an optimisation
+        would give it; without it a vehicle's last stretch fell back to DR."""
+        poses = dict(self.graph.poses())
+        by_vehicle: dict[str, list] = {}
+        for key, anchor in self.anchors.items():
+            est = self._optimised(key)
+            by_vehicle.setdefault(key[0], []).append((anchor.t_anchor_s, est is None, anchor, est))
+        for vehicle, items in by_vehicle.items():
+            corr = None
+            for _, pending, anchor, est in sorted(items, key=lambda it: it[:2]):
+                if not pending:
+                    corr = se2.compose(est, se2.inverse(anchor.anchor_dr))
+                elif corr is not None:
+                    poses[(vehicle, anchor.node)] = se2.compose(corr, anchor.anchor_dr)
+        return poses
+
     def anchor_estimates(self) -> dict[tuple[str, int], np.ndarray]:
         """Final estimate of every received submap's anchor (this mission's grids)."""
-        poses = self.graph.poses()
+        poses = self.final_poses()
         return {key: np.asarray(poses[(key[0], e.node)]) for key, e in self.own_entries().items()}
 
     def product_estimates(self) -> dict[ProductKey, np.ndarray]:
         """Final estimate of every ingested product's anchor, any kind."""
-        poses = self.graph.poses()
+        poses = self.final_poses()
         return {key: np.asarray(poses[(key[0], a.node)]) for key, a in self.anchors.items()}
 
     def trajectory(self, vehicle: str, t_s: np.ndarray, dr: np.ndarray, start_pose: np.ndarray,
                    start_t: float) -> np.ndarray:
         """Every DR step's estimated pose, interpolating the SE(2) correction between the
         vehicle's received anchors of every product (and its known start)."""
-        poses = self.graph.poses()
+        poses = self.final_poses()
         items = sorted((a.t_anchor_s, a.node, a) for k, a in self.anchors.items() if k[0] == vehicle)
         t_a = [start_t] + [t for t, _, _ in items]
         dr_a = [start_pose] + [a.anchor_dr for _, _, a in items]

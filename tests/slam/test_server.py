@@ -121,3 +121,39 @@ def test_every_frontend_runs_through_the_server(mission_submaps, frontend):
         assert server.records, f"{frontend}: no candidate was ever registered"
     server.finish()
     assert len(server.store) == len(sent)
+
+
+def test_anchors_received_after_the_last_optimisation_keep_its_correction(mission_submaps):
+    """A product the server received after its last optimisation is joined to the graph
+    by odometry alone: its final estimate (the trajectory, the map's anchors, the store)
+    is its DR moved by the correction of the latest optimised anchor, not its raw DR."""
+    from cslam_sim.core import se2
+
+    sc, m = mission_submaps
+    server = make_server(sc, m)
+    msgs = messages(sc, m, "a")
+    assert len(msgs) >= 4
+    for sm, msg in msgs[:2]:
+        server.receive_message(msg, float(sm.t_end_s))
+    # a known-inlier constraint saying submap 1's anchor is 5 m east of its DR, then optimise
+    first, second = msgs[0][0], msgs[1][0]
+    moved = se2.compose(np.array([5.0, 0.0, 0.0]), second.anchor_dr)
+    server.add_between(server.node("a", 0), server.node("a", second.index + 1), se2.between(m.tracks["a"].dr[0], moved),
+                       np.diag([1e-4, 1e-4, 1e-8]))
+    server.optimize()
+    for sm, msg in msgs[2:4]:
+        server.receive_message(msg, float(sm.t_end_s))  # no closure: no optimisation
+    est = server.anchor_estimates()
+    corr = se2.compose(est[second.key], se2.inverse(second.anchor_dr))
+    assert np.hypot(*(est[second.key][:2] - second.anchor_dr[:2])) > 2.0  # the optimisation moved it
+    for sm, _ in msgs[2:4]:
+        assert np.allclose(est[sm.key], se2.compose(corr, sm.anchor_dr), atol=1e-9)
+        assert np.hypot(*(est[sm.key][:2] - sm.anchor_dr[:2])) > 2.0
+        raw = server.graph.poses()[("a", sm.index + 1)]
+        assert np.allclose(raw, sm.anchor_dr)  # the graph itself still holds the initial DR value
+    assert np.allclose(est[first.key], server.graph.poses()[("a", first.index + 1)])
+    tr = m.tracks["a"]
+    traj = server.trajectory("a", tr.t_s, tr.dr, tr.dr[0], float(tr.t_s[0]))
+    last = msgs[3][0]
+    k = int(np.searchsorted(tr.t_s, float(last.ping_times_s[last.anchor_ping])))
+    assert np.allclose(traj[k:, :2], se2.compose(np.broadcast_to(corr, tr.dr[k:].shape), tr.dr[k:])[:, :2], atol=1e-6)
