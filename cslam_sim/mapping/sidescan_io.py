@@ -247,15 +247,20 @@ def build_mosaic(waterfalls: Sequence[Waterfall], resolution_m: float = 0.25,
     x0, y0 = np.floor(lo[0] / r) * r, np.floor(lo[1] / r) * r
     cols = int(np.floor((hi[0] - x0) / r)) + 1
     rows = int(np.floor((hi[1] - y0) / r)) + 1
-    total = np.zeros(rows * cols)
-    count = np.zeros(rows * cols, dtype=np.int64)
+    total = np.zeros((rows, cols))
+    count = np.zeros((rows, cols), dtype=np.int64)
     for pw, x, y in _mosaic_samples(waterfalls, slant_correction, depth_fn, vehicle_depths_m):
+        if not pw.size:
+            continue
         j = np.minimum(((x - x0) / r).astype(np.intp), cols - 1)
         i = np.minimum(((y - y0) / r).astype(np.intp), rows - 1)
-        flat = i * cols + j
-        total += np.bincount(flat, weights=pw, minlength=rows * cols)
-        count += np.bincount(flat, minlength=rows * cols)
-    total, count = total.reshape(rows, cols), count.reshape(rows, cols)
+        # sum the chunk over its own bounding box of cells, then add that box to the grid
+        # (a chunk covers a few hundred cells a side; the whole grid may hold millions)
+        i0, j0 = int(i.min()), int(j.min())
+        h, w = int(i.max()) - i0 + 1, int(j.max()) - j0 + 1
+        flat = (i - i0) * w + (j - j0)
+        total[i0:i0 + h, j0:j0 + w] += np.bincount(flat, weights=pw, minlength=h * w).reshape(h, w)
+        count[i0:i0 + h, j0:j0 + w] += np.bincount(flat, minlength=h * w).reshape(h, w)
     with np.errstate(divide="ignore", invalid="ignore"):
         db = np.where(count > 0, 10.0 * np.log10(total / np.maximum(count, 1)), np.nan)
     return Mosaic(grid=Grid(z=db.astype(np.float32), x0=float(x0), y0=float(y0),
