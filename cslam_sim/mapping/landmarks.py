@@ -215,19 +215,26 @@ def _detect_side(wf: Waterfall, side: str, cfg: DetectorConfig, vehicle: str,
     big = big[big > 0]
     is_big = np.zeros(n_blobs, dtype=bool)
     is_big[big] = True
+    # big-blob pixels counted over any rectangle in O(1): an integral image
+    big_sum = cv2.integral(is_big[blobs].astype(np.uint8))
     measured: dict[int, Landmark | None] = {}
     results: list[list[Landmark]] = []
     for low, high in canny:
         edges = cv2.Canny(blur, low, high)
         edges = cv2.dilate(edges, np.ones((3, 3), np.uint8))
         contours, _ = cv2.findContours(edges, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
-        # the blobs under any filled contour around a big blob (the union over contours)
+        # the blobs under any filled contour whose bounding box holds a big blob's pixel (most
+        # contours are speckle); outer contours of distinct edge components never overlap,
+        # so filling the kept ones together is the union of filling each
         wanted = np.zeros(n_blobs, dtype=bool)
         mask = np.zeros(gray.shape, np.uint8)
-        for c in contours:
-            x0, y0, w, h = cv2.boundingRect(c)
-            if is_big[blobs[y0:y0 + h, x0:x0 + w]].any():  # (most contours: speckle)
-                cv2.drawContours(mask, [c], -1, 1, thickness=cv2.FILLED)
+        if contours:
+            x0, y0, w, h = np.array([cv2.boundingRect(c) for c in contours]).T
+            inside = (big_sum[y0 + h, x0 + w] - big_sum[y0, x0 + w] - big_sum[y0 + h, x0]
+                      + big_sum[y0, x0])
+            keep = [contours[k] for k in np.flatnonzero(inside > 0)]
+            if keep:
+                cv2.drawContours(mask, keep, -1, 1, thickness=cv2.FILLED)
         wanted[blobs[mask.astype(bool)]] = True
         wanted[0] = False
         found: list[Landmark] = []
