@@ -3,8 +3,8 @@
 # over a 600 m x 600 m gently sloping sandy bed with sand ripples, 30 targets (boxes and
 # boulders, 1-5 m footprint, 0.3-2 m high) and 30 clutter boulders, a new layout for each
 # seed. Each vehicle detects landmarks on its straight passes and sends them through the
-# 200 bps modem; the server (auv1) adds landmark nodes and vehicle-landmark factors to its
-# GNC pose graph (docs/sidescan.md).
+# 200 bps modem with selective-repeat ARQ; the server (auv1) adds landmark nodes and
+# vehicle-landmark factors to its GNC pose graph (docs/sidescan.md).
 name: sidescan_targets
 seed: 1
 duration_s: 2700
@@ -34,5 +34,10 @@ vehicles:
     altitude_m: 10
     sensors: [{kind: sidescan}]
     dr: {noise_level: 0.005}
+comms:
+  # a landmark message carries a whole piece's landmarks in one frame: resend it when the
+  # 200 bps channel loses it (it loses about a third of frames; without ARQ, 40-57 % of
+  # auv2's landmark messages were lost on seeds 2 and 4)
+  link: {mode: arq}
 server:
   vehicle: auv1
