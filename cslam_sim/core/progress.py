@@ -40,6 +40,10 @@ class StageLog:
     def update(self, n: int = 1) -> None:
         self.n += n
 
+    def write(self, line: str) -> None:
+        """A message line (tqdm's ``write``: printed without disturbing a bar)."""
+        self._write(line)
+
     def set_postfix_str(self, s: str = "", refresh: bool = True) -> None:
         return None
 

@@ -14,8 +14,14 @@ receives SIGTERM from the kernel if the sweep is killed outright (``PR_SET_PDEAT
 On Linux the command line forks them from its own process once that has imported the
 simulator single-threaded (:func:`early_workers`), so the import is paid once, not once
 per worker; elsewhere, and for a worker started later (a replacement, or a sweep started
-from Python), they are spawned. A worker that dies mid-run (killed, out of memory) fails
-that run and is replaced.
+from Python), they are spawned.
+
+A lost worker loses no run: a local worker that dies mid-run (killed, out of memory) is
+replaced, and its run is started again on the replacement, up to :data:`LOST_RUN_RETRIES`
+times (then it is recorded as failed); a run is recorded only from the outcome a worker
+sent, so none is recorded twice. On Dask the scheduler does the same (its
+``distributed.scheduler.allowed-failures``), and each run's result is released once it
+is recorded, so a worker lost later does not make Dask compute a recorded run again.
 """
 
 from __future__ import annotations
@@ -39,6 +45,17 @@ ONE_THREAD_ENV = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
 
 OnResult = Callable[[Any, dict], None]
 """``on_result(spec, outcome)``: called in the sweep's process as each run finishes."""
+
+OnLost = Callable[[Any, str, int], None]
+"""``on_lost(spec, why, attempt)``: a local worker died during ``spec``'s run (``why``:
+e.g. ``killed by SIGKILL``), which is started again as attempt number ``attempt``."""
+
+LOST_RUN_RETRIES = 3
+"""How many times a run whose worker died during it is started again before it is
+recorded as failed (Dask's default ``distributed.scheduler.allowed-failures``, which the
+``LocalCluster`` is given too): a run that kills every worker it lands on (one that
+needs more memory than the machine has) ends, and a worker killed from outside costs
+one retry."""
 
 
 class SweepInterrupted(KeyboardInterrupt):
@@ -164,9 +181,9 @@ def _die_with_parent(parent_pid: int) -> None:
 
 
 def _worker_main(conn: Any, parent_pid: int) -> None:
-    """A local worker: import the simulator, then receive ``(index, data, cache_dir)`` and
-    send back ``(index, outcome)``; stop on ``None`` or when the sweep's end of the pipe
-    closes."""
+    """A local worker: import the simulator, then receive ``(index, task, data, cache_dir)``
+    and send back ``(index, task(data, cache_dir))``; stop on ``None`` or when the sweep's
+    end of the pipe closes."""
     _die_with_parent(parent_pid)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
@@ -179,8 +196,8 @@ def _worker_main(conn: Any, parent_pid: int) -> None:
             return
         if msg is None:
             return
-        index, data, cache_dir = msg
-        conn.send((index, run_task(data, cache_dir)))
+        index, task, data, cache_dir = msg
+        conn.send((index, task(data, cache_dir)))
 
 
 class _Worker:
@@ -191,6 +208,9 @@ class _Worker:
         self.proc.start()
         child.close()
         self.task: int | None = None
+        """The index of the run this worker holds (None: idle)."""
+        self.delivered = False
+        """Whether its run reached the worker (False: the pipe was broken when it was sent)."""
         self.group: Any = None
         """The group of the last run this worker was given (``run_processes``)."""
 
@@ -270,16 +290,25 @@ def next_task(queue: deque, groups: list, mine: Any, others: set) -> int:
 
 def run_processes(todo: list, on_result: OnResult, workers: int, cache_dir: str | None = None,
                   started: list[_Worker] | None = None,
-                  group: Callable[[Any], Any] | None = None) -> None:
+                  group: Callable[[Any], Any] | None = None, on_lost: OnLost | None = None,
+                  task: Callable[[dict, str | None], dict] = run_task,
+                  retries: int = LOST_RUN_RETRIES) -> None:
     """Run on ``workers`` local processes, one run at a time per worker: first the live ones
     of ``started`` (taken from that list), then newly spawned ones. ``group(spec)``: runs
     of one group go to the same worker where they can (:func:`next_task`); without it, in
-    order."""
+    order. ``task``: what a worker calls per run (:func:`run_task`; a module-level function).
+
+    A worker that dies during a run is replaced and the run goes to the replacement first
+    (``on_lost`` is told); after ``retries`` such restarts a further death records the run
+    as failed (``WorkerDied``). Only an outcome a worker sent is recorded, so every run is
+    passed to ``on_result`` exactly once."""
     import multiprocessing as mp
     from multiprocessing.connection import wait
 
     ctx = mp.get_context("spawn")
     queue = deque(range(len(todo)))
+    lost: deque[int] = deque()  # runs whose worker died during them: started again first
+    deaths = [0] * len(todo)
     groups = [group(spec) for spec in todo] if group is not None else list(range(len(todo)))
     pool: list[_Worker] = []
 
@@ -296,13 +325,40 @@ def run_processes(todo: list, on_result: OnResult, workers: int, cache_dir: str 
         return w
 
     def assign(w: _Worker) -> None:
-        if queue:
+        if lost:
+            w.task = lost.popleft()
+        elif queue:
             others = {groups[x.task] for x in pool if x is not w and x.task is not None}
             w.task = next_task(queue, groups, w.group, others)
-            w.group = groups[w.task]
-            w.conn.send((w.task, todo[w.task].data, cache_dir))
         else:
             w.task = None
+            return
+        w.group = groups[w.task]
+        try:
+            w.conn.send((w.task, task, todo[w.task].data, cache_dir))
+            w.delivered = True
+        except OSError:  # the worker died while idle: its sentinel is ready, handled below
+            w.delivered = False
+
+    def worker_died(w: _Worker) -> None:
+        index = w.task
+        assert index is not None
+        w.proc.join(1.0)
+        code = w.proc.exitcode
+        why = f"killed by {signal.Signals(-code).name}" if code and code < 0 else f"exit code {code}"
+        w.stop(1.0)
+        pool.remove(w)
+        if w.delivered:
+            deaths[index] += 1
+        if deaths[index] > retries:
+            on_result(todo[index], failed(f"WorkerDied: the worker process died during the run, "
+                                          f"{deaths[index]} times (the last: {why})"))
+        else:
+            lost.append(index)
+            if on_lost is not None and w.delivered:
+                on_lost(todo[index], why, deaths[index] + 1)
+        if lost or queue:
+            assign(start())
 
     try:
         for _ in range(min(workers, len(todo))):
@@ -315,21 +371,12 @@ def run_processes(todo: list, on_result: OnResult, workers: int, cache_dir: str 
                     try:
                         index, outcome = w.conn.recv()
                     except (EOFError, OSError):
-                        index, outcome = w.task, None
+                        worker_died(w)
+                        continue
                 elif w.proc.sentinel in ready:
-                    index, outcome = w.task, None
-                else:
+                    worker_died(w)
                     continue
-                if outcome is None:  # the worker died mid-run
-                    w.proc.join(1.0)
-                    code = w.proc.exitcode
-                    why = f"killed by {signal.Signals(-code).name}" if code and code < 0 else f"exit code {code}"
-                    outcome = failed(f"WorkerDied: the worker process died during the run ({why})")
-                    w.stop(1.0)
-                    pool.remove(w)
-                    on_result(todo[index], outcome)
-                    if queue:
-                        assign(start())
+                else:
                     continue
                 on_result(todo[index], outcome)
                 assign(w)
@@ -352,7 +399,13 @@ def check_scheduler(address: str) -> None:
 def run_dask(todo: list, on_result: OnResult, scheduler: str, workers: int,
              cache_dir: str | None = None) -> None:
     """Run one Dask task per run: on a ``LocalCluster`` of ``workers`` single-threaded
-    processes (``scheduler='local'``) or on the scheduler at that address."""
+    processes (``scheduler='local'``) or on the scheduler at that address.
+
+    A worker lost mid-run is the scheduler's to handle: it starts the run again on another
+    worker (the ``LocalCluster``'s nanny also restarts the lost one), and a run that was on
+    :data:`LOST_RUN_RETRIES` + 1 lost workers comes back as ``KilledWorker``, recorded as
+    failed. Each run's future is released as soon as it is recorded, so losing the worker
+    that holds a recorded result does not make the scheduler compute that run again."""
     check_scheduler(scheduler)
     try:
         from dask.distributed import Client, LocalCluster, as_completed
@@ -360,13 +413,15 @@ def run_dask(todo: list, on_result: OnResult, scheduler: str, workers: int,
         raise ConfigError("--scheduler", "needs Dask: pip install 'cslam_sim[distributed]'") from None
     cluster = None
     client = None
-    futures: list = []
+    pending: dict = {}  # key -> future of the runs not recorded yet
     try:
         if scheduler == "local":
             import dask
 
             # the workers' sampling profiler costs CPU and a run needs none of it
-            with _pinned_env(), dask.config.set({"distributed.worker.profile.enabled": False}):
+            settings = {"distributed.worker.profile.enabled": False,
+                        "distributed.scheduler.allowed-failures": LOST_RUN_RETRIES}
+            with _pinned_env(), dask.config.set(settings):
                 cluster = LocalCluster(n_workers=max(1, workers), threads_per_worker=1, processes=True,
                                        dashboard_address=None, env={k: "1" for k in ONE_THREAD_ENV})
             client = Client(cluster)
@@ -378,19 +433,23 @@ def run_dask(todo: list, on_result: OnResult, scheduler: str, workers: int,
         by_key = {}
         for spec in todo:
             fut = client.submit(run_task, spec.data, cache_dir, key=f"cslam-run-{spec.run_id}", pure=False)
-            futures.append(fut)
+            pending[fut.key] = fut
             by_key[fut.key] = spec
-        for fut in as_completed(futures):
+        done = as_completed(list(pending.values()))
+        for fut in done:
             try:
                 outcome = fut.result()
             except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: fail this run only
                 outcome = failed(one_line_error(exc))
             on_result(by_key[fut.key], outcome)
+            # the last reference: the scheduler forgets the result (no recompute if its worker goes)
+            del pending[fut.key]
+            fut.release()
     finally:
         if client is not None:
             with contextlib.suppress(Exception):
-                if futures:
-                    client.cancel(futures)
+                if pending:
+                    client.cancel(list(pending.values()))
             with contextlib.suppress(Exception):
                 client.close()
         if cluster is not None:

@@ -272,6 +272,14 @@ def execute(runs: list[RunSpec], out: Path, workers: int = 1, scheduler: str | N
             if rec["status"] != "ok":
                 bar.write(f"run {spec.run_id} ({spec.variant}, seed {spec.seed}) failed: {rec['error']}")
 
+    def lost(spec: RunSpec, why: str, attempt: int) -> None:
+        line = (f"run {spec.run_id} ({spec.variant}, seed {spec.seed}): its worker process died "
+                f"({why}); running it again (attempt {attempt})")
+        if bar is not None:
+            bar.write(line)
+        else:
+            print(line, file=sys.stderr, flush=True)
+
     try:
         with stop_on_signals():
             if not todo:
@@ -279,7 +287,7 @@ def execute(runs: list[RunSpec], out: Path, workers: int = 1, scheduler: str | N
             elif scheduler:
                 run_dask(todo, record, scheduler, workers, cache_dir)
             elif workers > 1 and len(todo) > 1:
-                run_processes(todo, record, workers, cache_dir, started, group=sensing_order)
+                run_processes(todo, record, workers, cache_dir, started, group=sensing_order, on_lost=lost)
             else:
                 run_inline(todo, record, cache_dir)
     finally:
