@@ -30,6 +30,16 @@ def test_stage_log_writes_one_line_at_start_and_one_at_close():
     assert "\r" not in out.getvalue()
 
 
+def test_stage_log_writes_messages_as_lines():
+    """A sweep writes its messages (a failed run, a lost worker) through the bar's
+    ``write``, as it does to a tqdm bar; in a log they are plain lines."""
+    out = io.StringIO()
+    log = StageLog(3, "sweep", "run", stream=out)
+    log.write("run 1 (png, seed 1) failed: ValueError: x")
+    log.close()
+    assert out.getvalue().splitlines()[1] == "run 1 (png, seed 1) failed: ValueError: x"
+
+
 def test_a_bar_only_on_a_terminal(monkeypatch):
     assert on_terminal(_Tty()) and not on_terminal(io.StringIO())
     monkeypatch.setattr(sys, "stderr", io.StringIO())

@@ -8,7 +8,6 @@ import json
 import os
 import signal
 import subprocess
-import sys
 import threading
 import time
 from collections import Counter
@@ -22,7 +21,7 @@ from cslam_sim.experiments.sweep.executors import WORKER_NAME, run_processes
 from cslam_sim.experiments.sweep.plan import plan_sweep
 from cslam_sim.experiments.sweep.runner import load_journal, run_sweep, untimed_rows
 from tests.scenarios.conftest import tiny_sweep
-from tests.scenarios.test_sweep_execution import _children, _env, _sweep_cmd
+from tests.scenarios.test_sweep_execution import _children, _comm, _env, _sweep_cmd
 
 
 class _Spec(NamedTuple):
@@ -78,6 +77,13 @@ def test_a_run_whose_worker_is_killed_is_redone_exactly_once(tmp_path):
     assert sorted(lost) == [("r1", "killed by SIGKILL", 2), ("r4", "killed by SIGKILL", 2)]
 
 
+def _cmdline(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/cmdline").read_text()
+    except OSError:
+        return ""
+
+
 def _wait_for_records(journal: Path, n: int, proc: subprocess.Popen, timeout_s: float = 120) -> None:
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline and proc.poll() is None:
@@ -108,9 +114,15 @@ def test_sigkill_of_a_local_worker_mid_sweep_loses_and_duplicates_no_run(tmp_pat
     proc = subprocess.Popen(_sweep_cmd(sweep, out, "--workers", "2"), env=_env(),
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     _wait_for_records(out / "runs.jsonl", 2, proc)
-    workers = [p for p in _children(proc.pid) if Path(f"/proc/{p}/comm").read_text().strip() == WORKER_NAME]
+    workers = [p for p in _children(proc.pid) if _comm(p) == WORKER_NAME]
     assert len(workers) == 2
     os.kill(workers[0], signal.SIGKILL)
+    replacements: list[tuple[int, str]] = []
+    deadline = time.monotonic() + 60
+    while not replacements and time.monotonic() < deadline and proc.poll() is None:
+        replacements = [(p, _cmdline(p)) for p in _children(proc.pid)
+                        if p not in workers and _comm(p) == WORKER_NAME]
+        time.sleep(0.02)
     _, err = proc.communicate(timeout=180)
     assert proc.returncode == 0, err
     notes = [x for x in err.splitlines() if "running it again" in x]
@@ -118,10 +130,13 @@ def test_sigkill_of_a_local_worker_mid_sweep_loses_and_duplicates_no_run(tmp_pat
     records = _one_row_per_run_and_the_clean_rows(out, tmp_path / "clean", sweep)
     redone = notes[0].split()[1]
     assert redone in records and records[redone]["status"] == "ok"
+    # the replacement was forked from the sweep's process (which had imported the
+    # simulator), not spawned to import it again
+    assert replacements and not [p for p in replacements if "spawn_main" in p[1]], replacements
 
 
 def _dask_worker_processes(pid: int) -> list[int]:
-    return [p for p in _children(pid) if "spawn_main" in Path(f"/proc/{p}/cmdline").read_text()]
+    return [p for p in _children(pid) if "spawn_main" in _cmdline(p)]
 
 
 @pytest.mark.slow

@@ -13,8 +13,9 @@ terminates them before it exits (:class:`SweepInterrupted`), and on Linux a work
 receives SIGTERM from the kernel if the sweep is killed outright (``PR_SET_PDEATHSIG``).
 On Linux the command line forks them from its own process once that has imported the
 simulator single-threaded (:func:`early_workers`), so the import is paid once, not once
-per worker; elsewhere, and for a worker started later (a replacement, or a sweep started
-from Python), they are spawned.
+per worker; a worker started later (a replacement) is forked too while that process is
+still single-threaded with the simulator imported, so it is ready at once. Elsewhere, and
+from a process that runs threads (a sweep started from Python, usually), they are spawned.
 
 A lost worker loses no run: a local worker that dies mid-run (killed, out of memory) is
 replaced, and its run is started again on the replacement, up to :data:`LOST_RUN_RETRIES`
@@ -294,7 +295,8 @@ def run_processes(todo: list, on_result: OnResult, workers: int, cache_dir: str 
                   task: Callable[[dict, str | None], dict] = run_task,
                   retries: int = LOST_RUN_RETRIES) -> None:
     """Run on ``workers`` local processes, one run at a time per worker: first the live ones
-    of ``started`` (taken from that list), then newly spawned ones. ``group(spec)``: runs
+    of ``started`` (taken from that list), then new ones (forked where :func:`_fork_is_safe`
+    and the simulator is imported, else spawned). ``group(spec)``: runs
     of one group go to the same worker where they can (:func:`next_task`); without it, in
     order. ``task``: what a worker calls per run (:func:`run_task`; a module-level function).
 
@@ -305,7 +307,6 @@ def run_processes(todo: list, on_result: OnResult, workers: int, cache_dir: str 
     import multiprocessing as mp
     from multiprocessing.connection import wait
 
-    ctx = mp.get_context("spawn")
     queue = deque(range(len(todo)))
     lost: deque[int] = deque()  # runs whose worker died during them: started again first
     deaths = [0] * len(todo)
@@ -319,8 +320,10 @@ def run_processes(todo: list, on_result: OnResult, workers: int, cache_dir: str 
                 pool.append(w)
                 return w
             w.stop(1.0)
+        # forked if safe and the simulator is imported (ready at once, nothing to import)
+        fork = _fork_is_safe() and "cslam_sim.experiments.run.mission" in sys.modules
         with _pinned_env():
-            w = _Worker(ctx)
+            w = _Worker(mp.get_context("fork" if fork else "spawn"))
         pool.append(w)
         return w
 
