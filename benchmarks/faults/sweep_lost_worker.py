@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import shutil
 import signal
 import subprocess
@@ -170,16 +171,22 @@ class Cluster:
                 proc.wait()
 
 
+def executing(dask_worker) -> list[str]:
+    """Run on a Dask worker (``Client.run``): the keys it is executing now (the others it
+    holds are queued on it)."""
+    return [str(ts.key) for ts in dask_worker.state.executing]
+
+
 def kill_one_worker(sweep: Watched, executor: str, address: str | None = None) -> dict:
     """SIGKILL one worker of the running sweep; returns the kill time, its pid and (Dask)
-    the runs it held."""
+    the runs it held: executing, and queued on it."""
     if executor == "processes":
         workers = [p for p in children(sweep.proc.pid)
                    if Path(f"/proc/{p}/comm").read_text().strip() == WORKER_NAME]
         victim = workers[0]
         t = sweep.now()
         os.kill(victim, signal.SIGKILL)
-        return {"pid": victim, "t_kill": t, "held": None}
+        return {"pid": victim, "t_kill": t, "held": None, "queued": []}
     if address is None:
         client = sweep_scheduler(sweep.proc.pid)
     else:
@@ -191,9 +198,11 @@ def kill_one_worker(sweep: Watched, executor: str, address: str | None = None) -
         held = {a: [str(k)[len("cslam-run-"):] for k in keys if str(k).startswith("cslam-run-")]
                 for a, keys in client.processing().items()}
         addr = next(a for a in sorted(held) if held[a] and a in pids)
+        running = [str(k)[len("cslam-run-"):] for k in client.run(executing, workers=[addr])[addr]]
         t = sweep.now()
         os.kill(pids[addr], signal.SIGKILL)
-        return {"pid": pids[addr], "t_kill": t, "held": held[addr]}
+        return {"pid": pids[addr], "t_kill": t, "held": running,
+                "queued": [k for k in held[addr] if k not in running]}
     finally:
         client.close()
 
@@ -202,6 +211,7 @@ def measure(work: Path, executor: str, kill_after: int, tag: str) -> dict:
     clean_out, killed_out = work / f"{tag}_{executor}_clean", work / f"{tag}_{executor}_killed"
     for d in (clean_out, killed_out):
         shutil.rmtree(d, ignore_errors=True)
+    cpu0 = children_cpu()
     cluster = Cluster(work) if executor == "cluster" else None  # a fresh one per sweep
     try:
         extra = EXECUTORS[executor] + ([cluster.address] if cluster else [])
@@ -211,6 +221,7 @@ def measure(work: Path, executor: str, kill_after: int, tag: str) -> dict:
     finally:
         if cluster is not None:
             cluster.close()
+    cpu1 = children_cpu()
     cluster = Cluster(work) if executor == "cluster" else None
     try:
         extra = EXECUTORS[executor] + ([cluster.address] if cluster else [])
@@ -222,6 +233,7 @@ def measure(work: Path, executor: str, kill_after: int, tag: str) -> dict:
     finally:
         if cluster is not None:
             cluster.close()
+    cpu2 = children_cpu()
 
     lines = killed_out.joinpath("runs.jsonl").read_text().splitlines()
     records = [json.loads(x) for x in lines]
@@ -230,15 +242,17 @@ def measure(work: Path, executor: str, kill_after: int, tag: str) -> dict:
     notes = [(t, x) for t, x in sweep.stderr if "running it again" in x]
     lost = kill["held"] if kill["held"] is not None else [x.split()[1] for _, x in notes]
     redone = []
-    for run_id in lost:
+    for run_id in lost + kill["queued"]:
         rec = by_id.get(run_id)
         start = sweep.arrivals[run_id] - rec["wall_s"] if rec and rec.get("wall_s") is not None else None
         redone.append({"run_id": run_id, "status": rec["status"] if rec else "missing",
+                       "queued": run_id in kill["queued"],
                        "start_after_kill_s": None if start is None else start - kill["t_kill"],
                        "recorded_after_kill_s": sweep.arrivals.get(run_id, float("nan")) - kill["t_kill"]})
     same = untimed_rows(pd.read_csv(clean_out / "runs.csv")).equals(untimed_rows(pd.read_csv(killed_out / "runs.csv")))
     return {
         "executor": executor, "clean_wall_s": clean_wall, "killed_wall_s": killed_wall,
+        "clean_cpu_s": cpu1 - cpu0, "killed_cpu_s": cpu2 - cpu1,
         "load_before_clean": clean.load_before, "load_before_killed": sweep.load_before,
         "returncode": sweep.proc.returncode, "kill_after": kill_after,
         "recorded_at_kill": sum(t <= kill["t_kill"] for t in sweep.arrivals.values()),
@@ -248,6 +262,13 @@ def measure(work: Path, executor: str, kill_after: int, tag: str) -> dict:
         "lost": redone, "notes_after_kill_s": [t - kill["t_kill"] for t, _ in notes],
         "stderr": [x for _, x in sweep.stderr][-5:],
     }
+
+
+def children_cpu() -> float:
+    """User + system CPU seconds of every process this one has waited for (the sweeps and,
+    through them, their workers; the cluster's processes)."""
+    use = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return use.ru_utime + use.ru_stime
 
 
 def fmt(x: float | None, spec: str = ".1f") -> str:
@@ -271,15 +292,18 @@ def write_markdown(results: list[dict], argv: str) -> None:
          "before each sweep in the table): wall times, and so their differences, depend on how much "
          "of the cores the sweeps got."), "",
         ("| executor | round | clean wall (s) | killed wall (s) | recovery: killed − clean (s) "
+         "| CPU, all processes: clean / killed (s) "
          "| kill at (s; records then) | lost run: start after the kill (s) | recorded after the kill (s) "
          "| records / distinct / planned | all ok | runs.csv = clean's (timing aside) | load before clean / killed |"),
-        "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for k, r in enumerate(results):
-        starts = ", ".join(fmt(x["start_after_kill_s"]) for x in r["lost"]) or "n/a"
-        recorded = ", ".join(fmt(x["recorded_after_kill_s"]) for x in r["lost"]) or "n/a"
+        running = [x for x in r["lost"] if not x.get("queued")]
+        starts = ", ".join(fmt(x["start_after_kill_s"]) for x in running) or "n/a"
+        recorded = ", ".join(fmt(x["recorded_after_kill_s"]) for x in running) or "n/a"
         lines.append(
             f"| {LABEL[r['executor']]} | {r['round']} | {r['clean_wall_s']:.1f} | {r['killed_wall_s']:.1f} | "
-            f"{r['killed_wall_s'] - r['clean_wall_s']:+.1f} | {r['t_kill_s']:.1f} ({r['recorded_at_kill']}) | "
+            f"{r['killed_wall_s'] - r['clean_wall_s']:+.1f} | "
+            f"{fmt(r.get('clean_cpu_s'))} / {fmt(r.get('killed_cpu_s'))} | {r['t_kill_s']:.1f} ({r['recorded_at_kill']}) | "
             f"{starts} | {recorded} | {r['records']} / {r['distinct']} / {r['planned']} | "
             f"{'yes' if r['all_ok'] else '**no**'} | {'yes' if r['rows_equal_clean'] else '**no**'} | "
             f"{r['load_before_clean']:.1f} / {r['load_before_killed']:.1f} |")
@@ -291,18 +315,23 @@ def write_markdown(results: list[dict], argv: str) -> None:
              f" ({len(results)} killed sweeps, exit status "
              f"{', '.join(sorted({str(r['returncode']) for r in results}))})."), "",
         ("*Recovery* is the killed sweep's wall time minus the clean sweep's, back to back: the work "
-         "the killed attempt had done and lost, plus starting a worker again (a fresh process "
-         "importing the simulator), on top of the noise of a shared machine. *Start after the kill* "
+         "the killed attempt had done and lost, plus starting a worker again, on top of the "
+         "noise of a shared machine; the CPU of all processes (the sweep, its workers, the "
+         "cluster) depends less on what else runs: killed minus clean is roughly the lost work "
+         "and the restart. *Start after the kill* "
          "is when the lost run's redone attempt began (its record's arrival minus its own "
          "`wall_s`): the time to notice the death and have a worker ready; on Dask it is the "
          "scheduler's choice whether the restarted worker or the surviving one takes it."), "",
     ]
     for r in results:
-        lost = ", ".join(f"`{x['run_id']}`" for x in r["lost"])
-        extra = ""
+        lost = ", ".join(f"`{x['run_id']}`" for x in r["lost"] if not x.get("queued"))
+        extra = "".join(f"; also queued on the killed worker: `{x['run_id']}` (started "
+                        f"{fmt(x['start_after_kill_s'])} s after the kill, on whichever worker came free)"
+                        for x in r["lost"] if x.get("queued"))
         if r["notes_after_kill_s"]:
-            extra = f"; the sweep's notice came {', '.join(fmt(t, '.2f') for t in r['notes_after_kill_s'])} s after the kill"
-        lines.append(f"- {LABEL[r['executor']]}, round {r['round']}: lost run(s) {lost or 'none seen'}{extra}.")
+            extra += f"; the sweep's notice came {', '.join(fmt(t, '.2f') for t in r['notes_after_kill_s'])} s after the kill"
+        lines.append(f"- {LABEL[r['executor']]}, round {r['round']}: the run being executed "
+                     f"{lost or 'none seen'}{extra}.")
     OUT.parent.mkdir(parents=True, exist_ok=True)
     OUT.write_text("\n".join(lines) + "\n")
 

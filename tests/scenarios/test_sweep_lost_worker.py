@@ -108,12 +108,12 @@ def test_sigkill_of_a_local_worker_mid_sweep_loses_and_duplicates_no_run(tmp_pat
     """``cslam-sim sweep --workers 2``: SIGKILL one worker process while it runs a run. The
     sweep replaces it, redoes that run once, says so on stderr, exits 0, and its journal
     and runs.csv equal a clean sweep's (timing aside)."""
-    sweep = tiny_sweep(tmp_path, list(range(1, 7)))
+    sweep = tiny_sweep(tmp_path, list(range(1, 6)))
     run_sweep(sweep, tmp_path / "clean", progress=False)
     out = tmp_path / "out"
     proc = subprocess.Popen(_sweep_cmd(sweep, out, "--workers", "2"), env=_env(),
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    _wait_for_records(out / "runs.jsonl", 2, proc)
+    _wait_for_records(out / "runs.jsonl", 1, proc)  # both workers are then on a run
     workers = [p for p in _children(proc.pid) if _comm(p) == WORKER_NAME]
     assert len(workers) == 2
     os.kill(workers[0], signal.SIGKILL)
