@@ -314,14 +314,16 @@ def write_markdown(results: list[dict], argv: str) -> None:
              f"sweep's (timing aside). Verdict: {'met in every sweep' if ok else '**not met** (see the table)'}"
              f" ({len(results)} killed sweeps, exit status "
              f"{', '.join(sorted({str(r['returncode']) for r in results}))})."), "",
-        ("*Recovery* is the killed sweep's wall time minus the clean sweep's, back to back: the work "
-         "the killed attempt had done and lost, plus starting a worker again, on top of the "
-         "noise of a shared machine; the CPU of all processes (the sweep, its workers, the "
-         "cluster) depends less on what else runs: killed minus clean is roughly the lost work "
-         "and the restart. *Start after the kill* "
-         "is when the lost run's redone attempt began (its record's arrival minus its own "
-         "`wall_s`): the time to notice the death and have a worker ready; on Dask it is the "
-         "scheduler's choice whether the restarted worker or the surviving one takes it."), "",
+        ("*Recovery* is the killed sweep's wall time minus the clean sweep's, back to back. A kill "
+         "costs the lost attempt's work (a run starts again from its beginning) and starting a "
+         "worker again; on a shared machine that is within the noise of the load, and a negative "
+         "value means the killed sweep got more of the cores than the clean one. The CPU of all "
+         "processes (the sweep, its workers, the cluster) is given beside it, but a Dask worker's "
+         "CPU also grows with the time it is alive (its service threads), so there it is no "
+         "cleaner a measure. *Start after the kill* is when the lost run's redone attempt began "
+         "(its record's arrival minus its own `wall_s`): local workers notice the death at once "
+         "and the replacement, forked from the sweep's process, starts it first; on Dask it is the "
+         "scheduler's choice which worker takes it and when (it may start other runs first)."), "",
     ]
     for r in results:
         lost = ", ".join(f"`{x['run_id']}`" for x in r["lost"] if not x.get("queued"))
