@@ -162,11 +162,12 @@ def test_sigkill_of_a_local_cluster_worker_loses_and_duplicates_no_run(tmp_path)
 def test_a_worker_of_a_running_cluster_killed_mid_run_has_its_run_redone_once(tmp_path):
     """``--scheduler tcp://...``: SIGKILL the worker processing a given run (as the
     scheduler sees it): that run is recorded once, ok, and the journal and rows equal a
-    clean sweep's."""
+    clean sweep's. A recorded run's result is no longer held by any worker (so losing
+    that worker would not make the scheduler compute the run again)."""
     pytest.importorskip("distributed")
     from dask.distributed import Client, LocalCluster
 
-    sweep = tiny_sweep(tmp_path, list(range(1, 5)))
+    sweep = tiny_sweep(tmp_path, list(range(1, 7)))
     run_sweep(sweep, tmp_path / "clean", progress=False)
     out = tmp_path / "out"
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
@@ -195,6 +196,14 @@ def test_a_worker_of_a_running_cluster_killed_mid_run_has_its_run_redone_once(tm
         time.sleep(0.5)  # into the run (or the worker's import of the simulator, which is part of it)
         pid = client.run(os.getpid, workers=[addr])[addr]
         os.kill(pid, signal.SIGKILL)
+        journal = out / "runs.jsonl"
+        while thread.is_alive() and not (journal.exists() and journal.read_text().count("\n") >= 2):
+            time.sleep(0.02)
+        time.sleep(0.3)  # the release reaches the scheduler
+        recorded = {f"cslam-run-{json.loads(x)['run_id']}" for x in journal.read_text().splitlines()}
+        held = {str(k) for keys in client.has_what().values() for k in keys}
+        assert thread.is_alive(), "the sweep finished before its records could be checked"
+        assert not recorded & held
         thread.join(180)
         assert not thread.is_alive() and not failure, failure
     records = _one_row_per_run_and_the_clean_rows(out, tmp_path / "clean", sweep)
