@@ -24,6 +24,7 @@ import math
 from pathlib import Path
 from typing import Any, Iterable
 
+import numpy as np
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
@@ -108,6 +109,7 @@ class Scenario(BaseModel):
             raise ValueError(f"server.vehicle: {self.server.vehicle!r} is not one of the vehicles {names}")
         self._check_products()
         check_mission(self)
+        resolve_tdma(self)
         return self
 
     def _check_products(self) -> None:
@@ -193,6 +195,80 @@ def check_mission(sc: Scenario) -> None:
                 f"submaps.resolution_m: {r:g} m makes {what} about {cells:.3g} cells, over the "
                 f"memory bound of {MAX_GRID_CELLS} cells (docs/scenario.md#memory-bound); "
                 "use a coarser resolution")
+
+
+# -- a TDMA schedule sized to the fleet ---------------------------------------------------
+
+def _plan_box(vc: VehicleSpec) -> tuple[np.ndarray, np.ndarray]:
+    """Bounding box (lo, hi) of where a vehicle can be: its plan's waypoints grown by two
+    turning radii (the guidance's look-ahead, docs/world.md)."""
+    wps = plan_waypoints(vc.plan)
+    grow = 2.0 * vc.speed_mps / math.radians(vc.turn_rate_deg_s)
+    return wps.min(axis=0) - grow, wps.max(axis=0) + grow
+
+
+def _box_distance_max_m(a: tuple[np.ndarray, np.ndarray], b: tuple[np.ndarray, np.ndarray]) -> float:
+    """Largest distance between a point of box ``a`` and a point of box ``b``."""
+    span = np.maximum(np.abs(a[1] - b[0]), np.abs(b[1] - a[0]))
+    return float(np.hypot(*span))
+
+
+def traffic(sc: Scenario) -> tuple[dict[str, str], list[tuple[str, str]]]:
+    """Who transmits what over the scenario's network: ``({node: "data" | "control"},
+    [(sender, receiver), ...])`` in vehicle order. A vehicle sends data when it has a
+    product that crosses the channel and is a client (or every vehicle runs its own SLAM);
+    a unicast's receiver under link ``arq`` sends control frames (acknowledgements) back."""
+    from cslam_sim.mapping.products import PRODUCTS
+    from cslam_sim.sensors.base import sensor_products
+
+    names = [v.name for v in sc.vehicles]
+    server = sc.server_vehicle
+    each = sc.server.each_vehicle_slam
+    broadcast = sc.server.broadcast or each
+    sends: dict[str, str] = {}
+    pairs: list[tuple[str, str]] = []
+    for vc in sc.vehicles:
+        has_messages = any(not PRODUCTS.get(p).onboard_only for s in vc.sensors for p in sensor_products(s))
+        if has_messages and (vc.name != server or each):
+            sends[vc.name] = "data"
+            pairs += [(vc.name, n) for n in names if n != vc.name and (broadcast or n == server)]
+    if sc.comms.link.mode == "arq" and not broadcast and pairs:
+        sends.setdefault(server, "control")
+        pairs += [(server, src) for src, _ in pairs]
+    return {n: sends[n] for n in names if n in sends}, pairs
+
+
+def resolve_tdma(sc: Scenario) -> None:
+    """Fill a ``tdma`` MAC's ``auto`` values from the scenario (in place): ``slots: auto``
+    becomes one slot per sending node (``traffic``), ``max_range_m: auto`` the largest
+    distance between a sender and a receiver of its frames that the plans allow, plus
+    ``range_margin_m``. An explicit slot list must give every sender a slot that holds its
+    frames (``ValueError`` naming the field otherwise)."""
+    from cslam_sim.comms.config import TdmaConfig, TdmaSlot
+
+    mac = sc.comms.mac
+    if not isinstance(mac, TdmaConfig):
+        return
+    sends, pairs = traffic(sc)
+    update: dict[str, Any] = {}
+    if mac.slots == "auto":
+        update["slots"] = ([TdmaSlot(node=n, frames=f) for n, f in sends.items()]
+                           or [TdmaSlot(node=v.name) for v in sc.vehicles])
+    elif isinstance(mac.slots, list):
+        names = [v.name for v in sc.vehicles]
+        own = {s.node: s.frames for s in mac.slots}
+        for k, slot in enumerate(mac.slots):
+            if slot.node not in names:
+                raise ValueError(f"comms.mac.slots.{k}.node: {slot.node!r} is not one of the vehicles {names}")
+        for n, frames in sends.items():
+            if n not in own or (frames == "data" and own[n] == "control"):
+                raise ValueError(f"comms.mac.slots: {n!r} sends {frames} frames but has no slot for them")
+    if mac.max_range_m == "auto":
+        boxes = {v.name: _plan_box(v) for v in sc.vehicles}
+        far = max((_box_distance_max_m(boxes[a], boxes[b]) for a, b in pairs), default=0.0)
+        update["max_range_m"] = max(far + mac.range_margin_m, 1.0)  # > 0 even with no traffic
+    if update:
+        sc.comms.mac = mac.model_copy(update=update)
 
 
 # -- errors ----------------------------------------------------------------------------

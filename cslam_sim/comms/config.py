@@ -332,12 +332,42 @@ class AlohaConfig(_Model):
     kind: Literal["aloha"] = "aloha"
 
 
+class TdmaSlot(_Model):
+    """One slot of a TDMA cycle: whose it is and which frames it must hold."""
+
+    node: str = Field(..., description="Node (vehicle name) that owns the slot.")
+    frames: Literal["data", "control"] = Field(
+        "data", description="data: sized for the longest data or control frame; control: for the "
+        "longest control frame only (a node that only acknowledges, e.g. the server under ARQ).")
+
+
 class TdmaConfig(_Model):
     kind: Literal["tdma"] = "tdma"
     guard_s: float | None = Field(
         None, ge=0.0, description="Guard time per slot (s); null = max_range_m / sound speed."
     )
-    max_range_m: float = Field(10000.0, gt=0.0, description="Largest node distance the guard covers (m).")
+    max_range_m: float | Literal["auto"] = Field(
+        10000.0, description="Largest transmitter-to-receiver distance the guard covers (m); auto = "
+        "the largest the scenario's plans allow between a sender and the nodes it sends to, plus "
+        "range_margin_m (resolved when the scenario is loaded).")
+    range_margin_m: float = Field(
+        100.0, ge=0.0, description="With max_range_m: auto, added to the largest horizontal distance the plans allow, "
+        "to cover depth differences and the vehicles' departures from their plans beyond two "
+        "turning radii (m).")
+    slots: Literal["all", "auto"] | list[TdmaSlot] = Field(
+        "all", description="all: one data slot per node in node order; auto: one slot per node that "
+        "sends, in node order (clients: data; the server: control under link arq, data if it sends "
+        "products), resolved when the scenario is loaded; or an explicit list of slots.")
+
+    @model_validator(mode="after")
+    def _positive_range(self) -> TdmaConfig:
+        if isinstance(self.max_range_m, float) and not self.max_range_m > 0:
+            raise ValueError("max_range_m must be > 0 or auto")
+        if isinstance(self.slots, list):
+            names = [s.node for s in self.slots]
+            if not names or len(set(names)) != len(names):
+                raise ValueError("slots: one slot per node, at least one")
+        return self
 
 
 MacConfig = plugin_field(MACS, default_kind="csma")
