@@ -41,7 +41,11 @@ VARIANTS = {
     "tdma (shipped)": [],
     "csma (initial wait 60 s)": ["comms.mac.kind=csma", "comms.mac.initial_backoff_max_s=60"],
     "tdma, lossless channel": ["comms.channel.p_detection=1", "comms.channel.p_decoding=1"],
+    # 5 m cells: IDO submaps up to ~410 bytes; 389-byte frames are the largest whose cycle
+    # fits 180 s, so the larger submaps take two frames (two cycles)
+    "tdma, 5 m cells, 389-byte frames": ["submaps.resolution_m=5", "comms.modem.max_frame_bytes=389"],
 }
+DEFAULT_VARIANTS = ["tdma (shipped)", "csma (initial wait 60 s)", "tdma, lossless channel"]
 
 
 def cycle_rows(overrides: list[str]) -> tuple[list[tuple[str, str, float, float]], object]:
@@ -54,11 +58,11 @@ def budget_section() -> list[str]:
     out = ["## 1. The TDMA cycle's airtime budget", ""]
     schedule, sc = cycle_rows([])
     mac = sc.comms.mac
-    out += [f"Resolved from `{SCENARIO}`: slots for {', '.join(s.node for s in mac.slots)} "
+    out += [(f"Resolved from `{SCENARIO}`: slots for {', '.join(s.node for s in mac.slots)} "
             f"(the hub `{sc.server_vehicle}` only receives, so it has none); largest frame "
             f"{sc.comms.modem.max_frame_bytes} bytes on air; guard range {mac.max_range_m:.0f} m "
             f"(the farthest client-to-hub distance the plans allow, grown by two turning radii, "
-            f"+ {mac.range_margin_m:.0f} m).", ""]
+            f"+ {mac.range_margin_m:.0f} m)."), ""]
     out += ["| cycle | slots | frames (s) | guards (s) | control frames (s) | cycle (s) | share of 200 s |",
             "|---|---:|---:|---:|---:|---:|---:|"]
     cases = [("shipped: tdma, slots auto, range auto", []),
@@ -75,9 +79,9 @@ def budget_section() -> list[str]:
                    f"{total / SUBMAP_PERIOD_S:.3f} |")
     total = sum(f + g for *_, f, g in schedule)
     verdict = "within" if total <= BUDGET_SHARE * SUBMAP_PERIOD_S else "OVER"
-    out += ["", f"Shipped cycle: {total:.2f} s, {verdict} the {BUDGET_SHARE} x {SUBMAP_PERIOD_S:.0f} s = "
+    out += ["", (f"Shipped cycle: {total:.2f} s, {verdict} the {BUDGET_SHARE} x {SUBMAP_PERIOD_S:.0f} s = "
             f"{BUDGET_SHARE * SUBMAP_PERIOD_S:.0f} s budget. (A data slot holds the longest data or control "
-            "frame; under link none no control frame is sent.)", ""]
+            "frame; under link none no control frame is sent.)"), ""]
     return out
 
 
@@ -100,21 +104,22 @@ def run_variant(overrides: list[str], seed: int, hours: float, out: Path) -> dic
             "max_frame": max(frames) if frames else 0, "multi_frame_messages": len(multi)}
 
 
-def runs_section(hours: float, seeds: list[int]) -> list[str]:
+def runs_section(hours: float, seeds: list[int], variants: list[str]) -> list[str]:
     sc = load_scenario(ROOT / SCENARIO)
     ch = sc.comms.channel
     p = ch.p_detection * ch.p_decoding
     out = ["## 2. Delivery over the 200 bps channel", "",
-           f"Channel: protocol, p_detection = {ch.p_detection:g}, p_decoding = {ch.p_decoding:g}: a frame "
+           (f"Channel: protocol, p_detection = {ch.p_detection:g}, p_decoding = {ch.p_decoding:g}: a frame "
            f"in range decodes with p = {p:.2f}; target delivered >= 0.9 p = {0.9 * p:.3f} of offered "
            "(the lossless rows: every frame). Offered = submap messages the clients queued; messages "
-           "still queued or in flight at the end count as lost.", "",
-           "| MAC | seed | offered | delivered | delivered / offered | target | ok frames | collisions | "
-           "half-duplex | loss | two-frame messages | largest frame (B) | latency mean (s) | wall (s) |",
+           "still queued or in flight at the end count as lost."), "",
+           ("| MAC | seed | offered | delivered | delivered / offered | target | ok frames | collisions | "
+           "half-duplex | loss | two-frame messages | largest frame (B) | latency mean (s) | wall (s) |"),
            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     commands = []
     with tempfile.TemporaryDirectory() as tmp:
-        for label, ov in VARIANTS.items():
+        for label in variants:
+            ov = VARIANTS[label]
             for seed in seeds:
                 r = run_variant(ov, seed, hours, Path(tmp) / f"{len(commands)}")
                 commands.append(r["cmd"])
@@ -135,16 +140,20 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--hours", type=float, default=2.0, help="mission length of the runs (h)")
     ap.add_argument("--seeds", type=int, nargs="+", default=[1])
+    ap.add_argument("--variants", nargs="+", choices=list(VARIANTS), default=DEFAULT_VARIANTS,
+                    help="the MAC / scenario variants to run")
     ap.add_argument("--budget-only", action="store_true", help="only the airtime budget (no runs)")
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "comms" / "fleet_mac.md")
     a = ap.parse_args(argv)
     lines = ["# A MAC for ten clients (fleet scenario)", "",
              f"`python benchmarks/studies/fleet_mac.py --hours {a.hours:g} --seeds "
-             f"{' '.join(map(str, a.seeds))}{' --budget-only' if a.budget_only else ''}`", ""]
+             f"{' '.join(map(str, a.seeds))}{' --budget-only' if a.budget_only else ''}"
+             + ("" if a.variants == DEFAULT_VARIANTS else " --variants " + " ".join(f"'{v}'" for v in a.variants))
+             + "`", ""]
     lines += budget_section()
     print("\n".join(lines), flush=True)
     if not a.budget_only:
-        lines += runs_section(a.hours, a.seeds)
+        lines += runs_section(a.hours, a.seeds, a.variants)
     a.out.write_text("\n".join(lines) + "\n")
     print(f"wrote {a.out}")
     return 0
