@@ -98,7 +98,7 @@ def run_variant(overrides: list[str], seed: int, hours: float, out: Path) -> dic
     metrics = json.loads((out / "metrics.json").read_text())
     with open(out / "packets.csv", newline="") as fh:
         rows = list(csv.DictReader(fh))
-    frames = [int(r["bytes"]) for r in rows]
+    frames = [int(r["bytes"]) for r in rows if r["frame_idx"] != ""]  # not the never-sent messages
     multi = {(r["src"], r["msg_id"]) for r in rows if r["frame_idx"] not in ("", "0")}
     return {"cmd": " ".join(cmd), "wall_s": wall, "packets": metrics["packets"],
             "max_frame": max(frames) if frames else 0, "multi_frame_messages": len(multi)}
