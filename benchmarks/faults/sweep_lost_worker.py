@@ -35,6 +35,7 @@ import yaml
 
 from cslam_sim.experiments.sweep.executors import WORKER_NAME
 from cslam_sim.experiments.sweep.runner import untimed_rows
+from cslam_sim.testing.processes import child_pids
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
@@ -54,19 +55,6 @@ def sweep_cmd(out: Path, extra: list[str]) -> list[str]:
 
 def env() -> dict:
     return {**os.environ, "PYTHONPATH": str(ROOT)}
-
-
-def children(pid: int) -> list[int]:
-    out = []
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            try:
-                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[1]) == pid:
-                out.append(int(entry.name))
-    return out
 
 
 class Watched:
@@ -181,7 +169,7 @@ def kill_one_worker(sweep: Watched, executor: str, address: str | None = None) -
     """SIGKILL one worker of the running sweep; returns the kill time, its pid and (Dask)
     the runs it held: executing, and queued on it."""
     if executor == "processes":
-        workers = [p for p in children(sweep.proc.pid)
+        workers = [p for p in child_pids(sweep.proc.pid)
                    if Path(f"/proc/{p}/comm").read_text().strip() == WORKER_NAME]
         victim = workers[0]
         t = sweep.now()

@@ -18,24 +18,12 @@ import yaml
 
 from cslam_sim.cli import main
 from cslam_sim.experiments.sweep.executors import WORKER_NAME, early_workers
-from cslam_sim.experiments.sweep.runner import execute, load_journal, run_sweep, untimed_rows
 from cslam_sim.experiments.sweep.plan import plan_sweep
+from cslam_sim.experiments.sweep.runner import execute, load_journal, run_sweep, untimed_rows
+from cslam_sim.testing.processes import child_pids
 from tests.scenarios.conftest import BROKEN, FAULT, OFF_MAP, TINY, tiny_sweep
 
 ROOT = Path(__file__).resolve().parents[2]
-
-
-def _children(pid: int) -> list[int]:
-    out = []
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            try:
-                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[1]) == pid:
-                out.append(int(entry.name))
-    return out
 
 
 def _comm(pid: int) -> str:
@@ -132,7 +120,7 @@ def test_resume_after_sigkill_keeps_every_finished_run(tmp_path):
         if journal.exists() and journal.read_text().count("\n") >= 2:
             break
         time.sleep(0.05)
-    workers = _children(proc.pid)
+    workers = child_pids(proc.pid)
     proc.kill()
     proc.wait()
     before = journal.read_text()
@@ -162,14 +150,14 @@ def test_signal_stops_the_workers_with_the_sweep(tmp_path, signum):
     deadline = time.monotonic() + 120
     workers: list[int] = []
     while time.monotonic() < deadline and proc.poll() is None:
-        workers = [p for p in _children(proc.pid) if _comm(p) == WORKER_NAME]
+        workers = [p for p in child_pids(proc.pid) if _comm(p) == WORKER_NAME]
         if len(workers) == 2 and (out / "plan.yaml").exists():
             break
         time.sleep(0.05)
     assert len(workers) == 2, "the workers never started"
     # forked from the sweep's process (which had imported the simulator), not spawned anew
     assert not [p for p in workers if "spawn_main" in Path(f"/proc/{p}/cmdline").read_text()]
-    everything = _children(proc.pid)
+    everything = child_pids(proc.pid)
     proc.send_signal(signum)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 128 + signum

@@ -20,8 +20,9 @@ import pytest
 from cslam_sim.experiments.sweep.executors import WORKER_NAME, run_processes
 from cslam_sim.experiments.sweep.plan import plan_sweep
 from cslam_sim.experiments.sweep.runner import load_journal, run_sweep, untimed_rows
+from cslam_sim.testing.processes import child_pids
 from tests.scenarios.conftest import tiny_sweep
-from tests.scenarios.test_sweep_execution import _children, _comm, _env, _sweep_cmd
+from tests.scenarios.test_sweep_execution import _comm, _env, _sweep_cmd
 
 
 class _Spec(NamedTuple):
@@ -114,13 +115,13 @@ def test_sigkill_of_a_local_worker_mid_sweep_loses_and_duplicates_no_run(tmp_pat
     proc = subprocess.Popen(_sweep_cmd(sweep, out, "--workers", "2"), env=_env(),
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     _wait_for_records(out / "runs.jsonl", 1, proc)  # both workers are then on a run
-    workers = [p for p in _children(proc.pid) if _comm(p) == WORKER_NAME]
+    workers = [p for p in child_pids(proc.pid) if _comm(p) == WORKER_NAME]
     assert len(workers) == 2
     os.kill(workers[0], signal.SIGKILL)
     replacements: list[tuple[int, str]] = []
     deadline = time.monotonic() + 60
     while not replacements and time.monotonic() < deadline and proc.poll() is None:
-        replacements = [(p, _cmdline(p)) for p in _children(proc.pid)
+        replacements = [(p, _cmdline(p)) for p in child_pids(proc.pid)
                         if p not in workers and _comm(p) == WORKER_NAME]
         time.sleep(0.02)
     _, err = proc.communicate(timeout=180)
@@ -136,7 +137,7 @@ def test_sigkill_of_a_local_worker_mid_sweep_loses_and_duplicates_no_run(tmp_pat
 
 
 def _dask_worker_processes(pid: int) -> list[int]:
-    return [p for p in _children(pid) if "spawn_main" in _cmdline(p)]
+    return [p for p in child_pids(pid) if "spawn_main" in _cmdline(p)]
 
 
 @pytest.mark.slow
