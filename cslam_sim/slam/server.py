@@ -297,6 +297,12 @@ class Server:
     def _predict_anchor(self, vehicle: str, anchor: Anchor) -> np.ndarray:
         """A product's DR anchor moved by the correction of its vehicle's latest optimised
         anchor (any product) before it in time."""
+        corr = self._correction_before(vehicle, anchor)
+        return anchor.anchor_dr if corr is None else se2.compose(corr, anchor.anchor_dr)
+
+    def _correction_before(self, vehicle: str, anchor: Anchor) -> np.ndarray | None:
+        """The left correction ``est ⊕ DR⁻¹`` of ``vehicle``'s latest optimised anchor (any
+        product) not after ``anchor`` in time; ``None`` before its first optimised one."""
         best = None
         for key, other in self.anchors.items():
             if key[0] != vehicle or other.t_anchor_s > anchor.t_anchor_s or other is anchor:
@@ -305,9 +311,8 @@ class Server:
             if est is not None and (best is None or other.t_anchor_s >= best[0].t_anchor_s):
                 best = (other, est)
         if best is None:
-            return anchor.anchor_dr
-        corr = se2.compose(best[1], se2.inverse(best[0].anchor_dr))
-        return se2.compose(corr, anchor.anchor_dr)
+            return None
+        return se2.compose(best[1], se2.inverse(best[0].anchor_dr))
 
     def hold_grid(self, vehicle: str, index: int, node: int, grid, nav: NavHeader) -> MapEntry:  # noqa: ANN001
         key = (vehicle, int(index))
@@ -596,19 +601,17 @@ class Server:
         optimised anchor before it, carried along its DR (``_predict_anchor``). Such an
         anchor is joined to the optimised graph only by odometry (an accepted closure or an
         associated landmark would have optimised it), so this is the value an optimisation
-        would give it; without it a vehicle's last stretch fell back to DR."""
+        would give it; without it a vehicle's last stretch fell back to DR. (Every anchor in
+        the graph at an optimisation gets its optimum, so only the few received since the
+        last one are predicted.)"""
         poses = dict(self.graph.poses())
-        by_vehicle: dict[str, list] = {}
+        if not self.optimizations:  # nothing optimised: every anchor is at its DR
+            return poses
         for key, anchor in self.anchors.items():
-            est = self._optimised(key)
-            by_vehicle.setdefault(key[0], []).append((anchor.t_anchor_s, est is None, anchor, est))
-        for vehicle, items in by_vehicle.items():
-            corr = None
-            for _, pending, anchor, est in sorted(items, key=lambda it: it[:2]):
-                if not pending:
-                    corr = se2.compose(est, se2.inverse(anchor.anchor_dr))
-                elif corr is not None:
-                    poses[(vehicle, anchor.node)] = se2.compose(corr, anchor.anchor_dr)
+            if self._optimised(key) is None:  # received after the last optimisation
+                corr = self._correction_before(key[0], anchor)
+                if corr is not None:
+                    poses[(key[0], anchor.node)] = se2.compose(corr, anchor.anchor_dr)
         return poses
 
     def anchor_estimates(self) -> dict[tuple[str, int], np.ndarray]:

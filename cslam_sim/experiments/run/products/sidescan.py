@@ -34,6 +34,7 @@ from cslam_sim.mapping.landmarks import DetectorConfig, detect_landmarks_at
 from cslam_sim.mapping.products.sidescan import MARGIN_PINGS, Link, PassWaterfall
 from cslam_sim.mapping.waterfall import Waterfall
 from cslam_sim.metrics.landmarks import footprint_distance
+from cslam_sim.slam.trajectory import anchor_corrections
 
 TRUE_RADIUS_M = 2.0
 """A detection is true within this distance of a target's footprint (m)."""
@@ -68,8 +69,7 @@ def _label(xy_true: np.ndarray, objects: tuple) -> list[int | None]:
 
 def corrections(tr: VehicleTrajectory) -> np.ndarray:
     """(P, 3) the estimate's SE(2) correction ``est ⊕ DR⁻¹`` at each DR step (yaw unwrapped)."""
-    est = tr.est if tr.est is not None else tr.dr
-    c = se2.compose(np.asarray(est, dtype=float), se2.inverse(np.asarray(tr.dr, dtype=float)))
+    c = anchor_corrections(tr.dr, tr.est if tr.est is not None else tr.dr)
     c[:, 2] = np.unwrap(c[:, 2])
     return c
 
@@ -302,10 +302,13 @@ def score_waterfalls(si: ScoringInput) -> ProductScore:
     """No metrics; the waterfalls placed with the final estimate (for the mosaic), with the
     vehicle's depth at each ping, and the sensor's slant correction."""
     placed = []
+    corr: dict[str, np.ndarray] = {}
     for p in si.mission.products_of("waterfall"):
         tr = si.trajectories[p.vehicle]
         wf = p.waterfall
-        poses = place(wf.poses, wf.t_s, tr, corrections(tr))
+        if p.vehicle not in corr:  # once per vehicle, not once per pass
+            corr[p.vehicle] = corrections(tr)
+        poses = place(wf.poses, wf.t_s, tr, corr[p.vehicle])
         depth = np.interp(wf.t_s, tr.t_s, tr.depth_m)
         placed.append({"vehicle": p.vehicle, "pass_id": p.pass_id, "waterfall": wf, "est_poses": poses,
                        "depth_m": depth})
