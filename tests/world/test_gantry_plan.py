@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import hashlib
 from pathlib import Path
 
 import numpy as np
@@ -99,14 +98,15 @@ def test_a_gantry_plan_validates_in_a_scenario() -> None:
     assert sc.model_dump(mode="json")["vehicles"][0]["plan"]["kind"] == "gantry"
 
 
-# sha256 (first 16 hex digits) of t, true, depth, DR and DR covariance (rounded to 1e-9)
-# of each existing plan kind, computed with the code before the gantry kind existed.
-EXISTING = {
-    ("lawnmower", 1.0): "2c0114e50dd2ce9e",
-    ("lawnmower", 20.0): "acc0719fd347b0f8",
-    ("waypoints", 1.0): "bbcf0fb2c72271e8",
-    ("circle", 1.0): "2e3de4b47c98767d",
-}
+# The tracks of the plan kinds that existed before the gantry, pinned: every 10th state
+# (every 100th at 20 Hz) of t, true pose, depth, DR pose and DR covariance, and each
+# array's sum of absolute values. They were written by code whose tracks hash (rounded to
+# 1e-9) exactly as before the gantry kind was added, with numpy's and OpenBLAS's AVX2
+# kernels (NPY_DISABLE_CPU_FEATURES="X86_V4 AVX512_ICL" OPENBLAS_CORETYPE=Haswell, the
+# machine the hashes were first taken on). Compared to 1e-9: the AVX-512 kernels differ
+# in the last bits, which a hash of rounded values does not survive.
+REFERENCE = Path(__file__).resolve().parents[1] / "data" / "tracks_before_gantry.npz"
+EXISTING = [("lawnmower", 1.0), ("lawnmower", 20.0), ("waypoints", 1.0), ("circle", 1.0)]
 OLD_PLANS = {
     "lawnmower": {"kind": "lawnmower", "origin": [300, 300], "leg_length_m": 900, "spacing_m": 150,
                   "legs": 3, "heading_deg": 20},
@@ -115,17 +115,31 @@ OLD_PLANS = {
     "circle": {"kind": "circle", "center": [1000, 1000], "radius_m": 300, "laps": 1.5,
                "clockwise": True},
 }
+FIELDS = ("t_s", "true", "depth_m", "dr", "dr_cov")
 
 
-@pytest.mark.parametrize(("kind", "rate_hz"), list(EXISTING), ids=[f"{k}-{r:g}hz" for k, r in EXISTING])
-def test_existing_plan_kinds_give_the_same_tracks(kind: str, rate_hz: float) -> None:
+def _old_kind_track(kind: str, rate_hz: float):
     terrain = build_terrain({"kind": "plane", "slope_deg": 0.0, "extent_m": [2000, 2000],
                              "resolution_m": 5.0, "mean_depth_m": 80.0}, np.random.default_rng(0))
     cfg = VehicleConfig(name="v", plan=OLD_PLANS[kind], altitude_m=20.0,
                         dr={"noise_level": 0.05, "rate_hz": rate_hz})
-    tr = build_track(0, cfg, terrain.depth, terrain.contains, 1500.0, 1.0 / rate_hz,
-                     np.random.default_rng(7))
-    h = hashlib.sha256()
-    for a in (tr.t_s, tr.true, tr.depth_m, tr.dr, tr.dr_cov):
-        h.update(np.round(a, 9).tobytes())
-    assert h.hexdigest()[:16] == EXISTING[(kind, rate_hz)]
+    return build_track(0, cfg, terrain.depth, terrain.contains, 1500.0, 1.0 / rate_hz,
+                       np.random.default_rng(7))
+
+
+def _pinned(kind: str, rate_hz: float) -> dict[str, np.ndarray]:
+    tr = _old_kind_track(kind, rate_hz)
+    every = 100 if rate_hz > 1 else 10
+    out = {}
+    for name in FIELDS:
+        a = np.asarray(getattr(tr, name), dtype=float)
+        out[f"{kind}_{rate_hz:g}hz_{name}"] = a[::every]
+        out[f"{kind}_{rate_hz:g}hz_{name}_abs_sum"] = np.array([np.abs(a).sum(), a.size])
+    return out
+
+
+@pytest.mark.parametrize(("kind", "rate_hz"), EXISTING, ids=[f"{k}-{r:g}hz" for k, r in EXISTING])
+def test_existing_plan_kinds_give_the_same_tracks(kind: str, rate_hz: float) -> None:
+    ref = np.load(REFERENCE)
+    for key, value in _pinned(kind, rate_hz).items():
+        np.testing.assert_allclose(value, ref[key], rtol=1e-9, atol=1e-9, err_msg=key)
