@@ -282,13 +282,7 @@ class Method:
         return reg, fa.labels[sa.ref_index], fb.labels[sb.ref_index]
 
     def _cov(self, reg: Registration) -> np.ndarray:
-        """The factor's covariance: the registration's, its rotation no tighter than
-        ``YAW_SIGMA_MIN_RAD`` and its translation no tighter than ``XY_SIGMA_MIN_CELLS``."""
-        cov = COV_SCALE * np.array(reg.cov, dtype=float)
-        cell = next(iter(self.vehicles.values())).formation.grid.cell_m
-        cov[:2, :2] += np.eye(2) * max((XY_SIGMA_MIN_CELLS * cell) ** 2 - float(np.min(np.linalg.eigvalsh(cov[:2, :2]))), 0.0)
-        cov[2, 2] = max(cov[2, 2], YAW_SIGMA_MIN_RAD**2)
-        return cov
+        return factor_cov(reg, next(iter(self.vehicles.values())).formation.grid.cell_m)
 
     def _register_new(self, vehicle: str, scan_id: int, t_s: float) -> None:
         assert self.view is not None
@@ -347,15 +341,30 @@ class Method:
         return np.array([self.view.pose(lb) for lb in v.labels]).reshape(-1, 3)
 
 
-def methods_of(view: IngestView) -> dict[str, Method]:
-    """The three methods' memory on a server (made at its first block)."""
+def factor_cov(reg: Registration, cell_m: float) -> np.ndarray:
+    """A registration's covariance as a factor: the peak's, its rotation no tighter than
+    ``YAW_SIGMA_MIN_RAD`` and its translation no tighter than ``XY_SIGMA_MIN_CELLS`` image
+    cells of ``cell_m``."""
+    cov = COV_SCALE * np.array(reg.cov, dtype=float)
+    cov[:2, :2] += np.eye(2) * max((XY_SIGMA_MIN_CELLS * cell_m) ** 2 - float(np.min(np.linalg.eigvalsh(cov[:2, :2]))), 0.0)
+    cov[2, 2] = max(cov[2, 2], YAW_SIGMA_MIN_RAD**2)
+    return cov
+
+
+def methods_of(view: IngestView, names: tuple[str, ...] = METHODS) -> dict[str, Method]:
+    """The methods' memory on a server (made at its first block): all three by default;
+    a vehicle running SSF on board asks for ``("ssf",)`` alone before its first block."""
     state = view.state(KIND)
     if "methods" not in state:
-        state["methods"] = {
-            "dr": Method("dr", None, rerender=False, form_from_navigation=True),
-            "sota": Method("sota", view.sibling("sota"), rerender=False, form_from_navigation=True),
-            "ssf": Method("ssf", view, rerender=True, form_from_navigation=False),
+        unknown = set(names) - set(METHODS)
+        if unknown:
+            raise ValueError(f"unknown MSS methods {sorted(unknown)} (known: {', '.join(METHODS)})")
+        make = {
+            "dr": lambda: Method("dr", None, rerender=False, form_from_navigation=True),
+            "sota": lambda: Method("sota", view.sibling("sota"), rerender=False, form_from_navigation=True),
+            "ssf": lambda: Method("ssf", view, rerender=True, form_from_navigation=False),
         }
+        state["methods"] = {name: make[name]() for name in METHODS if name in names}
     return state["methods"]
 
 
@@ -367,8 +376,8 @@ def ingest_scan_lines(rx: Received, vehicle: str, view: IngestView) -> None:
     if (vehicle, b.index) in view.state(KIND).setdefault("seen", set()):
         return
     view.state(KIND)["seen"].add((vehicle, b.index))
-    for name in METHODS:
-        methods[name].add_block(rx, vehicle, float(view.t_s))
+    for method in methods.values():
+        method.add_block(rx, vehicle, float(view.t_s))
     xy = b.dr[:, :2]
     r = b.bin_m * b.intensity.shape[1]
     view.put_product(StoredSubmap(
@@ -384,7 +393,7 @@ def ingest_scan_lines(rx: Received, vehicle: str, view: IngestView) -> None:
 def rerender_scans(view: IngestView) -> None:
     """After an optimisation of the server's graph: SSF re-renders its stale scans."""
     methods = view.state(KIND).get("methods")
-    if methods is not None:
+    if methods is not None and "ssf" in methods:
         methods["ssf"].after_optimize()
 
 
