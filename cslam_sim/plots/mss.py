@@ -18,7 +18,7 @@ from matplotlib.figure import Figure
 
 
 def plot_intensity(ax: Axes, image: np.ndarray, extent: tuple[float, float, float, float], title: str,
-                   xlabel: str = "x (m)", ylabel: str = "y (m)"):  # noqa: ANN201 - an AxesImage
+                   xlabel: str = "x (m)", ylabel: str = "y (m)"):
     """An intensity image (0..1, the top percent saturated) over ``extent``."""
     img = np.asarray(image, dtype=float)
     top = float(np.quantile(img[img > 0], 0.99)) if np.any(img > 0) else 1.0
@@ -67,3 +67,36 @@ def save_mss_figures(out_dir: str | Path, maps: Mapping[str, dict], scans: Mappi
             fig.tight_layout()
             written.append(_save(fig, out / f"{method}_scan{polar['scan']}_polar.png"))
     return written
+
+
+def save_two_vehicle_figure(out_dir: str | Path, data: Mapping) -> Path:
+    """``mss/two_vehicles.png`` of a two-vehicle run (``mss_onboard``): each vehicle's true
+    and DR track, the reference lines of the scans the server received at its final
+    estimate, their returns placed there, the walls, and the accepted registrations across
+    vehicles (green: within 0.3 m and 2° of the truth, red: not)."""
+    out = Path(out_dir) / "mss"
+    out.mkdir(parents=True, exist_ok=True)
+    fig = Figure(figsize=(7.6, 5.2))
+    ax = fig.add_subplot()
+    for wall in data.get("walls", []):
+        w = np.vstack([wall, wall[:1]])
+        ax.plot(w[:, 0], w[:, 1], color="0.3", lw=1.0)
+    colours = ("tab:blue", "tab:orange", "tab:purple", "tab:brown")
+    for k, (v, d) in enumerate(data["vehicles"].items()):
+        c = colours[k % len(colours)]
+        if len(d["returns"]):
+            ax.scatter(d["returns"][:, 0], d["returns"][:, 1], s=0.5, color=c, alpha=0.25, lw=0)
+        ax.plot(d["line_true"][:, 0], d["line_true"][:, 1], color="k", lw=0.6)
+        ax.plot(d["line_dr"][:, 0], d["line_dr"][:, 1], color=c, lw=0.6, ls=":", label=f"{v} DR")
+        ax.plot(d["est"][:, 0], d["est"][:, 1], "o-", color=c, ms=3, lw=0.8, label=f"{v} server")
+        ax.plot(d["true"][:, 0], d["true"][:, 1], "x", color="k", ms=4)
+    for xa, ya, xb, yb, good in data.get("links", []):
+        ax.plot([xa, xb], [ya, yb], color="tab:green" if good else "tab:red", lw=0.8, alpha=0.8)
+    ax.plot([], [], color="k", lw=0.6, label="truth (x: received scans)")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title("compact scans at the server: returns at the final estimate, links across vehicles", fontsize=9)
+    ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    return _save(fig, out / "two_vehicles.png")

@@ -88,7 +88,11 @@ class Sensor(Protocol, Generic[M]):
 
 def sensor_products(cfg: Any) -> tuple[str, ...]:
     """The product kinds a sensor's measurements feed, from its parameter model's class
-    attribute ``products`` (or a single ``product``)."""
+    attribute ``products`` (or a single ``product``), unless the parameters choose among
+    kinds themselves (a ``product_kinds()`` method)."""
+    choose = getattr(cfg, "product_kinds", None)
+    if callable(choose):
+        return tuple(choose())
     kinds = getattr(type(cfg), "products", None)
     if kinds is None:
         kinds = (type(cfg).product,)

@@ -36,7 +36,7 @@ from dataclasses import dataclass
 from typing import ClassVar, Literal
 
 import numpy as np
-from pydantic import Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from cslam_sim.core.plugins import PluginConfig
 from cslam_sim.sensors.base import SENSORS
@@ -45,6 +45,22 @@ from cslam_sim.world.terrain import Terrain
 
 GRADIAN_DEG = 0.9
 """The Ping360's angular unit (400 per circle): one motor step."""
+
+
+class OnboardSsfConfig(BaseModel):
+    """SSF on the vehicle itself and a compact scan message over the modem (the
+    ``mss_onboard`` product, docs/mss.md, "Two vehicles")."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    send_every_s: float = Field(45.0, gt=0, description="Seconds between two compact scan messages "
+                                "of the vehicle (its latest complete scan each time): size it to the "
+                                "channel (at setting C a message is about 0.27 kB, 11 s at 200 bps: two "
+                                "vehicles every 45 s keep the channel about 45 % busy).")
+    peaks_per_line: int = Field(3, ge=1, le=15, description="Strongest returns kept per scan-line "
+                                "in the message.")
+    min_intensity: float = Field(0.2, ge=0, le=1, description="A return is sent only from this "
+                                 "intensity (0..1) on.")
 
 
 class MssConfig(PluginConfig):
@@ -84,6 +100,14 @@ class MssConfig(PluginConfig):
                            "multiplicative speckle.")
     noise_floor: float = Field(0.02, ge=0, le=1, description="Scale of the additive noise "
                                "|N(0, 1)| (intensity units 0..1).")
+    onboard_ssf: OnboardSsfConfig | None = Field(None, description="Run SSF on the vehicle and send "
+                                                 "compact scans (product mss_onboard) instead of every "
+                                                 "scan-line (product mss_scan).")
+
+    def product_kinds(self) -> tuple[str, ...]:
+        """The product kind this sensor's lines build: ``mss_onboard`` with ``onboard_ssf``,
+        else ``mss_scan``."""
+        return ("mss_onboard",) if self.onboard_ssf is not None else self.products
 
     @model_validator(mode="after")
     def _sector(self) -> MssConfig:
@@ -94,6 +118,11 @@ class MssConfig(PluginConfig):
             raise ValueError("step_deg must not exceed the sector gamma_max_deg - gamma_min_deg")
         if self.min_range_m >= self.max_range_m:
             raise ValueError("min_range_m must be below max_range_m")
+        if self.onboard_ssf is not None and not np.isclose(span, 360.0):
+            raise ValueError("onboard_ssf needs the full circle (gamma_max_deg - gamma_min_deg = 360): a compact "
+                             "scan gives each line's beam angle as first angle + line number x step")
+        if self.onboard_ssf is not None and self.bins > 4096:
+            raise ValueError("onboard_ssf: a compact scan holds at most 4096 range bins")
         return self
 
 
