@@ -11,6 +11,7 @@ import pytest
 from cslam_sim.core import se2
 from cslam_sim.errors import DecodeError
 from cslam_sim.experiments.run.mission import run_scenario
+from cslam_sim.experiments.run.outputs import save_run
 from cslam_sim.experiments.run.products.mss_onboard import airtime_s
 from cslam_sim.mapping.products import PRODUCTS, MessageContext
 from cslam_sim.mapping.products.mss_onboard import (
@@ -165,3 +166,9 @@ def test_two_vehicles_send_compact_scans_that_the_server_registers_across_vehicl
     assert 0 < inter["airtime_fraction"] < 0.6
     assert inter["tried"] >= inter["accepted"] >= inter["within_0.3m_2deg"]
     assert r.metrics["timing"]["methods"]["server"]["time_per_scan_cpu_s"] is not None
+
+
+def test_the_run_folder_holds_the_two_vehicle_figure(two_vehicle_run, tmp_path) -> None:
+    save_run(two_vehicle_run, tmp_path, figures=True, replay=False)
+    png = tmp_path / "mss" / "two_vehicles.png"
+    assert png.exists() and png.stat().st_size > 10_000
