@@ -46,7 +46,9 @@ centred on the reference pose (``cslam_sim.mapping.ssf.ScanGrid``). The result
 from __future__ import annotations
 
 import functools
+from collections import OrderedDict
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from scipy import ndimage
@@ -117,41 +119,132 @@ def _prepare(img: np.ndarray, params: FourierParams) -> np.ndarray:
     return a * radial_hann(a.shape[0]) if params.window else a
 
 
+def _read_only(*arrays: np.ndarray) -> None:
+    for a in arrays:
+        a.setflags(write=False)
+
+
+@functools.lru_cache(maxsize=8)
 def _frequencies(n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Frequency (cycles per pixel) of each FFT sample along x (columns) and y (rows)."""
+    """Frequency (cycles per pixel) of each FFT sample along x (columns) and y (rows)
+    (made once per size; read-only)."""
     f = np.fft.fftfreq(n)
-    return np.meshgrid(f, f)
+    fx, fy = np.meshgrid(f, f)
+    _read_only(fx, fy)
+    return fx, fy
+
+
+@functools.lru_cache(maxsize=8)
+def _highpass(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The high-pass's two factors ``1 − X`` and ``2 − X`` (applied one after the other)."""
+    fx, fy = _frequencies(n)
+    x = np.cos(np.pi * fx) * np.cos(np.pi * fy)
+    one, two = 1.0 - x, 2.0 - x
+    _read_only(one, two)
+    return one, two
+
+
+@functools.lru_cache(maxsize=8)
+def _lowpass(n: int, sigma: float) -> tuple[np.ndarray, float]:
+    """The Gaussian weight on the cross-power spectrum and its mean."""
+    fx, fy = _frequencies(n)
+    weight = np.exp(-0.5 * (fx**2 + fy**2) / sigma**2)
+    _read_only(weight)
+    return weight, weight.mean()
+
+
+@functools.lru_cache(maxsize=8)
+def _polar_samples(n: int, radius_band: tuple[float, float], n_angles: int) -> tuple[np.ndarray, np.ndarray]:
+    """(rows, columns) of the polar samples in the centred spectrum."""
+    lo, hi = radius_band
+    radii = np.arange(max(lo * n, 1.0), hi * n, 1.0)
+    ang = np.arange(n_angles) * np.pi / n_angles
+    rows = 0.5 * n + radii[:, None] * np.sin(ang)[None, :]
+    cols = 0.5 * n + radii[:, None] * np.cos(ang)[None, :]
+    _read_only(rows, cols)
+    return rows, cols
+
+
+@functools.lru_cache(maxsize=8)
+def _pixel_grid(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Column and row index of every pixel of an (n, n) image."""
+    jj, ii = np.meshgrid(np.arange(n), np.arange(n))
+    _read_only(jj, ii)
+    return jj, ii
+
+
+def _polar_of_spectrum(spectrum: np.ndarray, params: FourierParams) -> np.ndarray:
+    """:func:`polar_spectrum` from the prepared image's FFT."""
+    n = spectrum.shape[0]
+    mag = np.abs(spectrum)
+    if params.highpass:
+        one, two = _highpass(n)
+        mag = mag * one * two
+    mag = np.fft.fftshift(mag)
+    rows, cols = _polar_samples(n, params.radius_band, params.n_angles)
+    return ndimage.map_coordinates(mag, [rows, cols], order=1, mode="wrap")
 
 
 def polar_spectrum(img: np.ndarray, params: FourierParams = FourierParams()) -> np.ndarray:
     """(radii, n_angles) high-passed magnitude spectrum of the prepared image, sampled at
     angles ``m·pi/n_angles`` (from +x towards +y) over the radius band."""
-    a = _prepare(img, params)
-    n = a.shape[0]
-    mag = np.abs(np.fft.fft2(a))
-    if params.highpass:
-        fx, fy = _frequencies(n)
-        x = np.cos(np.pi * fx) * np.cos(np.pi * fy)
-        mag = mag * (1.0 - x) * (2.0 - x)
-    mag = np.fft.fftshift(mag)
-    lo, hi = params.radius_band
-    radii = np.arange(max(lo * n, 1.0), hi * n, 1.0)
-    ang = np.arange(params.n_angles) * np.pi / params.n_angles
-    rows = 0.5 * n + radii[:, None] * np.sin(ang)[None, :]
-    cols = 0.5 * n + radii[:, None] * np.cos(ang)[None, :]
-    return ndimage.map_coordinates(mag, [rows, cols], order=1, mode="wrap")
+    return _polar_of_spectrum(np.fft.fft2(_prepare(img, params)), params)
+
+
+class _Spectra(NamedTuple):
+    """What registering an image needs of it alone (see :func:`_spectra_of`)."""
+
+    prepared: np.ndarray
+    """The image, its mean removed and windowed (phase correlation)."""
+    polar: np.ndarray
+    """Its polar spectrum, each radius' mean removed."""
+    polar_power: float
+    """Sum of the squares of that polar spectrum."""
+
+
+SPECTRA_CACHED = 48
+"""Images whose :class:`_Spectra` are kept: a scan takes part in several registrations
+(a local one on each side, global ones), which reuse them."""
+_spectra_cache: OrderedDict[tuple, _Spectra] = OrderedDict()
+
+
+def _spectra(a: np.ndarray, params: FourierParams) -> _Spectra:
+    prepared = _prepare(a, params)
+    polar = _polar_of_spectrum(np.fft.fft2(prepared), params)
+    polar = polar - polar.mean(axis=1, keepdims=True)
+    out = _Spectra(prepared, polar, float((polar**2).sum()))
+    _read_only(out.prepared, out.polar)
+    return out
+
+
+def _spectra_of(a: np.ndarray, params: FourierParams) -> _Spectra:
+    """An image's :class:`_Spectra`, kept for the last ``SPECTRA_CACHED`` images (by their
+    exact bytes, so equal images share them and a changed image never does)."""
+    key = (a.dtype.str, a.shape, a.tobytes(), params)
+    hit = _spectra_cache.get(key)
+    if hit is not None:
+        _spectra_cache.move_to_end(key)
+        return hit
+    out = _spectra_cache[key] = _spectra(a, params)
+    while len(_spectra_cache) > SPECTRA_CACHED:
+        _spectra_cache.popitem(last=False)
+    return out
+
+
+def _rotation_correlation(sa: _Spectra, sb: _Spectra, params: FourierParams) -> np.ndarray:
+    # one expression, as numpy evaluates it: its product of two temporaries is computed in
+    # place (temporary elision), which rounds differently from a product of kept arrays
+    cross = np.fft.ifft(np.fft.fft(sa.polar, axis=1) * np.conj(np.fft.fft(sb.polar, axis=1)), axis=1).real
+    norm = np.sqrt(sa.polar_power * sb.polar_power)
+    return cross.sum(axis=0) / norm if norm > 0 else np.zeros(params.n_angles)
 
 
 def rotation_correlation(img_a: np.ndarray, img_b: np.ndarray,
                          params: FourierParams = FourierParams()) -> np.ndarray:
     """(n_angles,) correlation coefficient of the polar spectra of a and of b turned by
     ``s·pi/n_angles``, for each s: it peaks at the rotation of b onto a, modulo 180°."""
-    pa, pb = polar_spectrum(img_a, params), polar_spectrum(img_b, params)
-    pa = pa - pa.mean(axis=1, keepdims=True)
-    pb = pb - pb.mean(axis=1, keepdims=True)
-    cross = np.fft.ifft(np.fft.fft(pa, axis=1) * np.conj(np.fft.fft(pb, axis=1)), axis=1).real
-    norm = np.sqrt((pa**2).sum() * (pb**2).sum())
-    return cross.sum(axis=0) / norm if norm > 0 else np.zeros(params.n_angles)
+    return _rotation_correlation(_spectra(np.asarray(img_a, dtype=float), params),
+                                 _spectra(np.asarray(img_b, dtype=float), params), params)
 
 
 def rotate_image(img: np.ndarray, yaw_rad: float) -> np.ndarray:
@@ -172,15 +265,19 @@ def phase_correlation(img_a: np.ndarray, img_b: np.ndarray,
     correlation surface (zero shift at ``[n//2, n//2]``), ``t`` to a sub-pixel, and the
     peak normalised so that identical images give 1. ``allowed`` (n, n, bool, centred
     like the surface) limits where the peak is searched."""
-    a, b = _prepare(img_a, params), _prepare(img_b, params)
-    n = a.shape[0]
-    cross = np.fft.fft2(a) * np.conj(np.fft.fft2(b))
-    cross /= np.maximum(np.abs(cross), 1e-12 * np.abs(cross).max() + 1e-300)
-    weight = np.ones((n, n))
-    if params.lowpass > 0:
-        fx, fy = _frequencies(n)
-        weight = np.exp(-0.5 * (fx**2 + fy**2) / params.lowpass**2)
-    surface = np.fft.fftshift(np.fft.ifft2(cross * weight).real) / weight.mean()
+    return _phase_correlation(_prepare(img_a, params), img_b, params, allowed)
+
+
+def _phase_correlation(prepared_a: np.ndarray, img_b: np.ndarray, params: FourierParams,
+                       allowed: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, float]:
+    """:func:`phase_correlation` with a's prepared image given."""
+    b = _prepare(img_b, params)
+    n = b.shape[0]
+    cross = np.fft.fft2(prepared_a) * np.conj(np.fft.fft2(b))  # one expression (see above)
+    mag = np.abs(cross)
+    cross /= np.maximum(mag, 1e-12 * mag.max() + 1e-300)
+    weight, weight_mean = _lowpass(n, params.lowpass) if params.lowpass > 0 else (np.ones((n, n)), 1.0)
+    surface = np.fft.fftshift(np.fft.ifft2(cross * weight).real) / weight_mean
     search = surface if allowed is None else np.where(allowed, surface, -np.inf)
     iy, ix = np.unravel_index(int(np.argmax(search)), surface.shape)
     dx = _parabola(surface[iy, (ix - 1) % n], surface[iy, ix], surface[iy, (ix + 1) % n])
@@ -200,12 +297,16 @@ def peak_covariance(surface: np.ndarray, peak: np.ndarray, radius: float) -> np.
     or a 2-D surface, ``peak`` in its index order), weighted by the height above half the
     peak (half-way from the surface's median), plus the quantisation floor 1/12 per axis."""
     s = np.asarray(surface, dtype=float)
-    grids = np.meshgrid(*[np.arange(k) for k in s.shape], indexing="ij")
-    offs = np.stack([g - p for g, p in zip(grids, peak, strict=True)], axis=-1)
-    inside = np.linalg.norm(offs, axis=-1) <= radius
     top = s[tuple(np.clip(np.rint(peak).astype(int), 0, np.array(s.shape) - 1))]
     half = 0.5 * (np.median(s) + top)
-    w = np.where(inside, np.maximum(s - half, 0.0), 0.0)
+    # only the box around the peak holds samples within the radius (row-major like s)
+    lo = [max(int(np.floor(p - radius)), 0) for p in peak]
+    hi = [min(int(np.ceil(p + radius)) + 1, k) for p, k in zip(peak, s.shape, strict=True)]
+    grids = np.meshgrid(*[np.arange(a, b) for a, b in zip(lo, hi, strict=True)], indexing="ij")
+    offs = np.stack([g - p for g, p in zip(grids, peak, strict=True)], axis=-1)
+    inside = np.linalg.norm(offs, axis=-1) <= radius
+    box = s[tuple(slice(a, b) for a, b in zip(lo, hi, strict=True))]
+    w = np.where(inside, np.maximum(box - half, 0.0), 0.0)
     dim = s.ndim
     if w.sum() <= 0:
         return np.eye(dim) * radius**2
@@ -231,14 +332,15 @@ def register_scans(img_a: np.ndarray, img_b: np.ndarray, cell_m: float,
         raise ValueError(f"need two equal square images, got {a.shape} and {b.shape}")
     n_ang = params.n_angles
     step = np.pi / n_ang
-    corr = rotation_correlation(a, b, params)
+    spectra_a = _spectra_of(a, params)
+    corr = _rotation_correlation(spectra_a, _spectra_of(b, params), params)
     gate = params.rotation_gate_rad if prior_yaw_rad is not None else None
     prior_yaw = float(prior_yaw_rad) if prior_yaw_rad is not None else 0.0
     n = a.shape[0]
     allowed = None
     if prior_xy_m is not None and params.translation_gate_m is not None:
         centre = n // 2 + np.asarray(prior_xy_m, dtype=float) / cell_m
-        jj, ii = np.meshgrid(np.arange(n), np.arange(n))
+        jj, ii = _pixel_grid(n)
         allowed = np.hypot(jj - centre[0], ii - centre[1]) <= params.translation_gate_m / cell_m
         if not allowed.any():
             raise ValueError(f"the translation gate around {prior_xy_m} m lies outside the image")
@@ -254,7 +356,7 @@ def register_scans(img_a: np.ndarray, img_b: np.ndarray, cell_m: float,
         # the sub-sample refinement may step just past the gate: allow one sample more
         if gate is not None and abs(float(se2.wrap_angle(yaw - prior_yaw))) > gate + step:
             continue
-        scored.append((yaw, phase_correlation(a, rotate_image(b, yaw), params, allowed)))
+        scored.append((yaw, _phase_correlation(spectra_a.prepared, rotate_image(b, yaw), params, allowed)))
     scored.sort(key=lambda c: -c[1][2])
     yaw, (surface, shift, peak) = scored[0]
     other_peak = float(scored[1][1][2]) if len(scored) > 1 else float("nan")
