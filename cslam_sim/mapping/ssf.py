@@ -124,13 +124,16 @@ def form_scan(gamma_rad: np.ndarray, intensity: np.ndarray, bin_m: float, rel_po
     den = np.zeros(n * n)
     u0, v0 = np.floor(u).astype(np.int64), np.floor(v).astype(np.int64)
     fu, fv = u - u0, v - v0
-    for du, dv, w in ((0, 0, (1 - fu) * (1 - fv)), (1, 0, fu * (1 - fv)),
-                      (0, 1, (1 - fu) * fv), (1, 1, fu * fv)):
-        cu, cv = u0 + du, v0 + dv
-        ok = (cu >= 0) & (cu < n) & (cv >= 0) & (cv < n) & (w > 0)
-        flat = cv[ok] * n + cu[ok]
-        num += np.bincount(flat, weights=w[ok] * val[ok], minlength=n * n)
-        den += np.bincount(flat, weights=w[ok], minlength=n * n)
+    gu, gv = 1 - fu, 1 - fv
+    inside_u = ((u0 >= 0) & (u0 < n), (u0 >= -1) & (u0 < n - 1))  # column u0 + du in the image
+    inside_v = ((v0 >= 0) & (v0 < n), (v0 >= -1) & (v0 < n - 1))
+    base = v0 * n + u0
+    for du, dv, w in ((0, 0, gu * gv), (1, 0, fu * gv), (0, 1, gu * fv), (1, 1, fu * fv)):
+        ok = inside_u[du] & inside_v[dv] & (w > 0)
+        flat = base[ok] + (dv * n + du)
+        wk = w[ok]
+        num += np.bincount(flat, weights=wk * val[ok], minlength=n * n)
+        den += np.bincount(flat, weights=wk, minlength=n * n)
     img = np.divide(num, den, out=np.zeros_like(num), where=den > 1e-12)
     return img.reshape(n, n).astype(np.float32)
 
@@ -164,14 +167,15 @@ def image_entropy(image: np.ndarray) -> float:
 def line_displacement_m(rel_old: np.ndarray, rel_new: np.ndarray, gamma_rad: np.ndarray,
                         max_range_m: float) -> np.ndarray:
     """(k,) largest displacement of any sample of each line between two renderings, in
-    the scan's frame: lines are straight, so it is at the origin or at ``max_range_m``."""
+    the scan's frame: lines are straight, so it is at the origin or at ``max_range_m``.
+    Broadcasts over leading axes (poses (..., k, 3), beam angles (..., k), ranges (..., 1, 1))."""
     a, b = np.asarray(rel_old, dtype=float), np.asarray(rel_new, dtype=float)
     gamma = np.asarray(gamma_rad, dtype=float)
-    shift = b[:, :2] - a[:, :2]
-    ua = np.stack([np.cos(a[:, 2] + gamma), np.sin(a[:, 2] + gamma)], axis=1)
-    ub = np.stack([np.cos(b[:, 2] + gamma), np.sin(b[:, 2] + gamma)], axis=1)
+    shift = b[..., :2] - a[..., :2]
+    ua = np.stack([np.cos(a[..., 2] + gamma), np.sin(a[..., 2] + gamma)], axis=-1)
+    ub = np.stack([np.cos(b[..., 2] + gamma), np.sin(b[..., 2] + gamma)], axis=-1)
     far = shift + max_range_m * (ub - ua)
-    return np.maximum(np.linalg.norm(shift, axis=1), np.linalg.norm(far, axis=1))
+    return np.maximum(np.linalg.norm(shift, axis=-1), np.linalg.norm(far, axis=-1))
 
 
 @dataclass
@@ -246,15 +250,20 @@ class ScanFormation:
         """Ids of formed scans with a line that moved more than ``tolerance_m`` in the
         scan's frame since it was rendered."""
         poses = np.asarray(poses, dtype=float)
-        out = []
+        gamma = np.asarray(self._gamma, dtype=float)
+        by_length: dict[int, list[tuple[int, Scan]]] = {}
         for i, scan in self.scans.items():
-            lines = scan.lines
-            rel = se2.between(poses[scan.ref_index][None, :], poses[lines.start:lines.stop])
-            max_range_m = self.bin_m * self._intensity[lines.start].size
-            moved = line_displacement_m(scan.rel_poses, rel,
-                                        np.asarray(self._gamma[lines.start:lines.stop]), max_range_m)
-            if moved.max() > float(self.tolerance_m):  # type: ignore[arg-type]
-                out.append(i)
+            by_length.setdefault(len(scan.lines), []).append((i, scan))
+        out = []
+        for k, scans in by_length.items():  # all of them at once: every scan has k lines
+            lines = np.array([scan.lines.start for _, scan in scans])[:, None] + np.arange(k)
+            refs = np.array([scan.ref_index for _, scan in scans])
+            rel = se2.between(poses[refs][:, None, :], poses[lines])
+            max_range_m = np.array([self.bin_m * self._intensity[scan.lines.start].size for _, scan in scans])
+            moved = line_displacement_m(np.stack([scan.rel_poses for _, scan in scans]), rel, gamma[lines],
+                                        max_range_m[:, None, None])
+            stale = moved.max(axis=1) > float(self.tolerance_m)  # type: ignore[arg-type]
+            out += [i for (i, _), s in zip(scans, stale, strict=True) if s]
         return sorted(out)
 
     def rerender(self, poses: np.ndarray) -> list[int]:
