@@ -135,13 +135,15 @@ class VehicleLines:
     """(block index, first row) of each received block."""
     poses: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     """Current estimate of each line (row = received line)."""
+    dr_poses: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    """The lines' DR poses as one array (row = received line)."""
     next_line: int = 0
     """Number of the line after the last one received."""
     last_t_s: float = 0.0
     """Time of the last line received."""
 
     def dr_array(self) -> np.ndarray:
-        return np.array(self.dr).reshape(-1, 3)
+        return self.dr_poses.copy()
 
 
 @dataclass
@@ -217,9 +219,10 @@ class Method:
         v.blocks.append((b.index, len(v.dr)))
         v.next_line, v.last_t_s = b.first_line + b.n_lines, float(b.t_s[-1])
         v.dr.extend(np.asarray(b.dr, dtype=float))
+        v.dr_poses = np.vstack([v.dr_poses, np.asarray(b.dr, dtype=float).reshape(-1, 3)])
         v.poses = np.vstack([v.poses, initial])
         v.formation.add_lines([_Line(float(g), i, b.bin_m) for g, i in zip(b.gamma_rad, b.intensity)])
-        new = v.formation.form_new(v.dr_array() if self.form_from_navigation else v.poses)
+        new = v.formation.form_new(v.dr_poses if self.form_from_navigation else v.poses)
         if self.view is None:
             return
         if self.rerender:
@@ -234,7 +237,7 @@ class Method:
         if self.view is None:
             return
         for v in self.vehicles.values():
-            v.poses = np.array([self.view.pose(lb) for lb in v.labels]).reshape(-1, 3)
+            v.poses = self.view.poses(v.labels)
 
     def after_optimize(self) -> None:
         """SSF: re-render the scans whose lines moved (Fig. 5)."""
@@ -344,7 +347,7 @@ class Method:
         v = self.vehicles[vehicle]
         if self.view is None:
             return v.dr_array()
-        return np.array([self.view.pose(lb) for lb in v.labels]).reshape(-1, 3)
+        return self.view.poses(v.labels)
 
 
 def methods_of(view: IngestView) -> dict[str, Method]:

@@ -364,6 +364,9 @@ class Server:
     def pose(self, node) -> np.ndarray:  # noqa: ANN001 - a NodeLabel
         return self.graph.estimate(node)
 
+    def poses(self, nodes) -> np.ndarray:  # noqa: ANN001 - a sequence of NodeLabels
+        return self.graph.estimates(nodes)
+
     def landmark(self, landmark: int) -> np.ndarray:
         return self.graph.estimate(int(landmark))
 

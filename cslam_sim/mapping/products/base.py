@@ -30,7 +30,7 @@ index)``, which only scoring reads.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Generic, Protocol, TypeVar
 
@@ -168,6 +168,10 @@ class IngestView(Protocol):
 
     def pose(self, node: NodeLabel) -> np.ndarray:
         """The graph's current estimate of a pose node."""
+        ...
+
+    def poses(self, nodes: Sequence[NodeLabel]) -> np.ndarray:
+        """(n, 3) the graph's current estimates of pose nodes, in their order."""
         ...
 
     def landmark(self, landmark: int) -> np.ndarray:

@@ -38,6 +38,7 @@ Conventions
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from typing import Literal
 
@@ -404,6 +405,12 @@ class PoseGraph:
         optimised): one entry of :meth:`poses` or :meth:`landmarks` without building them."""
         k = self._key(label)
         return self._estimate.get(k, self._nodes[k].dr).copy()
+
+    def estimates(self, labels: Sequence[NodeLabel]) -> np.ndarray:
+        """(n, 3) latest estimates of pose nodes, row ``i`` = :meth:`estimate` of ``labels[i]``
+        (one call instead of one per node)."""
+        est, nodes = self._estimate, self._nodes
+        return np.array([est.get(k, nodes[k].dr) for k in map(self._key, labels)], dtype=float).reshape(-1, 3)
 
     def landmarks(self) -> dict[int, np.ndarray]:
         """Latest estimate of every landmark (initial position if never optimised)."""
