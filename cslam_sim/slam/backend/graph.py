@@ -37,6 +37,7 @@ Conventions
 
 from __future__ import annotations
 
+import bisect
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
@@ -100,6 +101,8 @@ class PoseGraph:
         self._builders: dict[int, tuple[int, NoiseBuilder]] = {}
         """Robust factor index -> (dimension, builder with another noise model)."""
         self._estimate: dict[int, np.ndarray] = {}
+        self._by_index: dict[tuple[str, NodeKind], tuple[list[int], list[_Node]]] = {}
+        """A vehicle's nodes of one kind, sorted by index (and their indices)."""
         self._weights: dict[int, float] = {}
         self._obs_weights: dict[int, float] = {}
         self._last: OptimizeResult | None = None
@@ -490,12 +493,10 @@ class PoseGraph:
                     self._initial_weights(),
                 )
                 method = f"gnc-{self.cfg.loss}"
+        pose_rows = self._read_poses(solved)
+        rows = iter(pose_rows)
         self._estimate = {
-            k: (
-                np.asarray(solved.atPoint2(k), dtype=float).copy()
-                if n.kind == "landmark"
-                else from_pose2(solved.atPose2(k))
-            )  # copies
+            k: np.asarray(solved.atPoint2(k), dtype=float).copy() if n.kind == "landmark" else next(rows)
             for k, n in self._nodes.items()
         }
         self._weights = {lc_id: weights[lc.factor_index] for lc_id, lc in self._closures.items()}
@@ -506,8 +507,9 @@ class PoseGraph:
         error = self._graph.error(solved) - sum(
             (1.0 - float(weights[idx])) * self._graph.at(idx).error(solved) for idx in robust_idx
         )
+        labels = [n.label for n in self._nodes.values() if n.kind != "landmark"]
         self._last = OptimizeResult(
-            poses=self.poses(),
+            poses=dict(zip(labels, pose_rows.copy(), strict=True)),  # = self.poses(), each a copy
             lc_weights=dict(self._weights),
             iterations=iters,
             error=float(error),
@@ -533,31 +535,46 @@ class PoseGraph:
             weights[self._observations[obs_id].factor_index] = w
         return weights
 
+    def _read_poses(self, solved: gtsam.Values) -> np.ndarray:
+        """(n, 3) read-only estimates of the pose nodes in ``solved``, in node order: read in
+        one call (``extractPose2`` gives them in key order), the same numbers as
+        ``from_pose2`` of each."""
+        pose_keys = [k for k, n in self._nodes.items() if n.kind != "landmark"]
+        by_key = np.asarray(gtsam.utilities.extractPose2(solved), dtype=float)
+        if by_key.shape != (len(pose_keys), 3):  # other Pose2 values in it: one by one
+            out = np.array([from_pose2(solved.atPose2(k)) for k in pose_keys], dtype=float).reshape(-1, 3)
+        else:
+            out = np.empty((len(pose_keys), 3))
+            out[np.argsort(np.array(pose_keys, dtype=np.uint64))] = by_key
+        out.setflags(write=False)
+        return out
+
     def _warm_start(self, skip: set[int] | None = None) -> gtsam.Values:
         """Initial values: estimate where optimised, else DR moved by the latest
         correction ``est ⊕ dr⁻¹`` of the same vehicle and node kind (identity if none
         yet); landmarks at their estimate or added position. Keys in ``skip`` are left
         out (iSAM2 already holds them)."""
         start: dict[int, np.ndarray] = {}
-        groups: dict[tuple[str | None, str], list[_Node]] = {}
-        for node in self._nodes.values():
-            groups.setdefault((node.vehicle, node.kind), []).append(node)
         skip = skip or set()
-        for (vehicle, _kind), nodes in groups.items():
-            correction = np.zeros(3)
-            latest: _Node | None = None  # optimised, its correction not computed yet
-            for node in sorted(nodes, key=lambda n: n.label[1]) if vehicle else nodes:  # type: ignore[index]
-                if node.key in self._estimate:
-                    latest = node
-                    if node.key not in skip:
-                        start[node.key] = self._estimate[node.key]
-                elif node.key not in skip:
-                    # the correction only where a node needs a start (iSAM2 skips most nodes)
-                    if vehicle and latest is not None:
-                        correction = se2.compose(self._estimate[latest.key], se2.inverse(latest.dr))
-                        latest = None
-                    start[node.key] = se2.compose(correction, node.dr) if vehicle else node.dr
+        for node in self._nodes.values():
+            if node.key in skip:
+                continue
+            if node.key in self._estimate:
+                start[node.key] = self._estimate[node.key]
+            elif node.vehicle:
+                start[node.key] = se2.compose(self._correction_before(node), node.dr)
+            else:
+                start[node.key] = node.dr
         return self._values(start)
+
+    def _correction_before(self, node: _Node) -> np.ndarray:
+        """The correction ``est ⊕ dr⁻¹`` of the optimised node of ``node``'s vehicle and
+        kind with the highest index below ``node``'s (identity if none)."""
+        indices, nodes = self._by_index[(node.vehicle, node.kind)]  # type: ignore[index]
+        for j in range(bisect.bisect_left(indices, node.label[1]) - 1, -1, -1):  # type: ignore[index]
+            if nodes[j].key in self._estimate:
+                return se2.compose(self._estimate[nodes[j].key], se2.inverse(nodes[j].dr))
+        return np.zeros(3)
 
     def _values(self, estimates: dict[int, np.ndarray]) -> gtsam.Values:
         values = gtsam.Values()
@@ -661,8 +678,13 @@ class PoseGraph:
     ) -> None:
         if key in self._nodes or label in self._label_key:
             raise ConfigError("node", f"node {label} already exists")
-        self._nodes[key] = _Node(label, key, dr, vehicle, kind)
+        node = self._nodes[key] = _Node(label, key, dr, vehicle, kind)
         self._label_key[label] = key
+        if vehicle:
+            indices, nodes = self._by_index.setdefault((vehicle, kind), ([], []))
+            at = bisect.bisect_right(indices, label[1])  # type: ignore[index]
+            indices.insert(at, label[1])  # type: ignore[index]
+            nodes.insert(at, node)
 
     def _char(self, vehicle: str) -> str:
         if vehicle not in self._vehicle_char:
