@@ -262,14 +262,14 @@ class Method:
         radius = GLOBAL_RADIUS * f.grid.half_width_m
         near = []
         for other, ov in self.vehicles.items():
-            for sid, scan in ov.formation.scans.items():
-                if other == vehicle and sid > scan_id - GLOBAL_MIN_GAP * per_rotation:
-                    continue
-                if (other, sid) == (vehicle, local):
-                    continue
-                d = float(np.hypot(*(ov.poses[scan.ref_index][:2] - ref[:2])))
-                if d < radius:
-                    near.append((d, other, sid))
+            ids = [sid for sid in ov.formation.scans
+                   if not (other == vehicle and sid > scan_id - GLOBAL_MIN_GAP * per_rotation)
+                   and (other, sid) != (vehicle, local)]
+            if not ids:
+                continue
+            refs = ov.poses[[ov.formation.scans[sid].ref_index for sid in ids]][:, :2] - ref[:2]
+            dist = np.hypot(refs[:, 0], refs[:, 1])  # each scan's reference from the new one's
+            near += [(float(d), other, sid) for d, sid in zip(dist, ids, strict=True) if d < radius]
         near.sort()
         out += [(other, sid, "global") for _, other, sid in near[:GLOBAL_PER_SCAN]]
         return out
