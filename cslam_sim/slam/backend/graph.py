@@ -101,6 +101,11 @@ class PoseGraph:
         self._builders: dict[int, tuple[int, NoiseBuilder]] = {}
         """Robust factor index -> (dimension, builder with another noise model)."""
         self._estimate: dict[int, np.ndarray] = {}
+        self._pose_row: dict[NodeLabel | int, int] = {}
+        """Row of each pose node in node order (of ``_pose_nodes``)."""
+        self._pose_nodes: list[_Node] = []
+        self._pose_estimates = np.zeros((0, 3))
+        """The last optimisation's estimate of each pose node then in the graph, by row."""
         self._by_index: dict[tuple[str, NodeKind], tuple[list[int], list[_Node]]] = {}
         """A vehicle's nodes of one kind, sorted by index (and their indices)."""
         self._weights: dict[int, float] = {}
@@ -412,8 +417,17 @@ class PoseGraph:
     def estimates(self, labels: Sequence[NodeLabel]) -> np.ndarray:
         """(n, 3) latest estimates of pose nodes, row ``i`` = :meth:`estimate` of ``labels[i]``
         (one call instead of one per node)."""
-        est, nodes = self._estimate, self._nodes
-        return np.array([est.get(k, nodes[k].dr) for k in map(self._key, labels)], dtype=float).reshape(-1, 3)
+        try:
+            rows = np.fromiter(map(self._pose_row.__getitem__, labels), dtype=np.intp, count=len(labels))
+        except KeyError:  # not a pose node: let estimate() say so
+            est, nodes = self._estimate, self._nodes
+            return np.array([est.get(k, nodes[k].dr) for k in map(self._key, labels)], dtype=float).reshape(-1, 3)
+        out = np.empty((len(rows), 3))
+        optimised = rows < len(self._pose_estimates)  # nodes added since keep their initial value
+        out[optimised] = self._pose_estimates[rows[optimised]]
+        for i in np.flatnonzero(~optimised):
+            out[i] = self._pose_nodes[rows[i]].dr
+        return out
 
     def landmarks(self) -> dict[int, np.ndarray]:
         """Latest estimate of every landmark (initial position if never optimised)."""
@@ -493,7 +507,7 @@ class PoseGraph:
                     self._initial_weights(),
                 )
                 method = f"gnc-{self.cfg.loss}"
-        pose_rows = self._read_poses(solved)
+        pose_rows = self._pose_estimates = self._read_poses(solved)
         rows = iter(pose_rows)
         self._estimate = {
             k: np.asarray(solved.atPoint2(k), dtype=float).copy() if n.kind == "landmark" else next(rows)
@@ -507,7 +521,7 @@ class PoseGraph:
         error = self._graph.error(solved) - sum(
             (1.0 - float(weights[idx])) * self._graph.at(idx).error(solved) for idx in robust_idx
         )
-        labels = [n.label for n in self._nodes.values() if n.kind != "landmark"]
+        labels = [n.label for n in self._pose_nodes]
         self._last = OptimizeResult(
             poses=dict(zip(labels, pose_rows.copy(), strict=True)),  # = self.poses(), each a copy
             lc_weights=dict(self._weights),
@@ -539,7 +553,7 @@ class PoseGraph:
         """(n, 3) read-only estimates of the pose nodes in ``solved``, in node order: read in
         one call (``extractPose2`` gives them in key order), the same numbers as
         ``from_pose2`` of each."""
-        pose_keys = [k for k, n in self._nodes.items() if n.kind != "landmark"]
+        pose_keys = [n.key for n in self._pose_nodes]
         by_key = np.asarray(gtsam.utilities.extractPose2(solved), dtype=float)
         if by_key.shape != (len(pose_keys), 3):  # other Pose2 values in it: one by one
             out = np.array([from_pose2(solved.atPose2(k)) for k in pose_keys], dtype=float).reshape(-1, 3)
@@ -680,6 +694,9 @@ class PoseGraph:
             raise ConfigError("node", f"node {label} already exists")
         node = self._nodes[key] = _Node(label, key, dr, vehicle, kind)
         self._label_key[label] = key
+        if kind != "landmark":
+            self._pose_row[label] = len(self._pose_nodes)
+            self._pose_nodes.append(node)
         if vehicle:
             indices, nodes = self._by_index.setdefault((vehicle, kind), ([], []))
             at = bisect.bisect_right(indices, label[1])  # type: ignore[index]
