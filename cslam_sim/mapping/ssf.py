@@ -122,18 +122,18 @@ def form_scan(gamma_rad: np.ndarray, intensity: np.ndarray, bin_m: float, rel_po
     val = val.ravel()
     num = np.zeros(n * n)
     den = np.zeros(n * n)
-    u0, v0 = np.floor(u).astype(np.int64), np.floor(v).astype(np.int64)
+    u0, v0 = np.floor(u), np.floor(v)  # integral floats: exact
     fu, fv = u - u0, v - v0
     gu, gv = 1 - fu, 1 - fv
     inside_u = ((u0 >= 0) & (u0 < n), (u0 >= -1) & (u0 < n - 1))  # column u0 + du in the image
     inside_v = ((v0 >= 0) & (v0 < n), (v0 >= -1) & (v0 < n - 1))
-    base = v0 * n + u0
+    base = (v0 * n + u0).astype(np.int64)
     for du, dv, w in ((0, 0, gu * gv), (1, 0, fu * gv), (0, 1, gu * fv), (1, 1, fu * fv)):
-        ok = inside_u[du] & inside_v[dv] & (w > 0)
-        flat = base[ok] + (dv * n + du)
-        wk = w[ok]
-        num += np.bincount(flat, weights=wk * val[ok], minlength=n * n)
-        den += np.bincount(flat, weights=wk, minlength=n * n)
+        # samples off the image or of no weight go to one more bin, dropped: the image's
+        # bins sum the same samples in the same order as if those were left out
+        flat = np.where(inside_u[du] & inside_v[dv] & (w > 0), base + (dv * n + du), n * n)
+        num += np.bincount(flat, weights=w * val, minlength=n * n + 1)[:-1]
+        den += np.bincount(flat, weights=w, minlength=n * n + 1)[:-1]
     img = np.divide(num, den, out=np.zeros_like(num), where=den > 1e-12)
     return img.reshape(n, n).astype(np.float32)
 
