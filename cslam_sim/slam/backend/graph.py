@@ -570,25 +570,34 @@ class PoseGraph:
         out (iSAM2 already holds them)."""
         start: dict[int, np.ndarray] = {}
         skip = skip or set()
+        corrections: dict[int, np.ndarray] = {}
         for node in self._nodes.values():
             if node.key in skip:
                 continue
             if node.key in self._estimate:
                 start[node.key] = self._estimate[node.key]
             elif node.vehicle:
-                start[node.key] = se2.compose(self._correction_before(node), node.dr)
+                start[node.key] = se2.compose(self._correction_before(node, corrections), node.dr)
             else:
                 start[node.key] = node.dr
         return self._values(start)
 
-    def _correction_before(self, node: _Node) -> np.ndarray:
+    def _correction_before(self, node: _Node, known: dict[int, np.ndarray]) -> np.ndarray:
         """The correction ``est ⊕ dr⁻¹`` of the optimised node of ``node``'s vehicle and
-        kind with the highest index below ``node``'s (identity if none)."""
+        kind with the highest index below ``node``'s (identity if none). ``known``: the
+        corrections of not optimised nodes found so far (one of them, met on the walk back
+        before any optimised node, has the same); ``node``'s is added."""
         indices, nodes = self._by_index[(node.vehicle, node.kind)]  # type: ignore[index]
+        correction = np.zeros(3)
         for j in range(bisect.bisect_left(indices, node.label[1]) - 1, -1, -1):  # type: ignore[index]
             if nodes[j].key in self._estimate:
-                return se2.compose(self._estimate[nodes[j].key], se2.inverse(nodes[j].dr))
-        return np.zeros(3)
+                correction = se2.compose(self._estimate[nodes[j].key], se2.inverse(nodes[j].dr))
+                break
+            if nodes[j].key in known:
+                correction = known[nodes[j].key]
+                break
+        known[node.key] = correction
+        return correction
 
     def _values(self, estimates: dict[int, np.ndarray]) -> gtsam.Values:
         values = gtsam.Values()
