@@ -135,13 +135,15 @@ class VehicleLines:
     """(block index, first row) of each received block."""
     poses: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     """Current estimate of each line (row = received line)."""
+    dr_poses: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    """The lines' DR poses as one array (row = received line)."""
     next_line: int = 0
     """Number of the line after the last one received."""
     last_t_s: float = 0.0
     """Time of the last line received."""
 
     def dr_array(self) -> np.ndarray:
-        return np.array(self.dr).reshape(-1, 3)
+        return self.dr_poses.copy()
 
 
 @dataclass
@@ -217,9 +219,10 @@ class Method:
         v.blocks.append((b.index, len(v.dr)))
         v.next_line, v.last_t_s = b.first_line + b.n_lines, float(b.t_s[-1])
         v.dr.extend(np.asarray(b.dr, dtype=float))
+        v.dr_poses = np.vstack([v.dr_poses, np.asarray(b.dr, dtype=float).reshape(-1, 3)])
         v.poses = np.vstack([v.poses, initial])
         v.formation.add_lines([_Line(float(g), i, b.bin_m) for g, i in zip(b.gamma_rad, b.intensity)])
-        new = v.formation.form_new(v.dr_array() if self.form_from_navigation else v.poses)
+        new = v.formation.form_new(v.dr_poses if self.form_from_navigation else v.poses)
         if self.view is None:
             return
         if self.rerender:
@@ -234,7 +237,7 @@ class Method:
         if self.view is None:
             return
         for v in self.vehicles.values():
-            v.poses = np.array([self.view.pose(lb) for lb in v.labels]).reshape(-1, 3)
+            v.poses = self.view.poses(v.labels)
 
     def after_optimize(self) -> None:
         """SSF: re-render the scans whose lines moved (Fig. 5)."""
@@ -259,14 +262,14 @@ class Method:
         radius = GLOBAL_RADIUS * f.grid.half_width_m
         near = []
         for other, ov in self.vehicles.items():
-            for sid, scan in ov.formation.scans.items():
-                if other == vehicle and sid > scan_id - GLOBAL_MIN_GAP * per_rotation:
-                    continue
-                if (other, sid) == (vehicle, local):
-                    continue
-                d = float(np.hypot(*(ov.poses[scan.ref_index][:2] - ref[:2])))
-                if d < radius:
-                    near.append((d, other, sid))
+            ids = [sid for sid in ov.formation.scans
+                   if not (other == vehicle and sid > scan_id - GLOBAL_MIN_GAP * per_rotation)
+                   and (other, sid) != (vehicle, local)]
+            if not ids:
+                continue
+            refs = ov.poses[[ov.formation.scans[sid].ref_index for sid in ids]][:, :2] - ref[:2]
+            dist = np.hypot(refs[:, 0], refs[:, 1])  # each scan's reference from the new one's
+            near += [(float(d), other, sid) for d, sid in zip(dist, ids, strict=True) if d < radius]
         near.sort()
         out += [(other, sid, "global") for _, other, sid in near[:GLOBAL_PER_SCAN]]
         return out
@@ -338,7 +341,7 @@ class Method:
         v = self.vehicles[vehicle]
         if self.view is None:
             return v.dr_array()
-        return np.array([self.view.pose(lb) for lb in v.labels]).reshape(-1, 3)
+        return self.view.poses(v.labels)
 
 
 def factor_cov(reg: Registration, cell_m: float) -> np.ndarray:
