@@ -76,7 +76,7 @@ def save_two_vehicle_figure(out_dir: str | Path, data: Mapping) -> Path:
     vehicles (green: within 0.3 m and 2° of the truth, red: not)."""
     out = Path(out_dir) / "mss"
     out.mkdir(parents=True, exist_ok=True)
-    fig = Figure(figsize=(7.6, 5.2))
+    fig = Figure(figsize=(8.8, 5.2))
     ax = fig.add_subplot()
     for wall in data.get("walls", []):
         w = np.vstack([wall, wall[:1]])
@@ -85,7 +85,7 @@ def save_two_vehicle_figure(out_dir: str | Path, data: Mapping) -> Path:
     for k, (v, d) in enumerate(data["vehicles"].items()):
         c = colours[k % len(colours)]
         if len(d["returns"]):
-            ax.scatter(d["returns"][:, 0], d["returns"][:, 1], s=0.5, color=c, alpha=0.25, lw=0)
+            ax.scatter(d["returns"][:, 0], d["returns"][:, 1], s=1.5, color=c, alpha=0.35, lw=0)
         ax.plot(d["line_true"][:, 0], d["line_true"][:, 1], color="k", lw=0.6)
         ax.plot(d["line_dr"][:, 0], d["line_dr"][:, 1], color=c, lw=0.6, ls=":", label=f"{v} DR")
         ax.plot(d["est"][:, 0], d["est"][:, 1], "o-", color=c, ms=3, lw=0.8, label=f"{v} server")
@@ -97,6 +97,6 @@ def save_two_vehicle_figure(out_dir: str | Path, data: Mapping) -> Path:
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title("compact scans at the server: returns at the final estimate, links across vehicles", fontsize=9)
-    ax.legend(fontsize=7, loc="upper right")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     return _save(fig, out / "two_vehicles.png")
