@@ -1,6 +1,6 @@
 # Two MSS vehicles in the walled basin of mss_basin.yaml (Table 1's setting C), each
 # running synthetic scan formation on board and sending a compact scan message (its latest
-# complete scan's strongest returns, about 0.27 kB) through the 200 bps modem every 45 s to
+# complete scan's strongest returns, about 0.26 kB) through the 200 bps modem every 45 s to
 # a dock node that runs the server: it forms the scans again and registers them across the
 # two vehicles (docs/mss.md, "Two vehicles"). The ROVs mow the basin crosswise for 20
 # minutes; metrics.json's methods give DR's, the vehicles' own and the server's errors.

@@ -55,8 +55,8 @@ class OnboardSsfConfig(BaseModel):
 
     send_every_s: float = Field(45.0, gt=0, description="Seconds between two compact scan messages "
                                 "of the vehicle (its latest complete scan each time): size it to the "
-                                "channel (at setting C a message is about 0.27 kB, 11 s at 200 bps: two "
-                                "vehicles every 45 s keep the channel about 45 % busy).")
+                                "channel (at setting C a message is about 0.26 kB, 11 s at 200 bps: two "
+                                "vehicles every 45 s keep the channel about 42 % busy).")
     peaks_per_line: int = Field(3, ge=1, le=15, description="Strongest returns kept per scan-line "
                                 "in the message.")
     min_intensity: float = Field(0.2, ge=0, le=1, description="A return is sent only from this "
