@@ -7,6 +7,8 @@ and the ``mss_scan`` and ``mss_onboard`` product kinds, whose ingests register s
 (``slam/mss_scan.py``, ``slam/mss_onboard.py``).
 """
 
-from cslam_sim.slam import loop_closure  # noqa: F401  (registers the front-end kinds)
-from cslam_sim.slam import mss_onboard  # noqa: F401  (registers the "mss_onboard" product kind)
-from cslam_sim.slam import mss_scan  # noqa: F401  (registers the "mss_scan" product kind)
+from cslam_sim.slam import (
+    loop_closure,  # noqa: F401  (registers the front-end kinds)
+    mss_onboard,  # noqa: F401  (registers the "mss_onboard" product kind)
+    mss_scan,  # noqa: F401  (registers the "mss_scan" product kind)
+)
