@@ -81,9 +81,11 @@ def table(runs: list[dict]) -> str:
         lines.append(f"| {r['seed']} | {i['scans_offered']} / {i['scans_received']} | {r['message_bytes_mean']:.0f} | "
                      f"{i['airtime_fraction']:.2f} | {i['tried']} | {i['accepted']} | {i['within_0.3m_2deg']} | "
                      f"{r['timing']['server']['time_per_scan_cpu_s']:.3f} |")
-    for group in ([r for r in runs if r["seed"] <= 5], runs):
-        if group and (group is runs or len(group) < len(runs)):
-            lines += ["", summary(group)]
+    targets = [r for r in runs if r["seed"] <= 5]  # the targets' seeds; any others are held out
+    if targets:
+        lines += ["", summary(targets)]
+    if len(targets) < len(runs):
+        lines += ["", summary(runs)]
     return "\n".join(lines)
 
 

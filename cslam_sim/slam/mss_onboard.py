@@ -184,10 +184,10 @@ class ServerScan:
     index: int
     node: int
     image: np.ndarray
-    cell_m: float
-    half_width_m: float
     scan: CompactScan
-    """The scan as received (its returns, for the run's figure)."""
+    """The scan as received."""
+    returns: np.ndarray
+    """(m, 2) its returns in its reference frame (the ICP's points and the run's figure)."""
 
 
 @dataclass
@@ -203,8 +203,6 @@ class InterPair:
     accepted: bool
     lc_id: int | None
     t_s: float
-    refined: bool = False
-    """Whether the returns' ICP refined (and so confirmed) the Fourier registration."""
 
 
 def scan_image(s: CompactScan) -> tuple[np.ndarray, ScanGrid]:
@@ -254,6 +252,19 @@ def refine_by_returns(dst_xy: np.ndarray, src_xy: np.ndarray, delta: np.ndarray,
     return pose, rms, frac
 
 
+def confirmed(dst_xy: np.ndarray, src_xy: np.ndarray, delta: np.ndarray) -> np.ndarray | None:
+    """The Fourier registration ``delta`` refined by :func:`refine_by_returns`, or ``None``
+    when the refinement does not confirm it (too few pairs, a large residual, or a
+    refined pose beyond ``ICP_MAX_MOVE_M`` / ``ICP_MAX_TURN_RAD`` of ``delta``)."""
+    fine = refine_by_returns(dst_xy, src_xy, delta)
+    if fine is None or fine[1] > ICP_MAX_RMS_M or fine[2] < ICP_MIN_MATCHED:
+        return None
+    move = fine[0] - delta
+    if np.hypot(move[0], move[1]) >= ICP_MAX_MOVE_M or abs(float(se2.wrap_angle(move[2]))) >= ICP_MAX_TURN_RAD:
+        return None
+    return fine[0]
+
+
 def ingest_compact_scan(rx: Received, vehicle: str, view: IngestView) -> None:
     """Anchor node, image, registrations against the other vehicles' scans, optimisation."""
     s: CompactScan = rx.content
@@ -265,7 +276,7 @@ def ingest_compact_scan(rx: Received, vehicle: str, view: IngestView) -> None:
     image, grid = scan_image(s)
     scans: dict[tuple[str, int], ServerScan] = state.setdefault("scans", {})
     pairs: list[InterPair] = state.setdefault("pairs", [])
-    new = scans[(vehicle, s.index)] = ServerScan(vehicle, s.index, node, image, grid.cell_m, grid.half_width_m, s)
+    new = scans[(vehicle, s.index)] = ServerScan(vehicle, s.index, node, image, s, s.returns_xy())
     est_b = view.estimate(vehicle, KIND, s.index)
     near = []
     for (va, ia), old in scans.items():
@@ -274,33 +285,29 @@ def ingest_compact_scan(rx: Received, vehicle: str, view: IngestView) -> None:
         est_a = view.estimate(va, KIND, ia)
         d = float(np.hypot(*(est_a[:2] - est_b[:2])))
         if d < RADIUS * grid.half_width_m:
-            near.append((d, va, ia))
-    near.sort()
+            near.append((d, va, ia, est_a))
+    near.sort(key=lambda n: n[:3])
     params = FourierParams(rotation_gate_rad=ROTATION_GATE_RAD, translation_gate_m=TRANSLATION_GATE * grid.half_width_m)
     accepted = 0
-    for _, va, ia in near[:CANDIDATES]:
+    for _, va, ia, est_a in near[:CANDIDATES]:
         old = scans[(va, ia)]
-        prior = se2.between(view.estimate(va, KIND, ia), est_b)
+        prior = se2.between(est_a, est_b)
         try:
             reg = register_scans(old.image, new.image, grid.cell_m, params, prior_yaw_rad=float(prior[2]),
                                  prior_xy_m=prior[:2])
         except ValueError:  # the gate left the image
             continue
         delta = np.asarray(reg.delta, dtype=float)
-        refined = False
-        if reg.peak >= MIN_PEAK:
-            fine = refine_by_returns(old.scan.returns_xy(), s.returns_xy(), delta)
-            if fine is not None and fine[1] <= ICP_MAX_RMS_M and fine[2] >= ICP_MIN_MATCHED:
-                move = fine[0] - delta
-                if np.hypot(move[0], move[1]) < ICP_MAX_MOVE_M and abs(float(se2.wrap_angle(move[2]))) < ICP_MAX_TURN_RAD:
-                    delta, refined = fine[0], True
-        ok = refined  # the returns' ICP confirms the Fourier peak, or the pair is refused
+        # the returns' ICP must confirm the Fourier peak, or the pair is refused
+        fine = confirmed(old.returns, new.returns, delta) if reg.peak >= MIN_PEAK else None
         lc = None
-        if ok:
+        if fine is not None:
+            delta = fine
             lc = view.add_between(view.node(va, old.node), view.node(vehicle, node), delta,
                                   factor_cov(reg, grid.cell_m), known_inlier=False)
             accepted += 1
-        pairs.append(InterPair(va, ia, vehicle, s.index, delta, float(reg.peak), ok, lc, float(view.t_s), refined))
+        pairs.append(InterPair(va, ia, vehicle, s.index, delta, float(reg.peak), fine is not None, lc,
+                               float(view.t_s)))
     if accepted:
         view.optimize()
     state["cpu_s"] = state.get("cpu_s", 0.0) + time.process_time() - c0

@@ -41,6 +41,7 @@ import numpy as np
 from cslam_sim.core import se2
 from cslam_sim.errors import DecodeError
 from cslam_sim.mapping.products.base import MessageContext, Received
+from cslam_sim.mapping.products.mss_scan import GAMMA_UNIT, gamma_code
 from cslam_sim.mapping.products.navheader import NavHeader, pack_nav, unpack_nav
 
 KIND = "mss_onboard"
@@ -50,7 +51,6 @@ NODE_OFFSET = 400_000
 """Compact scans' anchors are nodes ``NODE_OFFSET + index + 1`` of their vehicle's chain."""
 _SCAN = struct.Struct("<HHHIfHff")
 _POSES = struct.Struct("<6f")
-_GAMMA_UNIT = 2.0 * np.pi / 65536.0
 BIN_BITS = 12
 """Bits of a return's range bin (the sonar may have up to 4096 bins)."""
 LEVELS = 16
@@ -171,10 +171,6 @@ def compact_scan(vehicle: str, index: int, t_ref_s: float, ref_pose: np.ndarray,
         min_intensity=float(min_intensity))
 
 
-def _gamma_code(g: float) -> int:
-    return int(np.round((float(g) % (2 * np.pi)) / _GAMMA_UNIT)) % 65536
-
-
 def _nav(p: CompactScan, vehicle_index: int) -> NavHeader:
     return NavHeader(WIRE_ID, vehicle_index, p.index, p.t_ref_s, p.ref_pose, p.ref_cov)
 
@@ -185,7 +181,7 @@ def encode_compact_scan(p: CompactScan, ctx: MessageContext) -> bytes:
     words = (p.peak_bin.astype(np.uint16) | (p.peak_level.astype(np.uint16) << BIN_BITS)).astype("<u2")
     return b"".join([
         pack_nav(WIRE_ID, ctx.vehicle_index, p.index, p.t_ref_s, p.ref_pose, p.ref_cov),
-        _SCAN.pack(p.n_lines, p.ref_offset, p.bins, p.first_line, p.bin_m, _gamma_code(p.gamma0_rad), p.step_rad,
+        _SCAN.pack(p.n_lines, p.ref_offset, p.bins, p.first_line, p.bin_m, gamma_code(p.gamma0_rad), p.step_rad,
                    p.min_intensity),
         _POSES.pack(*map(float, p.rel_first), *map(float, p.rel_last)),
         p.counts.astype(np.uint8).tobytes(), words.tobytes()])
@@ -212,7 +208,7 @@ def decode_compact_scan(message: bytes, ctx: MessageContext) -> Received:
                                          and np.isfinite(step) and 0.0 <= min_i < 1.0):
         raise DecodeError("mss_onboard scan out of range")
     scan = CompactScan("", nav.index, nav.t_anchor_s, nav.anchor_dr, nav.anchor_cov, int(first), int(ref), int(n),
-                       int(bins), float(bin_m), float(se2.wrap_angle(g0 * _GAMMA_UNIT)), float(step),
+                       int(bins), float(bin_m), float(se2.wrap_angle(g0 * GAMMA_UNIT)), float(step),
                        poses[:3], poses[3:], counts, peak_bin, level, float(min_i))
     return Received(nav, payload, scan)
 

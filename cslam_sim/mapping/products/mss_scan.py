@@ -42,7 +42,8 @@ NODE_OFFSET = 300_000
 """Block anchors are nodes ``NODE_OFFSET + index + 1`` of their vehicle's chain."""
 _BLOCK = struct.Struct("<IHHHHff")
 _LINE = struct.Struct("<ffffHH")
-_GAMMA_UNIT = 2.0 * np.pi / 65536.0
+GAMMA_UNIT = 2.0 * np.pi / 65536.0
+"""A beam angle on the wire: a u16 in units of 2π/65536 rad."""
 
 
 @dataclass(frozen=True, eq=False)  # identity equality: holds arrays
@@ -128,6 +129,11 @@ def build_scan_lines(ctx: BuildContext) -> ScanLinesBuilder:
     return ScanLinesBuilder(ctx)
 
 
+def gamma_code(gamma_rad: float) -> int:
+    """A beam angle's u16 code (``GAMMA_UNIT`` steps from 0, modulo the circle)."""
+    return int(np.round((float(gamma_rad) % (2 * np.pi)) / GAMMA_UNIT)) % 65536
+
+
 def _nav(p: ScanLines, vehicle_index: int) -> NavHeader:
     return NavHeader(WIRE_ID, vehicle_index, p.index, float(p.t_s[0]), p.dr[0], p.anchor_cov)
 
@@ -142,8 +148,7 @@ def encode_scan_lines(p: ScanLines, ctx: MessageContext) -> bytes:
            _BLOCK.pack(p.first_line, p.n_lines, p.lines_per_scan, bins, 0, p.bin_m, p.noise_level)]
     codes = np.clip(np.round(np.asarray(p.intensity, dtype=float) * 255.0), 0, 255).astype(np.uint8)
     for j in range(p.n_lines):
-        g = int(np.round((float(p.gamma_rad[j]) % (2 * np.pi)) / _GAMMA_UNIT)) % 65536
-        out.append(_LINE.pack(float(p.t_s[j] - p.t_s[0]), *map(float, rel[j]), g, 0))
+        out.append(_LINE.pack(float(p.t_s[j] - p.t_s[0]), *map(float, rel[j]), gamma_code(float(p.gamma_rad[j])), 0))
         out.append(codes[j].tobytes())
     return b"".join(out)
 
@@ -165,7 +170,7 @@ def decode_scan_lines(message: bytes, ctx: MessageContext) -> Received:
     for j in range(n):
         at = _BLOCK.size + j * per_line
         dt, x, y, yaw, g, _ = _LINE.unpack_from(payload, at)
-        t[j], rel[j], gamma[j] = dt, (x, y, yaw), se2.wrap_angle(g * _GAMMA_UNIT)
+        t[j], rel[j], gamma[j] = dt, (x, y, yaw), se2.wrap_angle(g * GAMMA_UNIT)
         inten[j] = np.frombuffer(payload, np.uint8, bins, at + _LINE.size) / np.float32(255.0)
     if not (np.all(np.isfinite(rel)) and np.isfinite(bin_m) and bin_m > 0 and np.isfinite(noise)):
         raise DecodeError("non-finite mss_scan block")

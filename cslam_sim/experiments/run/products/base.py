@@ -59,5 +59,17 @@ class ProductRun:
     ``figures``)."""
 
 
+def sensor_feeding(scenario: Scenario, kind: str) -> Any:
+    """The parameters of the first sensor of the scenario that feeds product ``kind``
+    (``ValueError`` when none does)."""
+    from cslam_sim.sensors.base import sensor_products
+
+    for vc in scenario.vehicles:
+        for cfg in vc.sensors:
+            if kind in sensor_products(cfg):
+                return cfg
+    raise ValueError(f"no sensor of the scenario feeds {kind}")
+
+
 PRODUCT_RUNS: Registry[ProductRun] = Registry("product scoring")
 """Scoring and writers by product kind: ``PRODUCT_RUNS.get(kind)``."""

@@ -16,12 +16,14 @@ from pathlib import Path
 
 import numpy as np
 
+from cslam_sim.comms.modem import frame_airtime_s
 from cslam_sim.core import se2
 from cslam_sim.experiments.run.products.base import (
     PRODUCT_RUNS,
     ProductRun,
     ProductScore,
     ScoringInput,
+    sensor_feeding,
 )
 from cslam_sim.mapping.products.mss_onboard import KIND
 from cslam_sim.sensors.mss import scan_time_s
@@ -44,14 +46,6 @@ def _err(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.linalg.norm(np.asarray(a)[:, :2] - np.asarray(b)[:, :2], axis=1)
 
 
-def _sensor(scenario):
-    for vc in scenario.vehicles:
-        for cfg in vc.sensors:
-            if getattr(cfg, "onboard_ssf", None) is not None:
-                return cfg
-    raise ValueError("no sensor of the scenario feeds mss_onboard")
-
-
 def airtime_s(rows: list[dict], modem) -> float:
     """Seconds the channel carried a frame: every distinct frame on air, once (a broadcast
     has one row per receiver), data and control frames at their own rates."""
@@ -61,8 +55,9 @@ def airtime_s(rows: list[dict], modem) -> float:
         if r.get("cause") in NOT_ON_AIR or r.get("frame_idx") in (None, ""):
             continue
         cfg = ctrl if r.get("kind") == "control" else modem
+        # a row's bytes are the whole frame on air, its header included
         seen.setdefault((r["src"], r["kind"], r["msg_id"], r["frame_idx"], r["t_tx_s"]),
-                        cfg.preamble_s + 8.0 * float(r["bytes"]) / cfg.data_rate_bps)
+                        frame_airtime_s(int(r["bytes"]) - cfg.header_bytes, cfg))
     return float(sum(seen.values()))
 
 
@@ -86,7 +81,7 @@ def score_onboard(si: ScoringInput) -> ProductScore:
         est = np.array([final[k] for k in mine]).reshape(-1, 3)
         summary = summaries[v]
         held = state.get("scans", {})
-        pts = [se2.transform_points(est[j], held[k[0], k[2]].scan.returns_xy()) for j, k in enumerate(mine)
+        pts = [se2.transform_points(est[j], held[k[0], k[2]].returns) for j, k in enumerate(mine)
                if (k[0], k[2]) in held]
         figure["vehicles"][v] = {"true": true, "dr": dr, "est": est, "line_true": summary["line_true"],
                                  "line_dr": summary["line_dr"],
@@ -112,7 +107,7 @@ def score_onboard(si: ScoringInput) -> ProductScore:
         ok += int(good)
         a, b = final[(p.vehicle_a, KIND, p.index_a)], final[(p.vehicle_b, KIND, p.index_b)]
         figure["links"].append([float(a[0]), float(a[1]), float(b[0]), float(b[1]), good])
-    sensor = _sensor(scenario)
+    sensor = sensor_feeding(scenario, KIND)
     scan_s = scan_time_s(sensor)
     end = float(mission.end_time_s)
     ideal = scenario.comms.channel.kind == "ideal"

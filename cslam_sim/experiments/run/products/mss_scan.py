@@ -25,6 +25,7 @@ from cslam_sim.experiments.run.products.base import (
     ProductRun,
     ProductScore,
     ScoringInput,
+    sensor_feeding,
 )
 from cslam_sim.experiments.run.result import RunResult
 from cslam_sim.mapping.products.mss_scan import KIND
@@ -37,14 +38,6 @@ WALL_RETURN_MIN = 0.3
 """A line's strongest return counts as a wall echo from this intensity on (0..1)."""
 MAP_PX = 512
 """Longest side of a method's map image (pixels)."""
-
-
-def _mss_sensor(scenario):  # noqa: ANN001, ANN202 - a Scenario; an MssConfig
-    for vc in scenario.vehicles:
-        for cfg in vc.sensors:
-            if KIND in type(cfg).products:
-                return cfg
-    raise ValueError("no sensor of the scenario feeds mss_scan")
 
 
 def _true_lines(mission, vehicle: str, v) -> np.ndarray:  # noqa: ANN001
@@ -80,7 +73,7 @@ def score_mss(si: ScoringInput) -> ProductScore:
     server = si.pipeline.servers[scenario.server_vehicle]
     methods = server.state(KIND).get("methods", {})
     walls = list(getattr(scenario.terrain, "walls", None) or [])
-    sensor = _mss_sensor(scenario)
+    sensor = sensor_feeding(scenario, KIND)
     out: dict = {}
     timing: dict = {}
     maps, scans = {}, {}
