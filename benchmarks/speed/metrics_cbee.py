@@ -2,7 +2,8 @@
 
 Runs the default scenario (seed 1, ideal channel, IDO), places the merged clouds of the
 three pose sets as the run does, and computes ``consistency_cbee`` on each with 250, 500
-(the default) and 1000 cells per side, timing each call (CPU seconds):
+(the default) and 1000 cells per side, timing each call (CPU seconds) with the compiled
+nearest-point search (the default) and with the numpy reference, whose errors must equal:
 
     python benchmarks/speed/metrics_cbee.py
 
@@ -38,23 +39,30 @@ def main() -> int:
     pipeline.finalize()
     est = pipeline.trajectory_estimates()
     pings = {n: (tr.t_s, est[n]) for n, tr in mission.tracks.items() if n in est}
-    clouds = place_submaps(mission.submaps, mission.truth, pipeline.anchor_estimates(), pings)
+    clouds = place_submaps(mission.products_of("bathy"), mission.truth, pipeline.anchor_estimates(), pings)
     n_points = len(clouds["est"][0])
     lines = ["# Consistency-based error: timing and grid size", "",
              f"`python benchmarks/speed/metrics_cbee.py` — default scenario, seed 1, ideal channel, IDO; "
              f"{n_points} points, {int(np.max(clouds['est'][1])) + 1} submaps. CPU seconds of one "
-             "`consistency_cbee` call (single thread).", "",
-             "| cells | estimate (m) | DR (m) | true poses (m) | estimate / DR | CPU s per pose set (max) |",
-             "|---|---|---|---|---|---|"]
+             "`consistency_cbee` call (single thread; the compiled search's first call, which may "
+             "compile it, is not timed).", "",
+             ("| cells | estimate (m) | DR (m) | true poses (m) | estimate / DR | CPU s per pose set (max), "
+              "compiled search | numpy search | same errors |"),
+             "|---|---|---|---|---|---|---|---|"]
+    consistency_cbee(*clouds["true"], RngStreams(1).get("metrics/cbee/true"), cells=50)  # compile
     for cells in (250, 500, 1000):
-        err, cpu = {}, []
-        for name in ("est", "dr", "true"):
-            t0 = time.process_time()
-            err[name] = consistency_cbee(*clouds[name], RngStreams(1).get(f"metrics/cbee/{name}"),
-                                         cells=cells).error_m
-            cpu.append(time.process_time() - t0)
-        lines.append(f"| {cells} | {err['est']:.3f} | {err['dr']:.3f} | {err['true']:.3f} | "
-                     f"{err['est'] / err['dr']:.3f} | {max(cpu):.2f} |")
+        err: dict[str, dict[str, float]] = {"compiled": {}, "numpy": {}}
+        cpu: dict[str, list[float]] = {"compiled": [], "numpy": []}
+        for search in ("compiled", "numpy"):
+            for name in ("est", "dr", "true"):
+                t0 = time.process_time()
+                err[search][name] = consistency_cbee(*clouds[name], RngStreams(1).get(f"metrics/cbee/{name}"),
+                                                     cells=cells, search=search).error_m
+                cpu[search].append(time.process_time() - t0)
+        e = err["compiled"]
+        lines.append(f"| {cells} | {e['est']:.3f} | {e['dr']:.3f} | {e['true']:.3f} | "
+                     f"{e['est'] / e['dr']:.3f} | {max(cpu['compiled']):.2f} | {max(cpu['numpy']):.2f} | "
+                     f"{'yes' if err['compiled'] == err['numpy'] else 'NO'} |")
     OUT.parent.mkdir(parents=True, exist_ok=True)
     OUT.write_text("\n".join(lines) + "\n")
     print(OUT.read_text())

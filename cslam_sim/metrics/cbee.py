@@ -19,11 +19,14 @@ metric measures how far the points of one submap lie from the *other* submaps' p
 5. The error is the RMS over the cells whose value is > 0; 0 when cells have a value
    but all are 0 (identical overlapping submaps); NaN when no cell has one (no overlap).
 
-Computation: ``d`` is found per submap ``t`` with a k-d tree of ``t``'s kept points,
-queried by the other submaps' kept points in the 3 × 3-dilated footprint of ``t``. The
-tree's nearest point is the neighbourhood's nearest whenever it lies in the query's 3 × 3
-neighbourhood; the few queries where it does not are resolved by brute force over
-``t``'s points in those nine cells, so ``d`` is exact.
+Computation: by default ``d`` comes from a compiled loop over each needed point's own
+cell and the neighbour cells that can still hold a nearer point (``cbee_kernel``, numba).
+The pure-numpy reference, used without numba, finds it per submap ``t`` with a k-d tree
+of ``t``'s kept points, queried by the other submaps' kept points in the 3 × 3-dilated
+footprint of ``t``: the tree's nearest point is the neighbourhood's nearest whenever it
+lies in the query's 3 × 3 neighbourhood, and the few queries where it does not are
+resolved by brute force over ``t``'s points in those nine cells. Both are exact and sum
+squared differences in axis order, so they give the same ``d`` bit for bit.
 """
 
 from __future__ import annotations
@@ -35,7 +38,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-
 from scipy.spatial import cKDTree
 
 try:  # a faster k-d tree with the same arithmetic (tree_nearest)
@@ -44,6 +46,7 @@ except ImportError:  # pragma: no cover - scipy's tree gives the same values
     _PyKDTree = None
 
 from cslam_sim.core.rng import RngStreams
+from cslam_sim.metrics import cbee_kernel
 from cslam_sim.metrics.consistency import clean_point_inputs
 
 DEFAULT_CELLS = 500
@@ -90,6 +93,11 @@ class _Layout:
     shape: tuple[int, int]
     cell_m: float = 1.0
     """The larger side of a cell, metres."""
+    x0: float = 0.0
+    y0: float = 0.0
+    dx: float = 1.0
+    dy: float = 1.0
+    """The grid's south-west corner and cell sides (metres)."""
 
 
 def consistency_cbee(
@@ -100,13 +108,15 @@ def consistency_cbee(
     cells: int = DEFAULT_CELLS,
     per_cell: int = DEFAULT_PER_CELL,
     draws: int = DEFAULT_DRAWS,
+    search: str | None = None,
 ) -> CbeeResult:
     """Consistency-based error of a merged cloud; see the module docstring.
 
     ``points_xyz`` (N, 3) ``[x, y, depth]`` in one world frame, ``submap_ids`` (N,) the
     submap of each point (any integer or hashable dtype). ``rng`` drives the subsampling
     and the draws (derive it from the scenario seed, e.g.
-    ``RngStreams(seed).get("metrics/cbee/est")``)."""
+    ``RngStreams(seed).get("metrics/cbee/est")``). ``search``: the nearest-point search's
+    backend (``nearest_other_submap``; the same values either way)."""
     if int(cells) < 1 or int(per_cell) < 1 or int(draws) < 1:
         raise ValueError("cells, per_cell and draws must be >= 1")
     pts, codes = _clean(points_xyz, submap_ids)
@@ -114,7 +124,7 @@ def consistency_cbee(
     picks = _pick(lay, int(draws), rng)
     needed = np.zeros(len(lay.xyz), dtype=bool)
     needed[picks] = True
-    d = nearest_other_submap(lay, needed)
+    d = nearest_other_submap(lay, needed, backend=search)
     values = _cell_values(lay, d, picks)
     ny, nx = lay.shape
     grid = np.full(ny * nx, np.nan)
@@ -185,19 +195,31 @@ def _layout(
     lay = _Layout(
         xyz=pts.take(keep, axis=0), sub=sub_k.astype(codes.dtype, copy=False), cell=cell_k,
         row=row_k, col=col_k, g_start=g_start, g_count=g_count, g_cell=cell_k[g_start],
-        shape=(cells, cells), cell_m=max(dx, dy),
+        shape=(cells, cells), cell_m=max(dx, dy), x0=x0, y0=y0, dx=dx, dy=dy,
     )
     return lay, x0, y0, dx, dy
 
 
-def nearest_other_submap(lay: _Layout, needed: np.ndarray | None = None) -> np.ndarray:
+def nearest_other_submap(lay: _Layout, needed: np.ndarray | None = None,
+                         backend: str | None = None) -> np.ndarray:
     """``d(p)`` of the kept points (those flagged in ``needed``; all by default): the
     smallest 3-D distance from ``p`` to a kept point of any other submap in the 3 × 3 cell
-    neighbourhood of ``p``'s cell; ``inf`` where there is none (or ``p`` is not needed)."""
+    neighbourhood of ``p``'s cell; ``inf`` where there is none (or ``p`` is not needed).
+
+    ``backend`` ``"compiled"`` (the default when numba is installed: the loop of
+    ``cbee_kernel``) or ``"numpy"`` (k-d trees per submap, the reference); both give the
+    same distances bit for bit (tested)."""
     k = len(lay.xyz)
     d = np.full(k, np.inf)
     if k == 0:
         return d
+    backend = backend or ("compiled" if cbee_kernel.available() else "numpy")
+    if backend == "compiled":
+        flags = np.ones(k, dtype=bool) if needed is None else np.asarray(needed, dtype=bool)
+        return cbee_kernel.search(lay.xyz, lay.sub, lay.cell, lay.row, lay.col, flags, lay.g_start,
+                                  lay.g_count, lay.g_cell, lay.shape, lay.x0, lay.y0, lay.dx, lay.dy)
+    if backend != "numpy":
+        raise ValueError(f"backend must be 'compiled' or 'numpy', got {backend!r}")
     ny, nx = lay.shape
     n_sub = int(lay.sub.max()) + 1
     # kept points are sorted by (cell, submap): each submap's points in cell order
@@ -289,7 +311,10 @@ def _brute_nearest(lay: _Layout, t_idx: np.ndarray, q_idx: np.ndarray) -> np.nda
     cand = t_idx[np.repeat(starts_a, counts_a) + offs]
     who = np.repeat(owner_a, counts_a)
     diff = lay.xyz[cand] - lay.xyz[q_idx[who]]
-    d2 = np.einsum("ij,ij->i", diff, diff)
+    # in axis order, as the trees and the compiled search sum (einsum's vector sums round
+    # differently, by CPU)
+    d2 = diff[:, 0] * diff[:, 0] + diff[:, 1] * diff[:, 1]
+    d2 += diff[:, 2] * diff[:, 2]
     best = np.full(len(q_idx), np.inf)
     np.minimum.at(best, who, d2)
     return np.sqrt(best)

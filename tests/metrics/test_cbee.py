@@ -167,3 +167,55 @@ def test_cbee_is_the_same_with_either_k_d_tree(monkeypatch) -> None:
     plain = consistency_cbee(pts, sid, np.random.default_rng(1), cells=30)
     assert fast.error_m == plain.error_m
     assert np.array_equal(fast.cell_values_m, plain.cell_values_m, equal_nan=True)
+
+
+def _overlapping_layout(seed: int, cells: int):
+    """Five overlapping swaths with offsets in depth, laid out as the metric does."""
+    rng = np.random.default_rng(seed)
+    swaths = [_swath(rng, 8000, 40 * k, 40 * k + 90) + [0.0, 0.0, 0.25 * k] for k in range(5)]
+    pts, codes = cb._clean(np.concatenate(swaths), np.repeat(np.arange(5), 8000))
+    return cb._layout(pts, codes, cells, 20, np.random.default_rng(seed))[0]
+
+
+@pytest.mark.parametrize("cells", [3, 25, 120])
+def test_compiled_search_equals_the_numpy_reference_bit_for_bit(cells) -> None:
+    """The compiled loop (own cell first, neighbour cells skipped by their distance bound)
+    and the k-d trees with their brute-force fallback: the same distances, bit for bit,
+    for every point and for a subset (cells of 3 m to 60 m: few and many skipped cells)."""
+    pytest.importorskip("numba")
+    lay = _overlapping_layout(5, cells)
+    needed = np.random.default_rng(2).random(len(lay.xyz)) < 0.4
+    for flags in (None, needed):
+        ref = cb.nearest_other_submap(lay, flags, backend="numpy")
+        fast = cb.nearest_other_submap(lay, flags, backend="compiled")
+        assert np.isfinite(ref).sum() > 0.5 * (len(ref) if flags is None else flags.sum())
+        assert np.array_equal(ref, fast)
+
+
+def test_compiled_search_handles_the_fallback_case_and_empty_neighbourhoods() -> None:
+    """The case the trees need their fallback for (nearest point outside the 3 × 3
+    neighbourhood) and a point with no other submap near: as the reference."""
+    pytest.importorskip("numba")
+    pts = np.array([[0.5, 0.5, 0.0], [0.0, 0.0, 0.0], [3.0, 3.0, 0.0],
+                    [1.5, 0.5, 100.0], [2.9, 0.5, 0.0]])
+    pts_, codes = cb._clean(pts, np.array([0, 0, 0, 1, 1]))
+    lay, *_ = cb._layout(pts_, codes, 3, 20, np.random.default_rng(0))
+    fast = cb.nearest_other_submap(lay, backend="compiled")
+    assert np.array_equal(fast, cb.nearest_other_submap(lay, backend="numpy"))
+    i = int(np.flatnonzero((lay.xyz == [0.5, 0.5, 0.0]).all(axis=1))[0])
+    assert fast[i] == np.hypot(1.0, 100.0)
+
+
+def test_cbee_is_the_same_with_either_search(monkeypatch) -> None:
+    """The whole metric with the compiled search, the numpy one, and numba taken away."""
+    pytest.importorskip("numba")
+    rng = np.random.default_rng(11)
+    swaths = [_swath(rng, 4000, 30 * k, 30 * k + 80) + [0.0, 0.0, 0.2 * k] for k in range(4)]
+    pts, sid = np.concatenate(swaths), np.repeat(np.arange(4), 4000)
+    fast = consistency_cbee(pts, sid, np.random.default_rng(1), cells=40)
+    ref = consistency_cbee(pts, sid, np.random.default_rng(1), cells=40, search="numpy")
+    monkeypatch.setattr(cb.cbee_kernel, "available", lambda: False)
+    plain = consistency_cbee(pts, sid, np.random.default_rng(1), cells=40)
+    for other in (ref, plain):
+        assert fast.error_m == other.error_m > 0
+        assert np.array_equal(fast.cell_values_m, other.cell_values_m, equal_nan=True)

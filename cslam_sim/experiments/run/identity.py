@@ -26,7 +26,7 @@ def scenario_hash(resolved: Any) -> str:
 
 
 NUMERIC_PACKAGES = ("numpy", "scipy", "gtsam", "opencv-python-headless", "scikit-learn",
-                    "pandas", "simpy", "pykdtree", "pydantic")
+                    "pandas", "simpy", "pykdtree", "numba", "pydantic")
 """Installed packages whose versions can change a run's numbers in the last digits."""
 
 

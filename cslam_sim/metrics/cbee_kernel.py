@@ -1,0 +1,109 @@
+"""The consistency-based error's nearest-other-submap search as a compiled loop (numba).
+
+Same definition as ``cbee.nearest_other_submap`` (its pure-numpy path, the tested
+reference): for each needed kept point ``p`` of submap ``s``, the smallest 3-D distance to
+a kept point of another submap in the 3 × 3 cell neighbourhood of ``p``'s cell. The loop
+visits ``p``'s own cell first, then each neighbour cell unless its rectangle lies farther
+from ``p`` in x and y than the best distance so far (a lower bound of every 3-D distance
+in it, widened by a safety margin far above rounding), so it touches a few dozen points
+per query instead of building a tree per submap. Squared distances are summed in axis
+order ``(dx² + dy²) + dz²`` and the root taken once, as the k-d trees do: the distances are
+the same bit for bit (tested). The loop runs on one thread.
+
+numba is a declared dependency; ``available()`` says whether it imported, and
+``cbee.nearest_other_submap`` falls back to numpy without it. The compiled code is cached
+on disk (numba's ``cache=True``), so only a process that finds no cache pays the compile.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+try:
+    import numba
+except ImportError:  # pragma: no cover - the numpy path gives the same values
+    numba = None
+
+_MARGIN_M = 1e-6
+"""Slack on the cell-rectangle bound (metres): a point is never skipped because of rounding
+in the cell's edges (coordinates of a few km carry errors ~1e-12 m)."""
+
+
+_ROW_OFF = np.array([0, -1, -1, -1, 0, 0, 1, 1, 1], dtype=np.int64)
+_COL_OFF = np.array([0, -1, 0, 1, -1, 1, -1, 0, 1], dtype=np.int64)
+"""The 3 × 3 neighbourhood, the own cell first."""
+
+
+def available() -> bool:
+    """True when numba imported (the compiled search is used)."""
+    return numba is not None
+
+
+def _search(xyz, sub, cell, row, col, needed, cell_start, g_start, g_count, g_sub,
+            nrows, ncols, x0, y0, dx, dy, margin, out):
+    """Fill ``out[i]`` for every needed kept point ``i`` (``inf`` where no other submap has a
+    point in its neighbourhood). ``cell_start[c]:cell_start[c + 1]`` are cell ``c``'s groups."""
+    for i in range(xyz.shape[0]):
+        if not needed[i]:
+            continue
+        px, py, pz = xyz[i, 0], xyz[i, 1], xyz[i, 2]
+        s, r, c = sub[i], row[i], col[i]
+        best = math.inf
+        for k in range(9):  # own cell first: it bounds the others
+            a, b = _ROW_OFF[k], _COL_OFF[k]
+            rr, cc = r + a, c + b
+            if rr < 0 or rr >= nrows or cc < 0 or cc >= ncols:
+                continue
+            if k:
+                gx = 0.0
+                if b < 0:
+                    gx = px - (x0 + c * dx) - margin
+                elif b > 0:
+                    gx = (x0 + (c + 1) * dx) - px - margin
+                gy = 0.0
+                if a < 0:
+                    gy = py - (y0 + r * dy) - margin
+                elif a > 0:
+                    gy = (y0 + (r + 1) * dy) - py - margin
+                gx = max(gx, 0.0)
+                gy = max(gy, 0.0)
+                if gx * gx + gy * gy > best:
+                    continue
+            q = rr * ncols + cc
+            for g in range(cell_start[q], cell_start[q + 1]):
+                if g_sub[g] == s:
+                    continue
+                j0 = g_start[g]
+                for j in range(j0, j0 + g_count[g]):
+                    ex = xyz[j, 0] - px
+                    ey = xyz[j, 1] - py
+                    ez = xyz[j, 2] - pz
+                    d2 = ex * ex + ey * ey
+                    d2 = d2 + ez * ez
+                    best = min(best, d2)
+        out[i] = math.sqrt(best)
+
+
+_compiled = None
+
+
+def search(xyz: np.ndarray, sub: np.ndarray, cell: np.ndarray, row: np.ndarray, col: np.ndarray,
+           needed: np.ndarray, g_start: np.ndarray, g_count: np.ndarray, g_cell: np.ndarray,
+           shape: tuple[int, int], x0: float, y0: float, dx: float, dy: float) -> np.ndarray:
+    """``d`` of the kept points flagged in ``needed`` (``inf`` elsewhere); the arguments are
+    ``cbee``'s layout (points sorted by (cell, submap), their groups) and its grid geometry."""
+    global _compiled
+    if _compiled is None:
+        _compiled = numba.njit(cache=True, nogil=True)(_search)
+    nrows, ncols = shape
+    cell_start = np.searchsorted(g_cell, np.arange(nrows * ncols + 1)).astype(np.int64)
+    g_sub = sub[g_start]
+    out = np.full(len(xyz), np.inf)
+    _compiled(np.ascontiguousarray(xyz, dtype=np.float64), sub.astype(np.int64, copy=False),
+              cell, row.astype(np.int64, copy=False), col.astype(np.int64, copy=False),
+              needed, cell_start, g_start.astype(np.int64, copy=False),
+              g_count.astype(np.int64, copy=False), g_sub.astype(np.int64, copy=False),
+              nrows, ncols, float(x0), float(y0), float(dx), float(dy), _MARGIN_M, out)
+    return out
