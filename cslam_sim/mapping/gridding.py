@@ -27,6 +27,33 @@ def grid_bounds(xy: np.ndarray, resolution_m: float, pad_cells: int = 0) -> tupl
     return float(x0), float(y0), rows, cols
 
 
+IDW_CHUNK_POINTS = 1 << 18
+"""Points per chunk of ``idw_grid``'s per-point arithmetic (its working memory; the sums
+are the same for any chunk size)."""
+
+
+def _idw_offset(pts: np.ndarray, x0: float, y0: float, r: float, rows: int, cols: int, di: int,
+                dj: int, radius_cells: float, power: float, flat: np.ndarray, w: np.ndarray,
+                wz: np.ndarray) -> None:
+    """Fill ``flat``, ``w`` and ``wz`` (w · depth) of the points' cell centre at offset
+    ``(di, dj)`` from the nearest one; weight 0 beyond ``radius_cells`` or off the grid."""
+    fj = (pts[:, 0] - x0) / r - 0.5
+    fi = (pts[:, 1] - y0) / r - 0.5
+    ii = np.round(fi).astype(np.int64) + di
+    jj = np.round(fj).astype(np.int64) + dj
+    di_f = fi - ii
+    dj_f = fj - jj
+    d = np.sqrt(di_f * di_f + dj_f * dj_f)
+    ok = (d <= radius_cells) & (ii >= 0) & (ii < rows) & (jj >= 0) & (jj < cols)
+    # zero weights instead of masked copies
+    t = d + 0.05
+    wt = 1.0 / (t * t) if power == 2.0 else t ** -power
+    wt[~ok] = 0.0
+    w[:] = wt
+    np.multiply(wt, pts[:, 2], out=wz)
+    flat[:] = np.clip(ii, 0, rows - 1) * cols + np.clip(jj, 0, cols - 1)
+
+
 def idw_grid(
     points: np.ndarray,
     resolution_m: float,
@@ -53,28 +80,19 @@ def idw_grid(
     num = np.zeros(rows * cols)
     den = np.zeros(rows * cols)
     if len(pts):
-        fj = (pts[:, 0] - x0) / r - 0.5
-        fi = (pts[:, 1] - y0) / r - 0.5
         # a point can reach centre ci + di only if |di| <= radius + 0.5
         reach = int(np.floor(radius_cells + 0.5))
-        ci = np.round(fi).astype(np.int64)
-        cj = np.round(fj).astype(np.int64)
-        dz = pts[:, 2]
+        n = len(pts)
+        # per offset: each point's cell and weights, filled in chunks of points (bounded
+        # temporaries), then summed by one bincount over all points, in point order
+        flat, w, wz = np.empty(n, dtype=np.int64), np.empty(n), np.empty(n)
         for di in range(-reach, reach + 1):
-            ii = ci + di
-            di_f = fi - ii
-            row_ok = (ii >= 0) & (ii < rows)
             for dj in range(-reach, reach + 1):
-                jj = cj + dj
-                dj_f = fj - jj
-                d = np.sqrt(di_f * di_f + dj_f * dj_f)
-                ok = (d <= radius_cells) & row_ok & (jj >= 0) & (jj < cols)
-                # zero weights instead of masked copies: one pass per offset
-                t = d + 0.05
-                w = 1.0 / (t * t) if power == 2.0 else t ** -power
-                w[~ok] = 0.0
-                flat = np.clip(ii, 0, rows - 1) * cols + np.clip(jj, 0, cols - 1)
-                num += np.bincount(flat, weights=w * dz, minlength=rows * cols)
+                for start in range(0, n, IDW_CHUNK_POINTS):
+                    sl = slice(start, min(start + IDW_CHUNK_POINTS, n))
+                    _idw_offset(pts[sl], x0, y0, r, rows, cols, di, dj, radius_cells, power,
+                                flat[sl], w[sl], wz[sl])
+                num += np.bincount(flat, weights=wz, minlength=rows * cols)
                 den += np.bincount(flat, weights=w, minlength=rows * cols)
     with np.errstate(invalid="ignore", divide="ignore"):
         z = np.where(den > 0, num / np.where(den > 0, den, 1.0), np.nan)

@@ -54,6 +54,11 @@ DEFAULT_PER_CELL = 20
 DEFAULT_DRAWS = 10
 _SEARCH_BOUND_CELLS = 2.0
 """First-pass bound of the nearest-point search, in cells (a speed setting only)."""
+COMPILED_MIN_POINTS = 200_000
+"""Kept points from which the compiled search is the default: below, the numpy search
+takes well under a second and a process need not load numba (~0.15 GB, ~0.5 s)."""
+_CHUNK_POINTS = 1 << 18
+"""Points per chunk of the layout's per-point arithmetic (its working memory only)."""
 
 
 @dataclass(frozen=True)
@@ -164,36 +169,58 @@ def _layout(
     ext_y = float(pts[:, 1].max()) - y0
     dx = ext_x / cells if ext_x > 0 else 1.0
     dy = ext_y / cells if ext_y > 0 else 1.0
-    col = np.clip(((pts[:, 0] - x0) / dx).astype(np.int64), 0, cells - 1)
-    row = np.clip(((pts[:, 1] - y0) / dy).astype(np.int64), 0, cells - 1)
-    cell = row * cells + col
+    n = len(pts)
     n_sub = int(codes.max()) + 1
-    group = cell * n_sub + codes
+    # each point's group (cell, submap) = cell * n_sub + submap, cell = row * cells + col;
+    # computed in chunks of points, so only the group numbers take a full-length array
+    group = np.empty(n, dtype=np.int64)
+    for start in range(0, n, _CHUNK_POINTS):
+        sl = slice(start, min(start + _CHUNK_POINTS, n))
+        col = np.clip(((pts[sl, 0] - x0) / dx).astype(np.int64), 0, cells - 1)
+        row = np.clip(((pts[sl, 1] - y0) / dy).astype(np.int64), 0, cells - 1)
+        group[sl] = (row * cells + col) * n_sub + codes[sl]
     # random rank within each group: sort by (group, random key), keep the first per_cell
     # one int64 sort key: group in the high bits, a random 32-bit tie-break below
-    tie = rng.integers(0, 1 << 32, len(pts), dtype=np.int64)
+    tie = rng.integers(0, 1 << 32, n, dtype=np.int64)
     if int(group.max()) < (1 << 31):
-        order = np.argsort((group << 32) | tie)
+        for start in range(0, n, _CHUNK_POINTS):  # the key (group << 32) | tie, in place
+            sl = slice(start, min(start + _CHUNK_POINTS, n))
+            tie[sl] |= group[sl] << 32
+        del group
+        order = np.argsort(tie)
+        g_sorted = tie.take(order)
+        del tie
+        g_sorted >>= 32  # the sorted keys' high bits: the groups in sorted order
     else:  # too many (cell, submap) groups for one 63-bit key
         order = np.lexsort((tie, group))
-    del tie
-    g_sorted = group.take(order)
-    first = np.r_[True, g_sorted[1:] != g_sorted[:-1]]
-    starts = np.flatnonzero(first)
-    run_start = np.repeat(starts, np.diff(np.r_[starts, len(order)]))
-    kept = (np.arange(len(order)) - run_start) < per_cell
+        del tie
+        g_sorted = group.take(order)
+        del group
+    starts = np.flatnonzero(np.r_[True, g_sorted[1:] != g_sorted[:-1]])
+    counts = np.diff(np.r_[starts, n])
+    kept = np.zeros(n, dtype=bool)  # the first per_cell positions of each group's run
+    for k in range(min(per_cell, int(counts.max()))):
+        kept[starts[counts > k] + k] = True
     keep = order[kept]  # still sorted by (group, key)
     # the kept points' group, cell, row, column and submap follow from the sorted group
     # numbers (group = cell * n_sub + submap, cell = row * cells + col): only the
     # coordinates need a gather, in one pass over (x, y, depth) rows
     g_kept = g_sorted[kept]
+    del order, g_sorted, kept
     first_k = np.r_[True, g_kept[1:] != g_kept[:-1]]
     g_start = np.flatnonzero(first_k)
+    del first_k
     g_count = np.diff(np.r_[g_start, len(keep)])
+    # cells, rows, columns and submap codes as 32-bit integers where they fit (the same
+    # values in half the memory)
+    small = np.int32 if max(cells * cells, n_sub) < (1 << 31) else np.int64
     cell_k, sub_k = np.divmod(g_kept, n_sub)
-    row_k, col_k = np.divmod(cell_k, cells)
+    del g_kept
+    sub_k = sub_k.astype(small)
+    cell_k = cell_k.astype(small)
+    row_k, col_k = np.divmod(cell_k, small(cells))
     lay = _Layout(
-        xyz=pts.take(keep, axis=0), sub=sub_k.astype(codes.dtype, copy=False), cell=cell_k,
+        xyz=pts.take(keep, axis=0), sub=sub_k, cell=cell_k,
         row=row_k, col=col_k, g_start=g_start, g_count=g_count, g_cell=cell_k[g_start],
         shape=(cells, cells), cell_m=max(dx, dy), x0=x0, y0=y0, dx=dx, dy=dy,
     )
@@ -206,20 +233,22 @@ def nearest_other_submap(lay: _Layout, needed: np.ndarray | None = None,
     smallest 3-D distance from ``p`` to a kept point of any other submap in the 3 × 3 cell
     neighbourhood of ``p``'s cell; ``inf`` where there is none (or ``p`` is not needed).
 
-    ``backend`` ``"compiled"`` (the default when numba is installed: the loop of
-    ``cbee_kernel``) or ``"numpy"`` (k-d trees per submap, the reference); both give the
-    same distances bit for bit (tested)."""
+    ``backend`` ``"compiled"`` (the loop of ``cbee_kernel``: the default when numba is
+    installed and the layout holds at least ``COMPILED_MIN_POINTS`` points) or ``"numpy"``
+    (k-d trees per submap, the reference); both give the same distances bit for bit
+    (tested)."""
     k = len(lay.xyz)
-    d = np.full(k, np.inf)
     if k == 0:
-        return d
-    backend = backend or ("compiled" if cbee_kernel.available() else "numpy")
+        return np.full(0, np.inf)
+    if backend is None:
+        backend = "compiled" if k >= COMPILED_MIN_POINTS and cbee_kernel.available() else "numpy"
     if backend == "compiled":
         flags = np.ones(k, dtype=bool) if needed is None else np.asarray(needed, dtype=bool)
         return cbee_kernel.search(lay.xyz, lay.sub, lay.cell, lay.row, lay.col, flags, lay.g_start,
                                   lay.g_count, lay.g_cell, lay.shape, lay.x0, lay.y0, lay.dx, lay.dy)
     if backend != "numpy":
         raise ValueError(f"backend must be 'compiled' or 'numpy', got {backend!r}")
+    d = np.full(k, np.inf)
     ny, nx = lay.shape
     n_sub = int(lay.sub.max()) + 1
     # kept points are sorted by (cell, submap): each submap's points in cell order

@@ -10,21 +10,17 @@ per query instead of building a tree per submap. Squared distances are summed in
 order ``(dx² + dy²) + dz²`` and the root taken once, as the k-d trees do: the distances are
 the same bit for bit (tested). The loop runs on one thread.
 
-numba is a declared dependency; ``available()`` says whether it imported, and
+numba is a declared dependency; ``available()`` says whether it is installed, and
 ``cbee.nearest_other_submap`` falls back to numpy without it. The compiled code is cached
 on disk (numba's ``cache=True``), so only a process that finds no cache pays the compile.
 """
 
 from __future__ import annotations
 
+import importlib.util
 import math
 
 import numpy as np
-
-try:
-    import numba
-except ImportError:  # pragma: no cover - the numpy path gives the same values
-    numba = None
 
 _MARGIN_M = 1e-6
 """Slack on the cell-rectangle bound (metres): a point is never skipped because of rounding
@@ -37,8 +33,10 @@ _COL_OFF = np.array([0, -1, 0, 1, -1, 1, -1, 0, 1], dtype=np.int64)
 
 
 def available() -> bool:
-    """True when numba imported (the compiled search is used)."""
-    return numba is not None
+    """True when numba is installed (the compiled search is used). numba itself is
+    imported at the first search: it costs a run ~0.1 GB of memory and 0.3 s that a run
+    without bathymetric scoring need not pay."""
+    return importlib.util.find_spec("numba") is not None
 
 
 def _search(xyz, sub, cell, row, col, needed, cell_start, g_start, g_count, g_sub,
@@ -96,14 +94,14 @@ def search(xyz: np.ndarray, sub: np.ndarray, cell: np.ndarray, row: np.ndarray, 
     ``cbee``'s layout (points sorted by (cell, submap), their groups) and its grid geometry."""
     global _compiled
     if _compiled is None:
+        import numba
+
         _compiled = numba.njit(cache=True, nogil=True)(_search)
     nrows, ncols = shape
     cell_start = np.searchsorted(g_cell, np.arange(nrows * ncols + 1)).astype(np.int64)
     g_sub = sub[g_start]
     out = np.full(len(xyz), np.inf)
-    _compiled(np.ascontiguousarray(xyz, dtype=np.float64), sub.astype(np.int64, copy=False),
-              cell, row.astype(np.int64, copy=False), col.astype(np.int64, copy=False),
-              needed, cell_start, g_start.astype(np.int64, copy=False),
-              g_count.astype(np.int64, copy=False), g_sub.astype(np.int64, copy=False),
-              nrows, ncols, float(x0), float(y0), float(dx), float(dy), _MARGIN_M, out)
+    _compiled(np.ascontiguousarray(xyz, dtype=np.float64), sub, cell, row, col, needed, cell_start,
+              g_start, g_count, g_sub, nrows, ncols, float(x0), float(y0), float(dx), float(dy),
+              _MARGIN_M, out)
     return out

@@ -120,9 +120,8 @@ def consistency_bins(
         raise ValueError("min_points must be >= 3 (a plane needs three points)")
     if len(pts) == 0:
         return _empty_result(r)
-    xyz = [np.ascontiguousarray(pts[:, k]) for k in range(3)]
-    del pts
-    occupied, bins, (rows, cols), (col0, row0) = _bin_points(xyz[0], xyz[1], r)
+    xyz = [pts[:, k] for k in range(3)]  # column views: read chunk by chunk below
+    occupied, bins, (rows, cols), (col0, row0) = _bin_points(xyz[0], xyz[1], r, chunk_points)
     count, mixed, scatter = _bin_moments(xyz, codes, bins, len(occupied), chunk_points)
     kept = np.flatnonzero((count >= min_points) & mixed)
     errors = _plane_residual_std(scatter[kept] / count[kept, None, None])
@@ -159,26 +158,27 @@ def clean_point_inputs(points_xyz: np.ndarray, submap_ids: np.ndarray) -> tuple[
 
 
 def _bin_points(
-    x: np.ndarray, y: np.ndarray, r: float
+    x: np.ndarray, y: np.ndarray, r: float, chunk: int = 1 << 20
 ) -> tuple[np.ndarray, np.ndarray, tuple[int, int], tuple[int, int]]:
     """Snap points to the lattice of cells ``(⌊y/r⌋, ⌊x/r⌋)`` and number the occupied
     cells 0..K-1. Returns (lattice index of each occupied cell, bin of each point,
     lattice shape, lattice origin (col0, row0) in cells). Moments are held for occupied
     cells only, so a sparse cloud over a huge extent allocates nothing for empty cells."""
-    fcol = np.divide(x, r)
-    np.floor(fcol, out=fcol)  # in place: fresh 160 MB temporaries cost page faults
-    frow = np.divide(y, r)
-    np.floor(frow, out=frow)
-    col0, row0 = int(fcol.min()), int(frow.min())
-    cols = int(fcol.max()) - col0 + 1
-    rows = int(frow.max()) - row0 + 1
-    # integer-valued floats are exact below 2**53, so one cast gives the flat index
-    frow -= row0
-    frow *= cols
-    frow += fcol
-    frow -= col0
-    flat = frow.astype(np.int64)
-    del fcol, frow
+    # division by r > 0 and floor are monotone: the extreme cells are those of the
+    # extreme coordinates
+    col0, row0 = int(np.floor(x.min() / r)), int(np.floor(y.min() / r))
+    cols = int(np.floor(x.max() / r)) - col0 + 1
+    rows = int(np.floor(y.max() / r)) - row0 + 1
+    flat = np.empty(len(x), dtype=np.int64)
+    for sl in _chunks(len(x), chunk):
+        fcol = np.floor(np.divide(x[sl], r))
+        frow = np.floor(np.divide(y[sl], r))
+        # integer-valued floats are exact below 2**53, so one cast gives the flat index
+        frow -= row0
+        frow *= cols
+        frow += fcol
+        frow -= col0
+        flat[sl] = frow
     n_lattice = rows * cols
     if n_lattice <= max(8 * len(flat), 1 << 22):
         occupied_mask = np.bincount(flat, minlength=n_lattice) > 0

@@ -212,6 +212,7 @@ def test_cbee_is_the_same_with_either_search(monkeypatch) -> None:
     rng = np.random.default_rng(11)
     swaths = [_swath(rng, 4000, 30 * k, 30 * k + 80) + [0.0, 0.0, 0.2 * k] for k in range(4)]
     pts, sid = np.concatenate(swaths), np.repeat(np.arange(4), 4000)
+    monkeypatch.setattr(cb, "COMPILED_MIN_POINTS", 0)  # the compiled search by default
     fast = consistency_cbee(pts, sid, np.random.default_rng(1), cells=40)
     ref = consistency_cbee(pts, sid, np.random.default_rng(1), cells=40, search="numpy")
     monkeypatch.setattr(cb.cbee_kernel, "available", lambda: False)
