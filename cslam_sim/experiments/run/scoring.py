@@ -19,6 +19,7 @@ re-navigation it shows what the codec and the lossy channel cost the map.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -67,49 +68,95 @@ def rerender(sm: Submap, ping_poses: np.ndarray) -> np.ndarray:
     return out
 
 
-def place_submaps(
-    submaps: list[Submap], truth: TruthTable, est_anchor: dict[tuple[str, int], np.ndarray],
+def submap_ids(submaps: list[Submap]) -> np.ndarray:
+    """(N,) int64: the index in ``submaps`` of each point of the merged clouds."""
+    counts = [len(sm.points_anchor) for sm in submaps]
+    return np.repeat(np.arange(len(submaps), dtype=np.int64), counts)
+
+
+def place_pose_set(
+    submaps: list[Submap], truth: TruthTable, name: str, est_anchor: dict[tuple[str, int], np.ndarray],
     est_pings: dict[str, tuple[np.ndarray, np.ndarray]] | None = None,
-) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """Merged point clouds ``(points (N,3), submap ids (N,))`` for each pose set.
+) -> np.ndarray:
+    """The merged (N, 3) cloud of one pose set (``"est"``, ``"dr"`` or ``"true"``), each
+    submap's points written into one array in submap order (no concatenated copy).
 
     With ``est_pings`` (vehicle → (ping times, estimated ping poses)) the estimated map is
     re-rendered ping by ping from the estimated trajectory, as the DR and true-pose maps
     are from theirs; without it each submap is moved rigidly by ``est_anchor ⊖ dr_anchor``."""
-    out: dict[str, list[np.ndarray]] = {k: [] for k in POSE_SETS}
-    ids: list[np.ndarray] = []
-    for sid, sm in enumerate(submaps):
+    if name not in POSE_SETS:
+        raise ValueError(f"pose set must be one of {POSE_SETS}, got {name!r}")
+    out = np.empty((sum(len(sm.points_anchor) for sm in submaps), 3))
+    i = 0
+    for sm in submaps:
         n = len(sm.points_anchor)
-        ids.append(np.full(n, sid, dtype=np.int64))
-        out["dr"].append(sm.points_world())
-        out["true"].append(np.asarray(truth[sm.product_key].points_true_world, dtype=float))
-        if est_pings is not None and sm.vehicle in est_pings:
+        if name == "dr":
+            out[i:i + n] = sm.points_world()
+        elif name == "true":
+            out[i:i + n] = truth[sm.product_key].points_true_world
+        elif est_pings is not None and sm.vehicle in est_pings:
             t_s, poses = est_pings[sm.vehicle]
             k = np.clip(np.searchsorted(t_s, sm.ping_times_s - 1e-6), 0, len(t_s) - 1)
-            out["est"].append(rerender(sm, poses[k]))
+            out[i:i + n] = rerender(sm, poses[k])
         else:
-            out["est"].append(sm.points_world(est_anchor.get(sm.key, sm.anchor_dr)))
-    idv = np.concatenate(ids) if ids else np.zeros(0, dtype=np.int64)
-    return {k: (np.concatenate(v) if v else np.zeros((0, 3)), idv) for k, v in out.items()}
+            out[i:i + n] = sm.points_world(est_anchor.get(sm.key, sm.anchor_dr))
+        i += n
+    return out
+
+
+def place_submaps(
+    submaps: list[Submap], truth: TruthTable, est_anchor: dict[tuple[str, int], np.ndarray],
+    est_pings: dict[str, tuple[np.ndarray, np.ndarray]] | None = None,
+) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Merged point clouds ``(points (N,3), submap ids (N,))`` for each pose set, all held
+    at once (:func:`place_pose_set` for one; a run scores them one at a time,
+    :func:`score_pose_sets`)."""
+    ids = submap_ids(submaps)
+    return {k: (place_pose_set(submaps, truth, k, est_anchor, est_pings), ids) for k in POSE_SETS}
 
 
 def score_maps(
     clouds: dict[str, tuple[np.ndarray, np.ndarray]], resolution_m: float, truth_depth
 ) -> MapScores:
-    """DEMs on one common lattice, consistency error, map error and coverage per pose set."""
-    allxy = np.concatenate([c[0][:, :2] for c in clouds.values() if len(c[0])]) if any(
-        len(c[0]) for c in clouds.values()) else np.zeros((1, 2))
-    x0, y0, rows, cols = grid_bounds(allxy, resolution_m)
+    """DEMs on one common lattice, consistency error, map error and coverage per pose set,
+    from clouds held at once (the same numbers as :func:`score_pose_sets`)."""
+    return score_pose_sets(lambda name: clouds[name][0], next(iter(clouds.values()))[1],
+                           resolution_m, truth_depth, names=tuple(clouds))
+
+
+def score_pose_sets(
+    place: Callable[[str], np.ndarray], ids: np.ndarray, resolution_m: float, truth_depth,
+    names: tuple[str, ...] = POSE_SETS, each: Callable[[str, np.ndarray], None] | None = None,
+) -> MapScores:
+    """DEMs on one common lattice, consistency error, map error and coverage per pose set,
+    holding one pose set's cloud at a time: ``place(name)`` gives the (N, 3) cloud of
+    ``name`` (submap ids ``ids``), and is called twice per set — first for its bounds, its
+    consistency and ``each(name, points)`` (e.g. its consistency-based error), then, once
+    the lattice spanning every set is known, for its DEM."""
+    bounds, cons = {}, {}
+    for name in names:
+        pts = place(name)
+        if len(pts):
+            bounds[name] = (pts[:, 0].min(), pts[:, 0].max(), pts[:, 1].min(), pts[:, 1].max())
+        cons[name] = consistency_bins(pts, ids, resolution_m)
+        if each is not None:
+            each(name, pts)
+        del pts
+    if bounds:
+        lo_hi = np.array(list(bounds.values()))
+        corners = np.array([[lo_hi[:, 0].min(), lo_hi[:, 2].min()], [lo_hi[:, 1].max(), lo_hi[:, 3].max()]])
+    else:
+        corners = np.zeros((1, 2))
+    x0, y0, rows, cols = grid_bounds(corners, resolution_m)
     like = Grid(z=np.zeros((rows, cols), dtype=np.float32), x0=x0, y0=y0, resolution_m=resolution_m)
-    dems, cons, merr, errs = {}, {}, {}, {}
-    for name, (pts, sid) in clouds.items():
+    dems, merr, errs = {}, {}, {}
+    for name in names:
         # IDW within a disc of 0.49 cells of each centre: one pass over millions of
         # points (the fleet's MBES data are dense, ~15 soundings per 5 m cell)
-        dems[name] = fuse_points(pts, resolution_m, like=like, radius_cells=FUSED_RADIUS_CELLS)
-        cons[name] = consistency_bins(pts, sid, resolution_m)
+        dems[name] = fuse_points(place(name), resolution_m, like=like, radius_cells=FUSED_RADIUS_CELLS)
         errs[name] = error_grid(dems[name], truth_depth)
         merr[name] = mean_abs_error(errs[name])
-    cov = {name: map_coverage(dems[name], dems["true"]) for name in clouds}
+    cov = {name: map_coverage(dems[name], dems["true"]) for name in names}
     return MapScores(dems, cons, merr, cov, errs)
 
 

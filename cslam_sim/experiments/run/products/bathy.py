@@ -19,13 +19,14 @@ from cslam_sim.experiments.run.products.base import (
 )
 from cslam_sim.experiments.run.result import RunResult
 from cslam_sim.experiments.run.scoring import (
-    place_submaps,
-    score_maps,
+    place_pose_set,
+    score_pose_sets,
     score_server_map,
     server_map_cloud,
+    submap_ids,
 )
 from cslam_sim.io.raster import write_geotiff
-from cslam_sim.metrics.cbee import cbee_by_pose_set, cbee_of_stream
+from cslam_sim.metrics.cbee import POSE_SET_KEYS, cbee_of_stream
 
 
 def score_bathy(si: ScoringInput) -> ProductScore:
@@ -35,13 +36,19 @@ def score_bathy(si: ScoringInput) -> ProductScore:
     server = pipeline.servers.get(scenario.server_vehicle)
     est_anchor = pipeline.anchor_estimates()
     est_pings = {n: (tr.t_s, tr.est) for n, tr in si.trajectories.items() if tr.est is not None}
-    clouds = place_submaps(submaps, mission.truth, est_anchor, est_pings)
-    scores = score_maps(clouds, scenario.submaps.resolution_m, mission.terrain.depth)
+    ids = submap_ids(submaps)
+    memo = si.score_cache.memo if si.score_cache is not None else None
+    cbee = {}
+
+    def score_cbee(name: str, pts) -> None:  # noqa: ANN001 - one pose set's (N, 3) cloud
+        cbee[POSE_SET_KEYS[name]] = cbee_of_stream((pts, ids), scenario.seed, f"metrics/cbee/{name}", memo=memo)
+
+    # one pose set's cloud in memory at a time (placed again for the DEM)
+    scores = score_pose_sets(lambda name: place_pose_set(submaps, mission.truth, name, est_anchor, est_pings),
+                             ids, scenario.submaps.resolution_m, mission.terrain.depth, each=score_cbee)
     entries = server.own_entries() if server is not None else {}
     server_cloud = server_map_cloud(entries, server.anchor_estimates() if server is not None else {})
     server_map = score_server_map(server_cloud, len(entries), scores.dems["true"], mission.terrain.depth)
-    memo = si.score_cache.memo if si.score_cache is not None else None
-    cbee = cbee_by_pose_set(clouds, scenario.seed, memo=memo)
     server_cbee = cbee_of_stream(server_cloud, scenario.seed, "metrics/cbee/server", memo=memo)
     cons = scores.consistency
     metrics = {
