@@ -12,7 +12,6 @@ from __future__ import annotations
 import numpy as np
 
 from cslam_sim.core.arrays import finite_rows
-
 from cslam_sim.core.grid import Grid
 
 
