@@ -32,10 +32,9 @@ are the same for any chunk size)."""
 
 
 def _idw_offset(pts: np.ndarray, x0: float, y0: float, r: float, rows: int, cols: int, di: int,
-                dj: int, radius_cells: float, power: float, flat: np.ndarray, w: np.ndarray,
-                wz: np.ndarray) -> None:
-    """Fill ``flat``, ``w`` and ``wz`` (w · depth) of the points' cell centre at offset
-    ``(di, dj)`` from the nearest one; weight 0 beyond ``radius_cells`` or off the grid."""
+                dj: int, radius_cells: float, power: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(flat cell, w, w · depth)`` of the points' cell centre at offset ``(di, dj)`` from
+    the nearest one; weight 0 beyond ``radius_cells`` or off the grid."""
     fj = (pts[:, 0] - x0) / r - 0.5
     fi = (pts[:, 1] - y0) / r - 0.5
     ii = np.round(fi).astype(np.int64) + di
@@ -48,9 +47,7 @@ def _idw_offset(pts: np.ndarray, x0: float, y0: float, r: float, rows: int, cols
     t = d + 0.05
     wt = 1.0 / (t * t) if power == 2.0 else t ** -power
     wt[~ok] = 0.0
-    w[:] = wt
-    np.multiply(wt, pts[:, 2], out=wz)
-    flat[:] = np.clip(ii, 0, rows - 1) * cols + np.clip(jj, 0, cols - 1)
+    return np.clip(ii, 0, rows - 1) * cols + np.clip(jj, 0, cols - 1), wt, wt * pts[:, 2]
 
 
 def idw_grid(
@@ -82,17 +79,21 @@ def idw_grid(
         # a point can reach centre ci + di only if |di| <= radius + 0.5
         reach = int(np.floor(radius_cells + 0.5))
         n = len(pts)
-        # per offset: each point's cell and weights, filled in chunks of points (bounded
-        # temporaries), then summed by one bincount over all points, in point order
-        flat, w, wz = np.empty(n, dtype=np.int64), np.empty(n), np.empty(n)
+        # per offset: each chunk of points' cells and weights (bounded temporaries), added
+        # point by point in point order (np.add.at: the sums a bincount over all points
+        # gives), then the offset's sums added to the totals
+        part_num, part_den = np.empty(rows * cols), np.empty(rows * cols)
         for di in range(-reach, reach + 1):
             for dj in range(-reach, reach + 1):
+                part_num.fill(0.0)
+                part_den.fill(0.0)
                 for start in range(0, n, IDW_CHUNK_POINTS):
-                    sl = slice(start, min(start + IDW_CHUNK_POINTS, n))
-                    _idw_offset(pts[sl], x0, y0, r, rows, cols, di, dj, radius_cells, power,
-                                flat[sl], w[sl], wz[sl])
-                num += np.bincount(flat, weights=wz, minlength=rows * cols)
-                den += np.bincount(flat, weights=w, minlength=rows * cols)
+                    flat, w, wz = _idw_offset(pts[start:start + IDW_CHUNK_POINTS], x0, y0, r, rows, cols, di,
+                                              dj, radius_cells, power)
+                    np.add.at(part_num, flat, wz)
+                    np.add.at(part_den, flat, w)
+                num += part_num
+                den += part_den
     with np.errstate(invalid="ignore", divide="ignore"):
         z = np.where(den > 0, num / np.where(den > 0, den, 1.0), np.nan)
     return Grid(z=z.reshape(rows, cols), x0=float(x0), y0=float(y0), resolution_m=r)
