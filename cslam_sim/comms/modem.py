@@ -51,7 +51,8 @@ def check_frame(wire: bytes, header_bytes: int) -> bytes | None:
 class OutFrame:
     """A frame waiting for (or on) the air."""
 
-    __slots__ = ("airtime_s", "dst", "frame_idx", "kind", "msg_id", "on_done", "receivers", "src", "t_enq_s", "wire")
+    __slots__ = ("airtime_s", "dst", "frame_idx", "kind", "msg_id", "on_done", "rank", "receivers", "src", "t_enq_s",
+                 "wire")
 
     def __init__(
         self,
@@ -65,6 +66,7 @@ class OutFrame:
         airtime_s: float,
         t_enq_s: float,
         on_done: Callable[[bool], None] | None = None,
+        rank: int = 0,
     ) -> None:
         self.src = src
         self.dst = dst
@@ -77,6 +79,8 @@ class OutFrame:
         self.t_enq_s = t_enq_s
         self.on_done = on_done
         """Called with True once transmitted, False if dropped from the queue."""
+        self.rank = rank
+        """Its message's priority: queued ahead of data frames of a lower rank."""
 
 
 class Modem:
@@ -109,7 +113,8 @@ class Modem:
         return self.cfg.control if kind == "control" else self.cfg
 
     def enqueue(self, frame: OutFrame, priority: bool = False) -> bool:
-        """Queue ``frame`` (control frames may jump the queue). False if it was dropped."""
+        """Queue ``frame`` (control frames may jump the queue; a data frame of a higher
+        ``rank`` goes ahead of the data of a lower one). False if it was dropped."""
         if len(self.queue) >= self.cfg.queue_limit_frames:
             if self.cfg.drop_policy == "drop_tail":
                 self._drop(frame)
@@ -117,6 +122,10 @@ class Modem:
             self._drop(self.queue.popleft())
         if priority:
             self.queue.appendleft(frame)
+        elif frame.rank > 0:  # behind control frames and data of its rank or higher
+            at = next((i for i, f in enumerate(self.queue) if f.kind != "control" and f.rank < frame.rank),
+                      len(self.queue))
+            self.queue.insert(at, frame)
         else:
             self.queue.append(frame)
         if self._wake is not None and not self._wake.triggered:

@@ -81,6 +81,8 @@ class _Message:
     """What the message carries, for ``packets.csv`` only: ``(product kind, index)``."""
     map_dropped: bool = False
     """Dropped by ``comms.map_loss`` before the link layer (a ``map_loss`` row per receiver)."""
+    priority: int = 0
+    """Messages of a higher priority leave the sender's queue first (``send``)."""
 
 
 class _ArqState:
@@ -126,7 +128,7 @@ class Network:
         self._messages: list[_Message] = []
         self._by_seq: dict[tuple[str, int], _Message] = {}
         self._next_seq = {n: 0 for n in self.nodes}
-        self._arq_queues = {n: simpy.Store(env) for n in self.nodes}
+        self._arq_queues = {n: simpy.PriorityStore(env) for n in self.nodes}
         self._arq: dict[tuple[str, int], _ArqState] = {}
         self._arq_procs: dict[str, simpy.Process] = {}
         self.deliveries: list[Delivery] = []
@@ -145,7 +147,8 @@ class Network:
 
     def _make_frame(self, msg: _Message, idx: int, n: int, flags: int, body: bytes, frame_idx: int,
                     kind: str | None = None, dst: str | None = None,
-                    receivers: tuple[str, ...] | None = None, src: str | None = None) -> OutFrame:
+                    receivers: tuple[str, ...] | None = None, src: str | None = None,
+                    rank: int = 0) -> OutFrame:
         kind = kind or msg.kind
         src = src or msg.src
         dst = msg.dst if dst is None and receivers is None else dst
@@ -155,7 +158,7 @@ class Network:
         wire = build_frame(self.ids[src], BROADCAST_ID if dst is None else self.ids[dst], kind, payload,
                            fc.header_bytes)
         return OutFrame(src, dst, receivers, msg.msg_id, frame_idx, kind, wire,
-                        frame_airtime_s(len(payload), fc), self.env.now)
+                        frame_airtime_s(len(payload), fc), self.env.now, rank=rank)
 
     # ------------------------------------------------------------------ API
     def subscribe(self, node: str, callback: Callable[[Delivery], None]) -> None:
@@ -165,10 +168,13 @@ class Network:
         self._subs[node].append(callback)
 
     def send(self, src: str, dst: str | None, payload: bytes, kind: str = "data",
-             droppable_map: bool = False, tag: tuple[str, int] | None = None) -> int:
+             droppable_map: bool = False, tag: tuple[str, int] | None = None, priority: int = 0) -> int:
         """Offer a message (``dst`` None = broadcast); returns its id. Never blocks.
         ``tag`` names what it carries — ``(product kind, index)`` — in ``packets.csv``;
-        nothing on the channel reads it."""
+        nothing on the channel reads it. ``priority``: the message goes ahead of the
+        sender's queued data of a lower priority (its frames in the modem's queue; under
+        ARQ, its turn among the messages waiting for the link), behind those of its own
+        priority or higher; control frames still come first."""
         if src not in self.ids or (dst is not None and dst not in self.ids) or dst == src:
             raise ValueError(f"bad src/dst {src!r} -> {dst!r}")
         if kind not in ("data", "control"):
@@ -178,7 +184,7 @@ class Network:
         seq = self._next_seq[src]
         self._next_seq[src] = (seq + 1) & 0xFFFF
         msg = _Message(len(self._messages), src, dst, bytes(payload), kind, self.env.now, receivers, seq, set(),
-                       tag)
+                       tag, priority=int(priority))
         self._messages.append(msg)
         if droppable_map:
             u = float(self._map_rng.random())
@@ -192,7 +198,8 @@ class Network:
         if self.ideal:
             self._send_ideal(msg)
         elif self.cfg.link.mode == "arq" and dst is not None:
-            self._arq_queues[src].put(msg)
+            # higher priority first, then the order offered
+            self._arq_queues[src].put(simpy.PriorityItem((-msg.priority, msg.msg_id), msg))
             if src not in self._arq_procs:
                 self._arq_procs[src] = self.env.process(self._arq_sender(src))
         else:
@@ -213,7 +220,7 @@ class Network:
         flags = FLAG_ERASURE if mode == "erasure" else 0
         modem = self.modems[msg.src]
         for i, body in enumerate(frags):
-            modem.enqueue(self._make_frame(msg, i, len(frags), flags, body, i))
+            modem.enqueue(self._make_frame(msg, i, len(frags), flags, body, i, rank=msg.priority))
 
     def _send_ideal(self, msg: _Message) -> None:
         t = self.env.now
@@ -237,7 +244,7 @@ class Network:
     def _arq_sender(self, src: str):
         env, modem, link = self.env, self.modems[src], self.cfg.link
         while True:
-            msg: _Message = yield self._arq_queues[src].get()
+            msg: _Message = (yield self._arq_queues[src].get()).item
             frags, _k = fragment(msg.payload, self._chunk[msg.kind], "arq", 0.0)
             n = len(frags)
             state = _ArqState(env)
@@ -259,7 +266,7 @@ class Network:
 
                 for j, i in enumerate(todo):
                     flags = FLAG_ARQ | (FLAG_ACK_REQUEST if j == len(todo) - 1 else 0)
-                    fr = self._make_frame(msg, i, n, flags, frags[i], i)
+                    fr = self._make_frame(msg, i, n, flags, frags[i], i, rank=msg.priority)
                     fr.on_done = on_done
                     modem.enqueue(fr)
                 yield sent

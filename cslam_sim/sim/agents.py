@@ -97,7 +97,7 @@ class Client:
             broadcast = p.scenario.server.broadcast or p.each_vehicle_slam
             dst = None if broadcast else p.server_name
             p.network.send(self.name, dst, message, kind="data", droppable_map=True,
-                           tag=(kind.name, int(product.index)))
+                           tag=(kind.name, int(product.index)), priority=kind.link_priority)
 
 
 class CslamPipeline:

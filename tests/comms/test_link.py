@@ -171,3 +171,43 @@ def test_too_large_message_is_refused_before_anything_is_queued():
     assert net.summary()["offered"] == 0 and not net.modems["a"].queue
     net.send("a", "b", bytes(255 * 496))  # the largest that fits
     assert len(net.modems["a"].queue) == 255
+
+
+@pytest.mark.parametrize("mode", ["none", "arq"])
+def test_a_higher_priority_message_overtakes_queued_data_but_not_its_own_rank(mode) -> None:
+    """Five bulk messages (two frames each) are queued; once the first frame is on air two
+    priority messages and one more bulk one are offered. On a lossless channel the
+    priority messages arrive first, in the order offered — without ARQ their frames go
+    ahead of the first bulk message's second frame; under ARQ they wait for the message
+    the link is already sending — and the bulk ones keep their order."""
+    cfg = {"link": {"mode": mode}, "channel": {"kind": "protocol", "p_detection": 1, "p_decoding": 1},
+           "modem": {"queue_limit_frames": 1000}}
+    env, net = build_network(cfg, PAPER)
+    got = []
+    net.subscribe("b", got.append)
+    chunk = 512 - 16
+    ids = {}
+
+    def offer():
+        ids["bulk"] = [net.send("a", "b", bytes(2 * chunk)) for _ in range(5)]
+        yield env.timeout(0.1)
+        ids["urgent"] = [net.send("a", "b", bytes(40), priority=1), net.send("a", "b", bytes(60), priority=1)]
+        ids["late"] = [net.send("a", "b", bytes(2 * chunk))]
+
+    env.process(offer())
+    env.run()
+    bulk, urgent, late = ids["bulk"], ids["urgent"], ids["late"]
+    expected = [*urgent, *bulk, *late] if mode == "none" else [bulk[0], *urgent, *bulk[1:], *late]
+    assert [d.msg_id for d in got] == expected
+
+
+def test_priority_zero_keeps_the_order_messages_were_offered() -> None:
+    """Without priorities the queue is first in, first out (the behaviour every
+    bathymetric scenario keeps)."""
+    cfg = {"link": {"mode": "arq"}, "channel": {"kind": "protocol", "p_detection": 1, "p_decoding": 1}}
+    env, net = build_network(cfg, PAPER)
+    got = []
+    net.subscribe("b", got.append)
+    ids = [net.send("a", "b", bytes(100 + i)) for i in range(6)]
+    env.run()
+    assert [d.msg_id for d in got] == ids

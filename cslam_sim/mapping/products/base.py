@@ -217,6 +217,9 @@ class ProductKind:
     """``ingest(received, vehicle, view)``: the nodes, factors and store rows it adds."""
     after_optimize: Callable[[IngestView], None] | None = None
     """Called after each optimisation of a server that ingested this kind."""
+    link_priority: int = 0
+    """Its messages' priority on the sender's link (``Network.send``): a kind whose small
+    messages matter for navigation goes ahead of queued bulk maps; 0 keeps the order."""
     node_offset: int = 0
     """The kind's anchor nodes are numbered ``node_offset + index + 1`` in their vehicle's
     chain (so kinds never share a node; ``bathy`` keeps ``index + 1``)."""

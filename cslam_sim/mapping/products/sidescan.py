@@ -474,7 +474,7 @@ def build_waterfalls(ctx: BuildContext) -> WaterfallBuilder:
 
 LANDMARKS = PRODUCTS.register("landmarks")(ProductKind(
     name="landmarks", builder=build_landmarks, wire_id=LANDMARKS_WIRE_ID, encode=encode_landmarks,
-    decode=decode_landmarks, own=own_landmarks, ingest=ingest_landmarks, node_offset=100_000,
+    decode=decode_landmarks, own=own_landmarks, ingest=ingest_landmarks, node_offset=100_000, link_priority=1,
     metadata={"doc": "docs/sidescan.md"}))
 
 WATERFALL = PRODUCTS.register("waterfall")(ProductKind(
