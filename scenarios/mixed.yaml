@@ -49,5 +49,11 @@ submaps:
   resolution_m: 2
 comms:
   mac: {kind: csma, initial_backoff_max_s: 60}
+  # a landmark message carries a whole piece's landmarks in one frame: resend what the
+  # 200 bps channel loses; landmark messages also go ahead of queued submaps (their
+  # product's link priority). Without both the server received 13 of auv3's 29 landmarks
+  # on seed 2, and auv3, whose narrow 10 m-altitude swath makes few MBES closures, lost
+  # most of the revisits its landmark factors are for
+  link: {mode: arq}
 server:
   vehicle: auv1
