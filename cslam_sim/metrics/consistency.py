@@ -140,7 +140,8 @@ def consistency_bins(
 
 
 def clean_point_inputs(points_xyz: np.ndarray, submap_ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Drop non-finite points; map submap ids to int64 codes (equal id ⇔ equal code)."""
+    """Drop non-finite points; map submap ids to integer codes (equal id ⇔ equal code):
+    int32 and int64 ids as they are (no copy), other ids as int64."""
     pts = np.asarray(points_xyz, dtype=float)
     ids = np.asarray(submap_ids)
     if pts.ndim != 2 or pts.shape[1] != 3:
@@ -150,8 +151,10 @@ def clean_point_inputs(points_xyz: np.ndarray, submap_ids: np.ndarray) -> tuple[
     if not np.isfinite(pts).all():
         ok = np.isfinite(pts).all(axis=1)
         pts, ids = pts[ok], ids[ok]
-    if np.issubdtype(ids.dtype, np.integer) or ids.dtype == bool:
-        codes = ids.astype(np.int64, copy=False)
+    if ids.dtype in (np.int32, np.int64):
+        codes = ids
+    elif np.issubdtype(ids.dtype, np.integer) or ids.dtype == bool:
+        codes = ids.astype(np.int64)
     else:
         codes = np.unique(ids, return_inverse=True)[1].astype(np.int64).ravel()
     return pts, codes
@@ -183,6 +186,8 @@ def _bin_points(
     if n_lattice <= max(8 * len(flat), 1 << 22):
         occupied_mask = np.bincount(flat, minlength=n_lattice) > 0
         renumber = np.cumsum(occupied_mask) - 1
+        if len(flat) < (1 << 31):  # bin numbers as int32: the same values in half the memory
+            renumber = renumber.astype(np.int32)
         return np.flatnonzero(occupied_mask), renumber[flat], (rows, cols), (col0, row0)
     occupied, inverse = np.unique(flat, return_inverse=True)
     return occupied, inverse.ravel(), (rows, cols), (col0, row0)
@@ -200,7 +205,8 @@ def _bin_moments(
     The same reference point's submap decides "≥ 2 submaps": a bin is mixed when any of
     its points has a different submap."""
     ref = np.empty(n_bins, dtype=np.int64)
-    ref[bins] = np.arange(len(bins))  # one point index per occupied bin
+    for sl in _chunks(len(bins), chunk):  # one point index per occupied bin: the last of it
+        ref[bins[sl]] = np.arange(sl.start, sl.stop)
     ref_xyz = [c[ref] for c in xyz]
     ref_code = codes[ref]
     count = np.zeros(n_bins)

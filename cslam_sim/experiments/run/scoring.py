@@ -69,9 +69,9 @@ def rerender(sm: Submap, ping_poses: np.ndarray) -> np.ndarray:
 
 
 def submap_ids(submaps: list[Submap]) -> np.ndarray:
-    """(N,) int64: the index in ``submaps`` of each point of the merged clouds."""
+    """(N,) int32: the index in ``submaps`` of each point of the merged clouds."""
     counts = [len(sm.points_anchor) for sm in submaps]
-    return np.repeat(np.arange(len(submaps), dtype=np.int64), counts)
+    return np.repeat(np.arange(len(submaps), dtype=np.int32), counts)
 
 
 def place_pose_set(
