@@ -35,6 +35,7 @@ import hashlib
 import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -87,7 +88,8 @@ class CbeeResult:
 class _Layout:
     """Kept points sorted by (cell, submap) and the (cell, submap) groups they form."""
 
-    xyz: np.ndarray  # (K, 3) kept points
+    points: np.ndarray  # (N, 3) the cloud (not copied)
+    keep: np.ndarray  # (K,) the kept points' rows of ``points``, sorted by (cell, submap)
     sub: np.ndarray  # (K,) submap code
     cell: np.ndarray  # (K,) flat cell index row * cells_x + col
     row: np.ndarray
@@ -103,6 +105,15 @@ class _Layout:
     dx: float = 1.0
     dy: float = 1.0
     """The grid's south-west corner and cell sides (metres)."""
+
+    @cached_property
+    def xyz(self) -> np.ndarray:
+        """(K, 3) the kept points in layout order (a copy, made when first asked for: the
+        compiled search reads ``points`` through ``keep`` instead)."""
+        return self.points.take(self.keep, axis=0)
+
+    def __len__(self) -> int:
+        return len(self.keep)
 
 
 def consistency_cbee(
@@ -127,7 +138,7 @@ def consistency_cbee(
     pts, codes = _clean(points_xyz, submap_ids)
     lay, x0, y0, dx, dy = _layout(pts, codes, int(cells), int(per_cell), rng)
     picks = _pick(lay, int(draws), rng)
-    needed = np.zeros(len(lay.xyz), dtype=bool)
+    needed = np.zeros(len(lay), dtype=bool)
     needed[picks] = True
     d = nearest_other_submap(lay, needed, backend=search)
     values = _cell_values(lay, d, picks)
@@ -163,7 +174,7 @@ def _layout(
     """Grid the points, subsample each (cell, submap) group to ``per_cell`` and sort."""
     if len(pts) == 0:
         e = np.zeros(0, dtype=np.int64)
-        return _Layout(np.zeros((0, 3)), e, e, e, e, e, e, e, (cells, cells)), 0.0, 0.0, 1.0, 1.0
+        return _Layout(np.zeros((0, 3)), e, e, e, e, e, e, e, e, (cells, cells)), 0.0, 0.0, 1.0, 1.0
     x0, y0 = float(pts[:, 0].min()), float(pts[:, 1].min())
     ext_x = float(pts[:, 0].max()) - x0
     ext_y = float(pts[:, 1].max()) - y0
@@ -187,26 +198,39 @@ def _layout(
             sl = slice(start, min(start + _CHUNK_POINTS, n))
             tie[sl] |= group[sl] << 32
         del group
-        order = np.argsort(tie)
-        g_sorted = tie.take(order)
-        del tie
-        g_sorted >>= 32  # the sorted keys' high bits: the groups in sorted order
+        key = tie
+        order = np.argsort(key)
+
+        def groups_at(idx: np.ndarray) -> np.ndarray:  # the points' groups: their keys' high bits
+            return key[idx] >> 32
     else:  # too many (cell, submap) groups for one 63-bit key
         order = np.lexsort((tie, group))
-        del tie
-        g_sorted = group.take(order)
-        del group
-    starts = np.flatnonzero(np.r_[True, g_sorted[1:] != g_sorted[:-1]])
+
+        def groups_at(idx: np.ndarray) -> np.ndarray:
+            return group[idx]
+    del tie
+    # where each group's run starts in sorted order, read chunk by chunk
+    first = np.empty(n, dtype=bool)
+    prev = None
+    for start in range(0, n, _CHUNK_POINTS):
+        g = groups_at(order[start:start + _CHUNK_POINTS])
+        first[start] = prev is None or g[0] != prev
+        first[start + 1:start + len(g)] = g[1:] != g[:-1]
+        prev = g[-1]
+    starts = np.flatnonzero(first)
+    del first
     counts = np.diff(np.r_[starts, n])
     kept = np.zeros(n, dtype=bool)  # the first per_cell positions of each group's run
     for k in range(min(per_cell, int(counts.max()))):
         kept[starts[counts > k] + k] = True
     keep = order[kept]  # still sorted by (group, key)
-    # the kept points' group, cell, row, column and submap follow from the sorted group
-    # numbers (group = cell * n_sub + submap, cell = row * cells + col): only the
-    # coordinates need a gather, in one pass over (x, y, depth) rows
-    g_kept = g_sorted[kept]
-    del order, g_sorted, kept
+    del order, kept
+    if n < (1 << 31):
+        keep = keep.astype(np.int32)
+    # the kept points' group, cell, row, column and submap follow from their group
+    # numbers (group = cell * n_sub + submap, cell = row * cells + col)
+    g_kept = groups_at(keep)
+    del groups_at
     first_k = np.r_[True, g_kept[1:] != g_kept[:-1]]
     g_start = np.flatnonzero(first_k)
     del first_k
@@ -220,7 +244,7 @@ def _layout(
     cell_k = cell_k.astype(small)
     row_k, col_k = np.divmod(cell_k, small(cells))
     lay = _Layout(
-        xyz=pts.take(keep, axis=0), sub=sub_k, cell=cell_k,
+        points=pts, keep=keep, sub=sub_k, cell=cell_k,
         row=row_k, col=col_k, g_start=g_start, g_count=g_count, g_cell=cell_k[g_start],
         shape=(cells, cells), cell_m=max(dx, dy), x0=x0, y0=y0, dx=dx, dy=dy,
     )
@@ -237,14 +261,14 @@ def nearest_other_submap(lay: _Layout, needed: np.ndarray | None = None,
     installed and the layout holds at least ``COMPILED_MIN_POINTS`` points) or ``"numpy"``
     (k-d trees per submap, the reference); both give the same distances bit for bit
     (tested)."""
-    k = len(lay.xyz)
+    k = len(lay)
     if k == 0:
         return np.full(0, np.inf)
     if backend is None:
         backend = "compiled" if k >= COMPILED_MIN_POINTS and cbee_kernel.available() else "numpy"
     if backend == "compiled":
         flags = np.ones(k, dtype=bool) if needed is None else np.asarray(needed, dtype=bool)
-        return cbee_kernel.search(lay.xyz, lay.sub, lay.cell, lay.row, lay.col, flags, lay.g_start,
+        return cbee_kernel.search(lay.points, lay.keep, lay.sub, lay.cell, lay.row, lay.col, flags, lay.g_start,
                                   lay.g_count, lay.g_cell, lay.shape, lay.x0, lay.y0, lay.dx, lay.dy)
     if backend != "numpy":
         raise ValueError(f"backend must be 'compiled' or 'numpy', got {backend!r}")

@@ -39,14 +39,16 @@ def available() -> bool:
     return importlib.util.find_spec("numba") is not None
 
 
-def _search(xyz, sub, cell, row, col, needed, cell_start, g_start, g_count, g_sub,
+def _search(pts, keep, sub, cell, row, col, needed, cell_start, g_start, g_count, g_sub,
             nrows, ncols, x0, y0, dx, dy, margin, out):
-    """Fill ``out[i]`` for every needed kept point ``i`` (``inf`` where no other submap has a
-    point in its neighbourhood). ``cell_start[c]:cell_start[c + 1]`` are cell ``c``'s groups."""
-    for i in range(xyz.shape[0]):
+    """Fill ``out[i]`` for every needed kept point ``i`` (row ``keep[i]`` of ``pts``; ``inf``
+    where no other submap has a point in its neighbourhood). ``cell_start[c]:cell_start[c + 1]``
+    are cell ``c``'s groups."""
+    for i in range(keep.shape[0]):
         if not needed[i]:
             continue
-        px, py, pz = xyz[i, 0], xyz[i, 1], xyz[i, 2]
+        p = keep[i]
+        px, py, pz = pts[p, 0], pts[p, 1], pts[p, 2]
         s, r, c = sub[i], row[i], col[i]
         best = math.inf
         for k in range(9):  # own cell first: it bounds the others
@@ -75,9 +77,10 @@ def _search(xyz, sub, cell, row, col, needed, cell_start, g_start, g_count, g_su
                     continue
                 j0 = g_start[g]
                 for j in range(j0, j0 + g_count[g]):
-                    ex = xyz[j, 0] - px
-                    ey = xyz[j, 1] - py
-                    ez = xyz[j, 2] - pz
+                    q = keep[j]
+                    ex = pts[q, 0] - px
+                    ey = pts[q, 1] - py
+                    ez = pts[q, 2] - pz
                     d2 = ex * ex + ey * ey
                     d2 = d2 + ez * ez
                     best = min(best, d2)
@@ -87,11 +90,13 @@ def _search(xyz, sub, cell, row, col, needed, cell_start, g_start, g_count, g_su
 _compiled = None
 
 
-def search(xyz: np.ndarray, sub: np.ndarray, cell: np.ndarray, row: np.ndarray, col: np.ndarray,
-           needed: np.ndarray, g_start: np.ndarray, g_count: np.ndarray, g_cell: np.ndarray,
-           shape: tuple[int, int], x0: float, y0: float, dx: float, dy: float) -> np.ndarray:
+def search(pts: np.ndarray, keep: np.ndarray, sub: np.ndarray, cell: np.ndarray, row: np.ndarray,
+           col: np.ndarray, needed: np.ndarray, g_start: np.ndarray, g_count: np.ndarray,
+           g_cell: np.ndarray, shape: tuple[int, int], x0: float, y0: float, dx: float,
+           dy: float) -> np.ndarray:
     """``d`` of the kept points flagged in ``needed`` (``inf`` elsewhere); the arguments are
-    ``cbee``'s layout (points sorted by (cell, submap), their groups) and its grid geometry."""
+    ``cbee``'s layout (the cloud, its kept rows sorted by (cell, submap), their groups) and
+    its grid geometry."""
     global _compiled
     if _compiled is None:
         import numba
@@ -100,8 +105,8 @@ def search(xyz: np.ndarray, sub: np.ndarray, cell: np.ndarray, row: np.ndarray, 
     nrows, ncols = shape
     cell_start = np.searchsorted(g_cell, np.arange(nrows * ncols + 1)).astype(np.int64)
     g_sub = sub[g_start]
-    out = np.full(len(xyz), np.inf)
-    _compiled(np.ascontiguousarray(xyz, dtype=np.float64), sub, cell, row, col, needed, cell_start,
+    out = np.full(len(keep), np.inf)
+    _compiled(np.ascontiguousarray(pts, dtype=np.float64), keep, sub, cell, row, col, needed, cell_start,
               g_start, g_count, g_sub, nrows, ncols, float(x0), float(y0), float(dx), float(dy),
               _MARGIN_M, out)
     return out
