@@ -33,13 +33,14 @@ class Submap:
     t_start_s: float
     t_end_s: float
     points_anchor: np.ndarray
-    """(N, 3): x, y in the anchor frame (m), depth positive down (m)."""
+    """(N, 3): x, y in the anchor frame (m), depth positive down (m); float32 as the
+    builder keeps them (placing them gives float64 world points)."""
     ping_times_s: np.ndarray
     """(P,) simulated time of each ping."""
     ping_poses_rel: np.ndarray
     """(P, 3) each ping's DR pose relative to the anchor."""
     point_ping: np.ndarray
-    """(N,) index of the ping each point came from."""
+    """(N,) index of the ping each point came from (int16 as the builder keeps them)."""
     anchor_dr: np.ndarray
     """(3,) DR pose of the anchor (middle ping), world frame."""
     anchor_cov: np.ndarray

@@ -203,10 +203,13 @@ class SubmapBuilder:
             index=self.count,
             t_start_s=self.t[0],
             t_end_s=self.t[-1],
-            points_anchor=pts_anchor,
+            # kept for scoring only (the grid above is made from the float64 points):
+            # float32 in the anchor frame (a 1e-5 m step within 100 m of the anchor) and
+            # 16-bit ping numbers, 14 bytes a sounding instead of 32
+            points_anchor=pts_anchor.astype(np.float32),
             ping_times_s=np.array(self.t),
             ping_poses_rel=rel,
-            point_ping=ping_of_point,
+            point_ping=ping_of_point.astype(np.int16 if n <= np.iinfo(np.int16).max else np.int32),
             anchor_dr=anchor.copy(),
             anchor_cov=self.cov[mid].copy(),
             grid=grid,

@@ -120,7 +120,7 @@ SENSING_SECTIONS_AFTER = ("name", "codec", "comms", "server", "outputs")
 SENSING_MEMO_SIZE = 1
 """How many sensed missions a process keeps for ``reuse_sensing``: a sweep gives each worker
 the runs that sense alike one after another, so one suffices (the default mission's
-sensing holds about 160 MB of soundings, submaps and truth)."""
+sensing holds about 100 MB of soundings, submaps and truth)."""
 
 _SENSING_MEMO: OrderedDict[str, Sensed] = OrderedDict()
 

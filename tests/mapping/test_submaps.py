@@ -31,7 +31,10 @@ def test_count_criterion_and_anchor_frame():
         assert s.anchor_ping == s.n_pings // 2
         assert np.allclose(s.ping_poses_rel[s.anchor_ping], 0.0)
         world = s.points_world()
-        assert s.grid.contains(world[:, 0], world[:, 1]).all()
+        # the grid (made from the float64 points) covers the points kept as float32 to 1e-4 m
+        x0, x1, y0, y1 = s.grid.extent
+        assert (world[:, 0] > x0 - 1e-4).all() and (world[:, 0] < x1 + 1e-4).all()
+        assert (world[:, 1] > y0 - 1e-4).all() and (world[:, 1] < y1 + 1e-4).all()
         # moving by the identity correction changes nothing; by a pure shift, shifts all points
         moved = s.points_world(se2.compose(np.array([10.0, -5.0, 0.0]), s.anchor_dr))
         assert np.allclose(moved[:, :2] - world[:, :2], [10.0, -5.0])
@@ -120,3 +123,32 @@ def test_rerender_with_dr_pings_reproduces_the_dr_map():
     k = np.searchsorted(tr.t_s, sm.ping_times_s)
     assert np.allclose(rerender(sm, tr.dr[k]), sm.points_world(), atol=1e-9)
     assert np.allclose(rerender(sm, tr.true[k]), m.truth[sm.product_key].points_true_world, atol=1e-3)
+
+
+def test_soundings_are_kept_as_float32_in_the_anchor_frame_within_1e4_m() -> None:
+    """The builder keeps each sounding as float32 anchor-frame coordinates and a 16-bit ping
+    number (14 bytes instead of 32); placed again they are within 1e-4 m of the float64
+    projection with the DR ping poses, kilometres from the origin, and the submap's grid
+    is the one made from the float64 points."""
+    from cslam_sim.mapping.gridding import idw_grid
+
+    rng = np.random.default_rng(4)
+    cfg = SubmapConfig(pings=120, resolution_m=2.0)
+    b = SubmapBuilder("v", cfg, noise_level=0.05)
+    pose = np.array([3250.0, -4180.0, 0.7])
+    poses, bodies = [], []
+    for k in range(120):
+        pose = se2.compose(pose, np.array([1.5, 0.0, 0.003]))
+        body = np.column_stack([rng.uniform(-1, 1, 60), rng.uniform(-90, 90, 60), rng.uniform(140, 160, 60)])
+        poses.append(pose)
+        bodies.append(body)
+        sm = b.add_ping(float(k), pose, pose, np.zeros((3, 3)), body, 1.0)
+    assert sm is not None
+    assert sm.points_anchor.dtype == np.float32 and sm.point_ping.dtype == np.int16
+    exact = np.concatenate([se2.transform_points(p, body) for p, body in zip(poses, bodies)])
+    placed = sm.points_world()
+    assert placed.dtype == np.float64
+    assert np.abs(placed - exact).max() < 1e-4
+    from_exact = idw_grid(exact, 2.0, radius_cells=cfg.idw_radius_cells, power=cfg.idw_power)
+    assert (sm.grid.x0, sm.grid.y0) == (from_exact.x0, from_exact.y0)
+    assert np.allclose(sm.grid.z, from_exact.z, rtol=0, atol=1e-9, equal_nan=True)

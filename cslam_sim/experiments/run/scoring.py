@@ -61,7 +61,7 @@ def rerender(sm: Submap, ping_poses: np.ndarray) -> np.ndarray:
     t = per_ping[sm.point_ping]
     # one cosine and sine per ping, gathered per point (the same values)
     c, s = np.cos(per_ping[:, 2])[sm.point_ping], np.sin(per_ping[:, 2])[sm.point_ping]
-    p = sm.points_anchor
+    p = np.asarray(sm.points_anchor, dtype=float)  # world coordinates need float64
     out = p.copy()
     out[:, 0] = t[:, 0] + c * p[:, 0] - s * p[:, 1]
     out[:, 1] = t[:, 1] + s * p[:, 0] + c * p[:, 1]
