@@ -138,35 +138,62 @@ def contrast_db(codes: np.ndarray, db_min: float, db_max: float,
                 cfg: DetectorConfig = DetectorConfig()) -> np.ndarray:
     """(N, bins) intensity above the seabed's local level (dB; NaN: no data), from the
     waterfall codes of one side: the level is the median code per range bin over blocks
-    of pings (from code counts), interpolated along track and smoothed across."""
+    of pings (:func:`block_median_codes`), interpolated along track and smoothed across."""
     codes = np.asarray(codes, dtype=np.uint8)
-    n, bins = codes.shape
+    n = len(codes)
     block = max(1, int(cfg.background_block_pings))
     edges = list(range(0, n, block))
-    levels = np.empty((len(edges), bins))
-    col = np.arange(bins) * 256
-    for k, a in enumerate(edges):
-        counts = np.bincount((codes[a:a + block].astype(np.intp) + col).ravel(),
-                             minlength=bins * 256).reshape(bins, 256)
-        counts[:, 0] = 0  # no data
-        cum = np.cumsum(counts, axis=1)
-        total = cum[:, -1]
-        median = np.argmax(cum >= (total[:, None] + 1) // 2, axis=1)
-        levels[k] = np.where(total > 0, dequantise_db(np.maximum(median, 1), db_min, db_max),
-                             np.nan)
+    median, seen = block_median_codes(codes, block)
+    levels = np.where(seen, dequantise_db(median, db_min, db_max), np.nan)
     fill = np.nanmin(levels) if np.isfinite(levels).any() else db_min
     levels = np.where(np.isfinite(levels), levels, fill)
     levels = uniform_filter1d(levels, max(1, int(cfg.background_smooth_bins)), axis=1,
                               mode="nearest")
-    centres = np.array([a + 0.5 * (min(a + block, n) - a) - 0.5 for a in edges])
+    out = dequantise_db(codes, db_min, db_max)
     if len(edges) == 1:
-        background = np.repeat(levels, n, axis=0)
-    else:
-        rows = np.arange(n, dtype=float)
-        idx = np.clip(np.searchsorted(centres, rows) - 1, 0, len(edges) - 2)
-        f = np.clip((rows - centres[idx]) / (centres[idx + 1] - centres[idx]), 0.0, 1.0)[:, None]
-        background = levels[idx] * (1.0 - f) + levels[idx + 1] * f
-    return dequantise_db(codes, db_min, db_max) - background
+        out -= levels
+        return out
+    centres = np.array([a + 0.5 * (min(a + block, n) - a) - 0.5 for a in edges])
+    rows = np.arange(n, dtype=float)
+    idx = np.clip(np.searchsorted(centres, rows) - 1, 0, len(edges) - 2)
+    f = np.clip((rows - centres[idx]) / (centres[idx + 1] - centres[idx]), 0.0, 1.0)[:, None]
+    # the rows between two block centres (idx is sorted) take their background together
+    starts = np.flatnonzero(np.diff(idx, prepend=-1))
+    for a, b in zip(starts, [*starts[1:], n]):
+        k = idx[a]
+        background = levels[k] * (1.0 - f[a:b])
+        background += levels[k + 1] * f[a:b]
+        out[a:b] -= background
+    return out
+
+
+def block_median_codes(codes: np.ndarray, block: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per block of ``block`` rows (the last one may be shorter) and per column: the
+    lower median of the codes with data (``(m + 1) // 2``-th smallest of the ``m`` codes
+    above 0; 1 where there are none) and whether there are any, both (blocks, bins). Each
+    median is found by bisection on the code: eight rounds, each counting the codes at or
+    below a trial value in every column of every block at once."""
+    n, bins = codes.shape
+    full = n // block
+    parts = [codes[:full * block].reshape(full, block, bins)] if full else []
+    if n > full * block:
+        parts.append(codes[full * block:][None])
+    medians, seen = [], []
+    for x in parts:
+        m = x.shape[1]
+        count = np.uint8 if m < 256 else np.intp  # holds up to m without overflow
+        empty = np.add.reduce(x == 0, axis=1, dtype=np.intp)
+        target = empty + (m - empty + 1) // 2  # codes at or below the median
+        lo = np.ones((len(x), bins), dtype=np.uint8)
+        hi = np.full((len(x), bins), 255, dtype=np.uint8)
+        for _ in range(8):  # the least code c in [lo, hi] with at least target codes <= c
+            mid = ((lo.astype(np.uint16) + hi) >> 1).astype(np.uint8)
+            enough = np.add.reduce(x <= mid[:, None, :], axis=1, dtype=count) >= target
+            hi = np.where(enough, mid, hi)
+            lo = np.where(enough, lo, mid + 1)
+        medians.append(lo)
+        seen.append(empty < m)
+    return np.concatenate(medians), np.concatenate(seen)
 
 
 def detect_landmarks(wf: Waterfall, cfg: DetectorConfig = DetectorConfig(), *,
@@ -198,35 +225,49 @@ def _pixels(wf: Waterfall, cfg: DetectorConfig) -> tuple[float, float]:
 
 def _detect_side(wf: Waterfall, side: str, cfg: DetectorConfig, vehicle: str,
                  pass_id: int, canny: Sequence[tuple[float, float]]) -> list[list[Landmark]]:
-    db = wf.side_db(side)
-    con = contrast_db(wf.side(side), wf.db_min, wf.db_max, cfg)
+    codes = wf.side(side)
+    gray = contrast_db(codes, wf.db_min, wf.db_max, cfg)
     # 1-2. grayscale (contrast and brightness), Gaussian blur, Canny, contours
-    gray = np.clip(128.0 + cfg.gray_per_db * np.nan_to_num(con), 0, 255).astype(np.uint8)
+    gray[np.isnan(gray)] = 0.0  # no data: the seabed's level
+    gray *= cfg.gray_per_db
+    gray += 128.0
+    gray = np.clip(gray, 0, 255, out=gray).astype(np.uint8)
     sig_y, sig_x = _pixels(wf, cfg)
     blur = cv2.GaussianBlur(gray, (0, 0), sigmaX=sig_x, sigmaY=sig_y)
-    smooth = (blur.astype(float) - 128.0) / cfg.gray_per_db  # blurred contrast, dB
-    bright = smooth > cfg.bright_db
-    dark = smooth < -cfg.shadow_db
+    # the blurred contrast (dB) is (blur - 128) / gray_per_db, increasing with the gray
+    # level: above bright_db and below -shadow_db are ranges of gray levels
+    level_db = (np.arange(256) - 128.0) / cfg.gray_per_db
+    bright = blur >= np.searchsorted(level_db, cfg.bright_db, side="right")
+    dark = blur < np.searchsorted(level_db, -cfg.shadow_db, side="left")
     # the highlights: connected bright blobs that a contour outlines (an open edge gives a
-    # thin contour band, a long one may hold several objects: the blob is the candidate)
-    n_blobs, blobs, stats, _ = cv2.connectedComponentsWithStats(  # type: ignore[call-overload]
-        bright.astype(np.uint8), connectivity=8)
+    # thin contour band, a long one may hold several objects: the blob is the candidate);
+    # Grana's block-based labelling numbers the blobs as OpenCV's default does
+    _, blobs, stats, _ = cv2.connectedComponentsWithStatsWithAlgorithm(
+        bright.view(np.uint8), 8, cv2.CV_32S, cv2.CCL_GRANA)
     big = np.flatnonzero(stats[:, cv2.CC_STAT_AREA] >= cfg.min_highlight_px)
     big = big[big > 0]
-    is_big = np.zeros(n_blobs, dtype=bool)
-    is_big[big] = True
+    # each big blob's pixels in its bounding box
+    boxes = {k: (slice(top, top + h), slice(left, left + w))
+             for k, (left, top, w, h) in zip(big.tolist(), stats[big, :4].tolist())}
+    regions = {k: blobs[box] == k for k, box in boxes.items()}
     # big-blob pixels counted over any rectangle in O(1): an integral image
-    big_sum = cv2.integral(is_big[blobs].astype(np.uint8))
+    is_big = np.zeros(gray.shape, np.uint8)
+    for k, box in boxes.items():
+        is_big[box][regions[k]] = 1
+    big_sum = cv2.integral(is_big)
+    # the derivatives Canny takes (its own 3 x 3 Sobel, replicated border), once for all
+    # thresholds
+    dx = cv2.Sobel(blur, cv2.CV_16S, 1, 0, ksize=3, borderType=cv2.BORDER_REPLICATE)
+    dy = cv2.Sobel(blur, cv2.CV_16S, 0, 1, ksize=3, borderType=cv2.BORDER_REPLICATE)
     measured: dict[int, Landmark | None] = {}
     results: list[list[Landmark]] = []
     for low, high in canny:
-        edges = cv2.Canny(blur, low, high)
+        edges = cv2.Canny(dx, dy, low, high)
         edges = cv2.dilate(edges, np.ones((3, 3), np.uint8))
         contours, _ = cv2.findContours(edges, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
-        # the blobs under any filled contour whose bounding box holds a big blob's pixel (most
-        # contours are speckle); outer contours of distinct edge components never overlap,
-        # so filling the kept ones together is the union of filling each
-        wanted = np.zeros(n_blobs, dtype=bool)
+        # fill every contour whose bounding box holds a big blob's pixel (most contours
+        # are speckle); outer contours of distinct edge components never overlap, so
+        # filling the kept ones together is the union of filling each
         mask = np.zeros(gray.shape, np.uint8)
         if contours:
             x0, y0, w, h = np.array([cv2.boundingRect(c) for c in contours]).T
@@ -235,16 +276,13 @@ def _detect_side(wf: Waterfall, side: str, cfg: DetectorConfig, vehicle: str,
             keep = [contours[k] for k in np.flatnonzero(inside > 0)]
             if keep:
                 cv2.drawContours(mask, keep, -1, 1, thickness=cv2.FILLED)
-        wanted[blobs[mask.astype(bool)]] = True
-        wanted[0] = False
         found: list[Landmark] = []
-        for k in big[wanted[big]]:
+        for k, box in boxes.items():
+            if not mask[box][regions[k]].any():  # no filled contour meets the blob
+                continue
             if k not in measured:
-                bx, by = stats[k, cv2.CC_STAT_LEFT], stats[k, cv2.CC_STAT_TOP]
-                bw, bh = stats[k, cv2.CC_STAT_WIDTH], stats[k, cv2.CC_STAT_HEIGHT]
-                region = blobs[by:by + bh, bx:bx + bw] == k
-                measured[k] = _measure(wf, side, region, (int(by), int(bx)), smooth, dark, db, cfg,
-                                       vehicle, pass_id)
+                measured[k] = _measure(wf, side, regions[k], (box[0].start, box[1].start), blur,
+                                       dark, codes, cfg, vehicle, pass_id)
             lm = measured[k]
             if lm is not None:
                 found.append(lm)
@@ -253,11 +291,12 @@ def _detect_side(wf: Waterfall, side: str, cfg: DetectorConfig, vehicle: str,
 
 
 def _measure(wf: Waterfall, side: str, region: np.ndarray, origin: tuple[int, int],
-             smooth: np.ndarray, dark: np.ndarray, db: np.ndarray, cfg: DetectorConfig,
+             blur: np.ndarray, dark: np.ndarray, codes: np.ndarray, cfg: DetectorConfig,
              vehicle: str, pass_id: int) -> Landmark | None:
-    """Shadow check and geometry of one highlight (``region`` in its bounding box)."""
+    """Shadow check and geometry of one highlight (``region`` in its bounding box):
+    ``blur`` is the blurred gray image, ``codes`` the side's waterfall codes."""
     y0, x0 = origin
-    bins = smooth.shape[1]
+    bins = blur.shape[1]
     gap = max(1, round(cfg.shadow_gap_m / wf.bin_m))
     # per row of the highlight: its nearest and farthest bin, the shadow's first bin within
     # ``gap`` beyond the far edge and the end of that dark run (rows without one drop out)
@@ -288,7 +327,8 @@ def _measure(wf: Waterfall, side: str, region: np.ndarray, origin: tuple[int, in
     s_t = float(np.median(top)) * bm  # the shadow starts at this bin's near edge
     s_e = float(np.median(end)) * bm
     ys, xs = np.nonzero(region)
-    weights = 10.0 ** (smooth[ys + y0, xs + x0] / 10.0)
+    smooth = (blur[ys + y0, xs + x0].astype(float) - 128.0) / cfg.gray_per_db  # contrast, dB
+    weights = 10.0 ** (smooth / 10.0)
     ping = float(np.sum((ys + y0) * weights) / np.sum(weights))
     a = wf.value_at(wf.altitude_m, ping)
     if not (np.isfinite(a) and a > 0 and s_e > a and s_e - s_t >= cfg.min_shadow_m * 0.5):
@@ -309,7 +349,8 @@ def _measure(wf: Waterfall, side: str, region: np.ndarray, origin: tuple[int, in
     size = float(np.sqrt(along * max(across, bm)))
     if size < cfg.min_size_m:
         return None
-    intensity = float(np.nanpercentile(db[ys + y0, xs + x0], 90))
+    db = dequantise_db(codes[ys + y0, xs + x0], wf.db_min, wf.db_max)
+    intensity = float(np.nanpercentile(db, 90))
     sign = 1.0 if side == "port" else -1.0
     var_along = (beam ** 2 + spacing ** 2) / 12.0 + cfg.floor_sigma_m ** 2
     dgs = s_c / max(ground, 1e-3)
