@@ -69,8 +69,8 @@ def slant_to_ground_flat(slant_m: np.ndarray, altitude_m: np.ndarray | float) ->
     s = np.asarray(slant_m, dtype=float)
     a = np.asarray(altitude_m, dtype=float)
     with np.errstate(invalid="ignore"):
-        g2 = s * s - a * a
-    return np.where(g2 >= 0, np.sqrt(np.maximum(g2, 0.0)), np.nan)
+        g = np.asarray(s * s - a * a)
+        return np.sqrt(g, out=g)  # NaN where s² − a² < 0
 
 
 def ground_to_slant_flat(ground_m: np.ndarray, altitude_m: np.ndarray | float) -> np.ndarray:

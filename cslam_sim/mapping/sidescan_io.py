@@ -97,44 +97,62 @@ def write_xtf(path: str | Path, wf: Waterfall, *, vehicle_depth_m: np.ndarray | 
     interval = 2.0 * range_m / sound_speed_mps
     with open(path, "wb") as f:
         f.write(fh.to_bytes())
-        f.writelines(_ping_packet(pyxtf, wf, p, float(depth[p]), range_m, sound_speed_mps,
-                                 interval) for p in range(n))
+        f.writelines(_ping_packets(pyxtf, wf.slice(a, a + XTF_CHUNK_PINGS), a,
+                                   depth[a:a + XTF_CHUNK_PINGS], range_m, sound_speed_mps,
+                                   interval).tobytes() for a in range(0, n, XTF_CHUNK_PINGS))
 
 
-def _ping_packet(pyxtf, wf: Waterfall, p: int, depth_m: float, range_m: float,  # type: ignore[no-untyped-def]
-                 sound_speed_mps: float, interval_s: float) -> bytes:
-    """One XTF sonar packet (both channels) of ping ``p``."""
-    ping = pyxtf.XTFPingHeader()
-    when = XTF_EPOCH + dt.timedelta(seconds=float(wf.t_s[p]))
-    ping.Year, ping.Month, ping.Day = when.year, when.month, when.day
-    ping.Hour, ping.Minute, ping.Second = when.hour, when.minute, when.second
-    ping.HSeconds = min(int(when.microsecond // 10_000), 99)
-    ping.JulianDay = when.timetuple().tm_yday
-    ping.PingNumber = p
-    ping.SoundVelocity = float(sound_speed_mps)
-    x, y, yaw = (float(v) for v in wf.poses[p])
-    ping.SensorXcoordinate, ping.SensorYcoordinate = x, y
-    ping.ShipXcoordinate, ping.ShipYcoordinate = x, y
-    ping.SensorHeading = float((90.0 - np.degrees(yaw)) % 360.0)
-    ping.SensorPrimaryAltitude = float(wf.altitude_m[p]) if np.isfinite(wf.altitude_m[p]) else 0.0
-    ping.SensorDepth = depth_m
-    ping.NumChansToFollow = 2
-    chans, data = [], []
-    for k, side in enumerate((wf.port, wf.starboard)):
+XTF_CHUNK_PINGS = 4096
+"""Pings whose XTF packets are made at once."""
+
+
+def _ping_packets(pyxtf, wf: Waterfall, first: int, depth_m: np.ndarray, range_m: float,  # type: ignore[no-untyped-def]
+                  sound_speed_mps: float, interval_s: float) -> np.ndarray:
+    """(N, packet bytes) the XTF sonar packets (both channels) of the waterfall's pings,
+    numbered from ``first``: one packet's fixed fields written by pyxtf, then each field
+    that changes from ping to ping written at its offset for all the pings at once."""
+    n, bins = len(wf), wf.bins
+    head = pyxtf.XTFPingHeader()
+    head.SoundVelocity = float(sound_speed_mps)
+    head.NumChansToFollow = 2
+    head_size, chan_size = ctypes.sizeof(pyxtf.XTFPingHeader), ctypes.sizeof(pyxtf.XTFPingChanHeader)
+    head.NumBytesThisRecord = head_size + 2 * (chan_size + bins)
+    parts = [bytes(head)]
+    for k in range(2):
         ch = pyxtf.XTFPingChanHeader()
         ch.ChannelNumber = k
         ch.SlantRange = range_m
         ch.TimeDuration = interval_s
         ch.SecondsPerPing = interval_s
-        ch.NumSamples = wf.bins
-        chans.append(ch)
-        data.append(np.ascontiguousarray(side[p], dtype=np.uint8))
-    ping.ping_chan_headers = chans
-    ping.data = data
-    size = (ctypes.sizeof(pyxtf.XTFPingHeader) + 2 * ctypes.sizeof(pyxtf.XTFPingChanHeader)
-            + 2 * wf.bins)
-    ping.NumBytesThisRecord = size
-    return ping.to_bytes()
+        ch.NumSamples = bins
+        parts += [bytes(ch), bytes(bins)]
+    out = np.tile(np.frombuffer(b"".join(parts), dtype=np.uint8), (n, 1))
+
+    def put(field: str, values: np.ndarray | list, dtype: str) -> None:
+        at = getattr(pyxtf.XTFPingHeader, field).offset
+        raw = np.ascontiguousarray(values, dtype=dtype).view(np.uint8).reshape(n, -1)
+        out[:, at:at + raw.shape[1]] = raw
+
+    when = [XTF_EPOCH + dt.timedelta(seconds=float(t)) for t in wf.t_s]
+    for field, dtype, value in (("Year", "<u2", lambda w: w.year), ("Month", "u1", lambda w: w.month),
+                                ("Day", "u1", lambda w: w.day), ("Hour", "u1", lambda w: w.hour),
+                                ("Minute", "u1", lambda w: w.minute), ("Second", "u1", lambda w: w.second),
+                                ("HSeconds", "u1", lambda w: min(w.microsecond // 10_000, 99)),
+                                ("JulianDay", "<u2", lambda w: w.timetuple().tm_yday)):
+        put(field, [value(w) for w in when], dtype)
+    put("PingNumber", np.arange(first, first + n), "<u4")
+    x, y, yaw = wf.poses[:, 0], wf.poses[:, 1], wf.poses[:, 2]
+    for field, v in (("SensorXcoordinate", x), ("SensorYcoordinate", y), ("ShipXcoordinate", x),
+                     ("ShipYcoordinate", y)):
+        put(field, v, "<f8")
+    put("SensorHeading", (90.0 - np.degrees(yaw)) % 360.0, "<f4")
+    alt = np.asarray(wf.altitude_m, dtype=float)
+    put("SensorPrimaryAltitude", np.where(np.isfinite(alt), alt, 0.0), "<f4")
+    put("SensorDepth", depth_m, "<f4")
+    for k, side in enumerate((wf.port, wf.starboard)):
+        at = head_size + chan_size + k * (chan_size + bins)
+        out[:, at:at + bins] = side
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -252,13 +270,15 @@ def build_mosaic(waterfalls: Sequence[Waterfall], resolution_m: float = 0.25,
     for pw, x, y in _mosaic_samples(waterfalls, slant_correction, depth_fn, vehicle_depths_m):
         if not pw.size:
             continue
-        j = np.minimum(((x - x0) / r).astype(np.intp), cols - 1)
-        i = np.minimum(((y - y0) / r).astype(np.intp), rows - 1)
+        j, j0, j1 = _cells(x, x0, r, cols)
+        i, i0, i1 = _cells(y, y0, r, rows)
         # sum the chunk over its own bounding box of cells, then add that box to the grid
         # (a chunk covers a few hundred cells a side; the whole grid may hold millions)
-        i0, j0 = int(i.min()), int(j.min())
-        h, w = int(i.max()) - i0 + 1, int(j.max()) - j0 + 1
-        flat = (i - i0) * w + (j - j0)
+        h, w = i1 - i0 + 1, j1 - j0 + 1
+        flat = i
+        flat *= w
+        flat += j
+        flat -= i0 * w + j0
         total[i0:i0 + h, j0:j0 + w] += np.bincount(flat, weights=pw, minlength=h * w).reshape(h, w)
         count[i0:i0 + h, j0:j0 + w] += np.bincount(flat, minlength=h * w).reshape(h, w)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -267,22 +287,42 @@ def build_mosaic(waterfalls: Sequence[Waterfall], resolution_m: float = 0.25,
                             resolution_m=r), count=count)
 
 
+def _cells(v: np.ndarray, v0: float, r: float, n: int) -> tuple[np.ndarray, int, int]:
+    """The cell index along one axis of coordinates ``v`` (grid origin ``v0``, cell ``r``,
+    ``n`` cells: the last holds anything beyond), and its least and greatest value."""
+    c = v - v0
+    c /= r
+    idx = c.astype(np.intp)
+    lo, hi = int(idx.min()), int(idx.max())
+    if hi > n - 1:
+        np.minimum(idx, n - 1, out=idx)
+        lo, hi = min(lo, n - 1), n - 1
+    return idx, lo, hi
+
+
 def _mosaic_samples(waterfalls: Sequence[Waterfall], slant_correction: Literal["flat", "bathymetry"],
                     depth_fn: DepthFn | None, vehicle_depths_m: Sequence[np.ndarray] | None):  # noqa: ANN202
     """``(power, x, y)`` of every seen bin, a chunk of pings of one side at a time."""
     for k, wf in enumerate(waterfalls):
         depth = vehicle_depths_m[k] if vehicle_depths_m is not None else None
+        power_of = _power_table(wf.db_min, wf.db_max)
         for a in range(0, len(wf), MOSAIC_CHUNK_PINGS):
             part = wf.slice(a, a + MOSAIC_CHUNK_PINGS)
             d = None if depth is None else np.asarray(depth)[a:a + MOSAIC_CHUNK_PINGS]
+            yaw = part.poses[:, 2:3]
             for side, sign in (("port", 1.0), ("starboard", -1.0)):
                 g = ground_ranges(part, slant_correction, depth_fn, d, side)
-                power = 10.0 ** (dequantise_db(part.side(side), part.db_min, part.db_max) / 10.0)
-                ok = np.isfinite(g) & np.isfinite(power)
-                yaw = part.poses[:, 2:3]
+                power = power_of.take(part.side(side))
+                ok = np.isfinite(g)
+                ok &= np.isfinite(power)
                 px = part.poses[:, 0:1] - np.sin(yaw) * sign * g
                 py = part.poses[:, 1:2] + np.cos(yaw) * sign * g
                 yield power[ok], px[ok], py[ok]
+
+
+def _power_table(db_min: float, db_max: float) -> np.ndarray:
+    """Linear power of every code's dB level (NaN for code 0, no data)."""
+    return 10.0 ** (dequantise_db(np.arange(256), db_min, db_max) / 10.0)
 
 
 def write_mosaic_geotiff(path: str | Path, mosaic: Mosaic, geo: dict | None = None) -> None:

@@ -187,12 +187,18 @@ def decimate_rows(image: np.ndarray, max_rows: int = 2000) -> np.ndarray:
     if group == 1:
         return image
     rows = int(np.ceil(n / group))
+    if np.issubdtype(image.dtype, np.integer):
+        # exact integer sums (equal to the float ones), then the same division and rounding
+        full = n // group
+        sums = image[:full * group].reshape(full, group, *image.shape[1:]).sum(axis=1, dtype=np.int64)
+        mean = sums / group
+        if rows > full:
+            mean = np.concatenate([mean, image[full * group:].sum(axis=0, dtype=np.int64)[None]
+                                   / (n - full * group)])
+        return np.rint(mean).astype(image.dtype)
     pad = rows * group - n
     data = np.asarray(image, dtype=float)
     if pad:
         data = np.concatenate([data, np.full((pad,) + data.shape[1:], np.nan)])
     with np.errstate(invalid="ignore"):
-        mean = np.nanmean(data.reshape(rows, group, *data.shape[1:]), axis=1)
-    if np.issubdtype(image.dtype, np.integer):
-        return np.rint(np.nan_to_num(mean)).astype(image.dtype)
-    return mean
+        return np.nanmean(data.reshape(rows, group, *data.shape[1:]), axis=1)
