@@ -250,15 +250,21 @@ def _detect_side(wf: Waterfall, side: str, cfg: DetectorConfig, vehicle: str,
     boxes = {k: (slice(top, top + h), slice(left, left + w))
              for k, (left, top, w, h) in zip(big.tolist(), stats[big, :4].tolist())}
     regions = {k: blobs[box] == k for k, box in boxes.items()}
+    # their pixels' flat indices, blob after blob (``starts``: where each blob's begin)
+    width = gray.shape[1]
+    pixels = [(np.nonzero(regions[k]), box) for k, box in boxes.items()]
+    flat = np.concatenate([(ys + box[0].start) * width + xs + box[1].start
+                           for (ys, xs), box in pixels] or [np.zeros(0, np.intp)])
+    starts = np.cumsum([0] + [ys.size for (ys, _), _ in pixels[:-1]]) if pixels else np.zeros(0, np.intp)
     # big-blob pixels counted over any rectangle in O(1): an integral image
     is_big = np.zeros(gray.shape, np.uint8)
-    for k, box in boxes.items():
-        is_big[box][regions[k]] = 1
+    is_big.ravel()[flat] = 1
     big_sum = cv2.integral(is_big)
     # the derivatives Canny takes (its own 3 x 3 Sobel, replicated border), once for all
     # thresholds
     dx = cv2.Sobel(blur, cv2.CV_16S, 1, 0, ksize=3, borderType=cv2.BORDER_REPLICATE)
     dy = cv2.Sobel(blur, cv2.CV_16S, 0, 1, ksize=3, borderType=cv2.BORDER_REPLICATE)
+    spacing = _spacing(wf)
     measured: dict[int, Landmark | None] = {}
     results: list[list[Landmark]] = []
     for low, high in canny:
@@ -276,13 +282,15 @@ def _detect_side(wf: Waterfall, side: str, cfg: DetectorConfig, vehicle: str,
             keep = [contours[k] for k in np.flatnonzero(inside > 0)]
             if keep:
                 cv2.drawContours(mask, keep, -1, 1, thickness=cv2.FILLED)
+        # the big blobs some filled contour meets
+        met = np.maximum.reduceat(mask.ravel()[flat], starts) > 0 if flat.size else []
         found: list[Landmark] = []
-        for k, box in boxes.items():
-            if not mask[box][regions[k]].any():  # no filled contour meets the blob
+        for (k, box), hit in zip(boxes.items(), met):
+            if not hit:
                 continue
             if k not in measured:
                 measured[k] = _measure(wf, side, regions[k], (box[0].start, box[1].start), blur,
-                                       dark, codes, cfg, vehicle, pass_id)
+                                       dark, codes, spacing, cfg, vehicle, pass_id)
             lm = measured[k]
             if lm is not None:
                 found.append(lm)
@@ -291,10 +299,11 @@ def _detect_side(wf: Waterfall, side: str, cfg: DetectorConfig, vehicle: str,
 
 
 def _measure(wf: Waterfall, side: str, region: np.ndarray, origin: tuple[int, int],
-             blur: np.ndarray, dark: np.ndarray, codes: np.ndarray, cfg: DetectorConfig,
-             vehicle: str, pass_id: int) -> Landmark | None:
+             blur: np.ndarray, dark: np.ndarray, codes: np.ndarray, spacing: float,
+             cfg: DetectorConfig, vehicle: str, pass_id: int) -> Landmark | None:
     """Shadow check and geometry of one highlight (``region`` in its bounding box):
-    ``blur`` is the blurred gray image, ``codes`` the side's waterfall codes."""
+    ``blur`` is the blurred gray image, ``codes`` the side's waterfall codes, ``spacing``
+    the median distance between pings (:func:`_spacing`)."""
     y0, x0 = origin
     bins = blur.shape[1]
     gap = max(1, round(cfg.shadow_gap_m / wf.bin_m))
@@ -342,7 +351,6 @@ def _measure(wf: Waterfall, side: str, region: np.ndarray, origin: tuple[int, in
     x_near = float(np.sqrt(max(s_n * s_n - (a - height) ** 2, 0.0)))
     across = max(x_far - x_near, 0.0)
     ground = 0.5 * (x_near + x_far)
-    spacing = _spacing(wf)
     s_c = float(np.hypot(ground, a))
     beam = np.deg2rad(cfg.horizontal_beam_deg) * s_c
     along = max(n_rows * spacing - beam, spacing)

@@ -369,9 +369,9 @@ class Sidescan:
         n = self.cfg.bins if n_bins is None else n_bins
         echo = bin_facets(s_mid, s_span, energy, self.bin_m, n, first_bin)
         echo *= 1.0 / self.bin_m
-        first = np.where(vis, s, np.inf).min(axis=1)
-        return _Rows(echo=echo, first=first, s_mid=s_mid, s_span=s_span, energy=energy,
-                     seen_s=np.where(vis, s, np.inf), below=below)
+        seen_s = np.where(vis, s, np.inf)
+        return _Rows(echo=echo, first=seen_s.min(axis=1), s_mid=s_mid, s_span=s_span,
+                     energy=energy, seen_s=seen_s, below=below)
 
     def _object_echo(self, obj: _ObjectRays, below: np.ndarray, sigma: np.ndarray | float,
                      central: _Rows) -> None:
