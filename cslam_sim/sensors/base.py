@@ -83,7 +83,8 @@ class Sensor(Protocol, Generic[M]):
     # Optional: ``measure_many(poses (P, 3), vehicle_depths_m (P,)) -> list[M]`` gives the P
     # measurements ``measure`` would give one after another (same values and random
     # draws); the engine then senses blocks of measurements at once (the MBES casts a
-    # block's rays together).
+    # block's rays together), of the sensor's ``measure_block`` measurements if it has
+    # that attribute (else the engine's ``MEASURE_BLOCK``).
 
 
 def sensor_products(cfg: Any) -> tuple[str, ...]:

@@ -59,7 +59,7 @@ from cslam_sim.world.terrain import Terrain
 RAY_SPAN_BEAMWIDTHS = 0.75
 """The along-track rays sample ±0.75 horizontal beamwidths (-13.5 dB two way at the
 edges), one at the centre of each of ``along_track_rays`` equal slices."""
-CHUNK_PINGS = 16
+CHUNK_PINGS = 32
 """Pings whose axis profiles are simulated together (a few hundred kB per array)."""
 BLOCK_PINGS = 512
 """Pings whose object rays are simulated together."""
@@ -202,6 +202,9 @@ class Sidescan:
 
     products = SidescanConfig.products
     """Its pings build landmark products (``mapping.products``)."""
+    measure_block = 128
+    """Pings the engine asks ``measure_many`` for at once (fewer calls: each has a fixed
+    cost, the objects near the pings' fans are found once per call)."""
 
     def __init__(self, cfg: SidescanConfig, terrain: Terrain, rng: np.random.Generator) -> None:
         self.cfg = cfg

@@ -50,6 +50,7 @@ from functools import cached_property
 
 import numpy as np
 
+from cslam_sim.core.arrays import small_index
 from cslam_sim.core.sonar_codes import (  # noqa: F401  (the measurement's encoding, re-exported)
     CODE_LEVELS,
     CODE_NO_DATA,
@@ -107,8 +108,9 @@ class EchoModel:
         u = _floats(sin_depression) * (0.5 * _LUT_SIZE)
         u += 0.5 * _LUT_SIZE
         with np.errstate(invalid="ignore"):
-            i = u.astype(np.intp)
-        u -= i
+            whole = np.trunc(u)
+            i = small_index(whole)
+        u -= whole  # the fraction (exact)
         if u.dtype != table.dtype:
             table, step = table.astype(u.dtype), step.astype(u.dtype)
         return table.take(i, mode="clip") + u * step.take(i, mode="clip")
@@ -217,19 +219,17 @@ def bin_facets(s_mid: np.ndarray, s_span: np.ndarray, energy: np.ndarray, bin_m:
         np.fmin(u, bins + first_bin + 2.0, out=u)
         i = np.floor(u)
     u -= i  # the box's share in the next slot (the same whatever ``first_bin`` is)
-    i = i.astype(np.intp)
-    i -= first_bin
-    nxt = i + 1
-    np.clip(i, 0, width - 1, out=i)
-    np.clip(nxt, 0, width - 1, out=nxt)
-    i += base
-    nxt += base
+    idx = np.empty((2, *u.shape), dtype=np.intp)  # each box's slot, then the next slot
+    idx[0] = small_index(i)
+    idx[0] -= first_bin
+    np.add(idx[0], 1, out=idx[1])
+    np.clip(idx, 0, width - 1, out=idx)
+    idx += base
     e = np.where(wide, 0.0, energy)
     left = e * (1.0 - u)
     e *= u
-    idx = np.concatenate([i.ravel(), nxt.ravel()])
     w = np.concatenate([left.ravel(), e.ravel()])
-    out = np.bincount(idx, weights=w, minlength=rows * width).reshape(rows, width)
+    out = np.bincount(idx.ravel(), weights=w, minlength=rows * width).reshape(rows, width)
     if wide.any():
         r, k = np.nonzero(wide)  # (in float64: the ramp pairs must cancel past their ends)
         half = 0.5 * s_span[r, k].astype(np.float64) / bin_m

@@ -271,7 +271,9 @@ class Mission:
         dt = 1.0 / slot.sensor.rate_hz
         states = track.states_at(measurement_times(track, slot.sensor.rate_hz))
         out: list[Measured] = []
-        for block in _blocks(states, MEASURE_BLOCK if hasattr(slot.sensor, "measure_many") else 1):
+        many = hasattr(slot.sensor, "measure_many")
+        size = getattr(slot.sensor, "measure_block", MEASURE_BLOCK) if many else 1
+        for block in _blocks(states, size):
             # the true track is known in advance, so a block of measurements is sensed at
             # once (same values as one by one)
             w0 = time.perf_counter()
@@ -366,7 +368,8 @@ class Mission:
 
 
 MEASURE_BLOCK = 32
-"""Measurements a sensor with ``measure_many`` senses at once (its rays cast together)."""
+"""Measurements a sensor with ``measure_many`` senses at once (its rays cast together),
+unless it names its own ``measure_block``."""
 
 
 def _blocks(items, size: int):  # noqa: ANN001, ANN202 - any iterable, a generator of lists

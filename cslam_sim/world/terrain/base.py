@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
+from cslam_sim.core.arrays import small_index
 from cslam_sim.core.grid import Grid
 from cslam_sim.core.plugins import plugin_error, validate_plugin
 from cslam_sim.core.registry import Registry
@@ -225,8 +226,8 @@ def _sample_bilinear(grid: Grid, x: np.ndarray, y: np.ndarray, zf: np.ndarray) -
     fj = x - (grid.x0 + 0.5 * r)
     fj *= 1.0 / r
     np.clip(fj, 0.0, cols - 1.0, out=fj)
-    i0 = np.minimum(fi.astype(np.intp), rows - 2)  # fi >= 0, so truncation is floor
-    j0 = np.minimum(fj.astype(np.intp), cols - 2)
+    i0 = np.minimum(small_index(fi), rows - 2)  # fi >= 0, so truncation is floor
+    j0 = np.minimum(small_index(fj), cols - 2)
     fi -= i0
     fj -= j0
     idx = i0
