@@ -13,7 +13,7 @@ import numpy as np
 
 from cslam_sim.core import se2
 from cslam_sim.mapping.landmark_association import AssociationConfig, associate, fuse
-from cslam_sim.mapping.landmarks import Landmark, detect_landmarks
+from cslam_sim.mapping.landmarks import Landmark, block_median_codes, detect_landmarks
 from cslam_sim.mapping.waterfall import PassConfig, segment_passes, waterfall_from_pings
 from cslam_sim.metrics.landmarks import match_to_truth, precision_recall
 from cslam_sim.sensors.sidescan import Sidescan, SidescanConfig
@@ -61,6 +61,22 @@ def test_one_known_object_gives_one_landmark_within_a_metre():
     assert abs(lm.height_m - 1.2) < 0.2 and lm.shadow_m > 3.0
     assert np.all(np.linalg.eigvalsh(lm.cov_xy) > 0)
     assert match_to_truth(lms, world.scene.objects) == [0]
+
+
+def test_block_medians_are_the_lower_median_of_the_codes_with_data():
+    rng = np.random.default_rng(3)
+    codes = rng.integers(0, 256, (300, 9)).astype(np.uint8)
+    codes[:, 2] = 0  # no data at all
+    codes[::3, 4] = 0  # a third without data
+    codes[:, 6] = 200  # one code throughout
+    for block in (1, 7, 128, 255, 256, 400):
+        median, seen = block_median_codes(codes, block)
+        for k, a in enumerate(range(0, len(codes), block)):
+            for j in range(codes.shape[1]):
+                data = np.sort(codes[a:a + block, j][codes[a:a + block, j] > 0])
+                assert seen[k, j] == (data.size > 0)
+                if data.size:
+                    assert median[k, j] == data[(data.size + 1) // 2 - 1], (block, k, j)
 
 
 def test_descriptor_does_not_change_with_viewing_range():

@@ -1,14 +1,24 @@
 """Side-scan files (cslam_sim.mapping.sidescan_io): the XTF written through pyxtf reads
-back with pyxtf (ping count, navigation, both channels' samples equal the waterfall), and
-the per-pass waterfall PNG keeps at most 2000 rows."""
+back with pyxtf (ping count, navigation, both channels' samples equal the waterfall) and
+holds, ping by ping, the packet pyxtf's own structures give; the per-pass waterfall PNG
+keeps at most 2000 rows, the mean of each group of rows rounded."""
 
 from __future__ import annotations
+
+import ctypes
+import datetime as dt
 
 import cv2
 import numpy as np
 import pytest
 
-from cslam_sim.mapping.sidescan_io import read_xtf, waterfall_image, write_waterfall_png, write_xtf
+from cslam_sim.mapping.sidescan_io import (
+    XTF_EPOCH,
+    read_xtf,
+    waterfall_image,
+    write_waterfall_png,
+    write_xtf,
+)
 from cslam_sim.mapping.waterfall import waterfall_from_pings
 from cslam_sim.sensors.sidescan import Sidescan, SidescanConfig
 from cslam_sim.world.terrain import build_terrain
@@ -56,6 +66,51 @@ def test_xtf_reads_back_with_pyxtf(tmp_path):
     assert w2.bin_m == pytest.approx(wf.bin_m) and back.range_m == pytest.approx(75.0)
 
 
+def _pyxtf_packet(wf, p, depth_m, range_m=75.0, sound_speed_mps=1500.0):
+    """Ping ``p``'s sonar packet made field by field with pyxtf's structures."""
+    ping = pyxtf.XTFPingHeader()
+    when = XTF_EPOCH + dt.timedelta(seconds=float(wf.t_s[p]))
+    ping.Year, ping.Month, ping.Day = when.year, when.month, when.day
+    ping.Hour, ping.Minute, ping.Second = when.hour, when.minute, when.second
+    ping.HSeconds = min(int(when.microsecond // 10_000), 99)
+    ping.JulianDay = when.timetuple().tm_yday
+    ping.PingNumber = p
+    ping.SoundVelocity = sound_speed_mps
+    x, y, yaw = (float(v) for v in wf.poses[p])
+    ping.SensorXcoordinate, ping.SensorYcoordinate = x, y
+    ping.ShipXcoordinate, ping.ShipYcoordinate = x, y
+    ping.SensorHeading = float((90.0 - np.degrees(yaw)) % 360.0)
+    alt = float(wf.altitude_m[p])
+    ping.SensorPrimaryAltitude = alt if np.isfinite(alt) else 0.0
+    ping.SensorDepth = float(depth_m)
+    ping.NumChansToFollow = 2
+    interval = 2.0 * range_m / sound_speed_mps
+    chans = []
+    for k in range(2):
+        ch = pyxtf.XTFPingChanHeader()
+        ch.ChannelNumber, ch.SlantRange, ch.NumSamples = k, range_m, wf.bins
+        ch.TimeDuration = ch.SecondsPerPing = interval
+        chans.append(ch)
+    ping.ping_chan_headers = chans
+    ping.data = [np.ascontiguousarray(wf.port[p]), np.ascontiguousarray(wf.starboard[p])]
+    ping.NumBytesThisRecord = (ctypes.sizeof(pyxtf.XTFPingHeader)
+                               + 2 * (ctypes.sizeof(pyxtf.XTFPingChanHeader) + wf.bins))
+    return ping.to_bytes()
+
+
+def test_xtf_packets_are_pyxtfs_own(tmp_path):
+    wf, depth = _waterfall(n=40, bins=64)
+    alt = wf.altitude_m.copy()
+    alt[5] = np.nan  # no bottom return: altitude 0 in the file
+    wf = type(wf)(**{**wf.__dict__, "altitude_m": alt, "t_s": wf.t_s + 86_399.5})  # over midnight
+    path = tmp_path / "auv1.xtf"
+    write_xtf(path, wf, vehicle_depth_m=depth, range_m=75.0)
+    raw = path.read_bytes()
+    head = ctypes.sizeof(pyxtf.XTFFileHeader)
+    packets = [_pyxtf_packet(wf, p, depth[p]) for p in range(len(wf))]
+    assert raw[head:] == b"".join(packets)
+
+
 def test_waterfall_png_is_decimated_to_at_most_2000_rows(tmp_path):
     wf, _ = _waterfall(n=150, bins=64)
     img = waterfall_image(wf, max_rows=2000)
@@ -70,3 +125,7 @@ def test_waterfall_png_is_decimated_to_at_most_2000_rows(tmp_path):
     read = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
     assert read.shape == out.shape and read.shape[0] <= 2000 and read.shape[1] == 128
     np.testing.assert_array_equal(read, out)
+    # each row the rounded mean of its group of rows (groups of 3 here)
+    full = np.concatenate([long.port[:, ::-1], long.starboard], axis=1).astype(float)
+    groups = [full[a:a + 3] for a in range(0, len(full), 3)]
+    np.testing.assert_array_equal(out, np.rint([g.mean(axis=0) for g in groups]).astype(np.uint8))
