@@ -59,7 +59,7 @@ from cslam_sim.world.terrain import Terrain
 RAY_SPAN_BEAMWIDTHS = 0.75
 """The along-track rays sample ±0.75 horizontal beamwidths (-13.5 dB two way at the
 edges), one at the centre of each of ``along_track_rays`` equal slices."""
-CHUNK_PINGS = 16
+CHUNK_PINGS = 32
 """Pings whose axis profiles are simulated together (a few hundred kB per array)."""
 BLOCK_PINGS = 512
 """Pings whose object rays are simulated together."""
@@ -202,6 +202,9 @@ class Sidescan:
 
     products = SidescanConfig.products
     """Its pings build landmark products (``mapping.products``)."""
+    measure_block = 128
+    """Pings the engine asks ``measure_many`` for at once (fewer calls: each has a fixed
+    cost, the objects near the pings' fans are found once per call)."""
 
     def __init__(self, cfg: SidescanConfig, terrain: Terrain, rng: np.random.Generator) -> None:
         self.cfg = cfg
@@ -369,9 +372,9 @@ class Sidescan:
         n = self.cfg.bins if n_bins is None else n_bins
         echo = bin_facets(s_mid, s_span, energy, self.bin_m, n, first_bin)
         echo *= 1.0 / self.bin_m
-        first = np.where(vis, s, np.inf).min(axis=1)
-        return _Rows(echo=echo, first=first, s_mid=s_mid, s_span=s_span, energy=energy,
-                     seen_s=np.where(vis, s, np.inf), below=below)
+        seen_s = np.where(vis, s, np.inf)
+        return _Rows(echo=echo, first=seen_s.min(axis=1), s_mid=s_mid, s_span=s_span,
+                     energy=energy, seen_s=seen_s, below=below)
 
     def _object_echo(self, obj: _ObjectRays, below: np.ndarray, sigma: np.ndarray | float,
                      central: _Rows) -> None:
