@@ -164,8 +164,9 @@ class CslamPipeline:
     # -- Pipeline interface --------------------------------------------------------------
     def finalize(self) -> None:
         for srv in self.servers.values():
-            if srv.graph.loop_closures():
-                srv.optimize()
+            last = srv.graph.last_result
+            if srv.graph.loop_closures() or (last is not None and last.method.endswith("-frozen")):
+                srv.optimize(final=True)  # a bounded schedule's final full GNC
         self.server.finish()
 
     def anchor_estimates(self) -> dict[tuple[str, int], np.ndarray]:

@@ -496,8 +496,10 @@ class Server:
         self.records.append(LoopClosureRecord(t_s, other.key, entry.key, att.score, att.accepted, z, lc_id,
                                               att.reason))
 
-    def optimize(self) -> None:
-        res = self.graph.optimize()
+    def optimize(self, final: bool = False) -> None:
+        """Solve the graph (``final``: the end of the mission's solve, which is a full GNC
+        under every ``server.backend.schedule``) and pass its estimates on."""
+        res = self.graph.optimize(final=final)
         self.optimizations += 1
         prior_vehicle = {char: veh for veh, char in self._prior_chars.items()}
         for (veh, node), pose in res.poses.items():
@@ -515,6 +517,12 @@ class Server:
         self._estimated_indices = {}
         for veh, idx in sorted(self._estimate):
             self._estimated_indices.setdefault(veh, []).append(idx)
+        if res.method.endswith("-frozen"):
+            # a bounded schedule's cheap solve: the store gets the estimates of the full
+            # solves only (one transaction of every anchor each; finish() writes the final ones)
+            self._log_estimates()
+            self._after_optimize()
+            return
         # the submap being received is stored after its loop closures: it gets its anchor then
         update = {(self.mission, key[0], self.entries[key].product, key[1]): (pose, self.entries[key].anchor_cov)
                   for key, pose in self._estimate.items() if self._is_stored(self.entries[key])}

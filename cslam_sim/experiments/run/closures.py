@@ -85,5 +85,7 @@ def loop_closure_metrics(rows: list[dict], server: Server | None, injected_false
         "decode_failures": server.decode_failures,
         "injected_false": injected_false,
         "optimizations": server.optimizations,
+        "full_solves": server.graph.full_solves,
+        "escalations": server.graph.escalations,
         **({"own_solution_ate_m": own_solution_ate_m} if own_solution_ate_m is not None else {}),
     }

@@ -51,6 +51,32 @@ class Isam2Config(BaseModel):
     )
 
 
+class BoundedScheduleConfig(BaseModel):
+    """``server.backend.bounded``: when the bounded schedule runs a full GNC solve."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    growth: float = Field(
+        default=0.2,
+        gt=0,
+        description="full GNC once the graph holds this fraction more factors than at the "
+        "last full solve (0.2: 20 % more); the full solves then cost about 1/growth + 1 "
+        "solves of the final graph in all",
+    )
+    max_closures: int | None = Field(
+        default=None,
+        ge=1,
+        description="also a full GNC once this many robust factors (loop closures, "
+        "robust landmark observations) were added since the last full solve; unset: "
+        "growth alone decides",
+    )
+    escalate: bool = Field(
+        default=True,
+        description="a cheap solve whose new robust factor ends outside its chi-square "
+        "gate (d² > gate) is replaced by a full GNC at once",
+    )
+
+
 class BackendConfig(BaseModel):
     """``server.backend`` section of a scenario: the pose-graph optimiser."""
 
@@ -99,11 +125,26 @@ class BackendConfig(BaseModel):
     isam2: Isam2Config = Field(
         default_factory=Isam2Config, description="iSAM2 options (kind: isam2)"
     )
+    schedule: Literal["every", "bounded"] = Field(
+        default="every",
+        description="kind gnc: which optimize() calls run a full GNC over the whole graph. "
+        "every: all of them; bounded: a full GNC when the graph has grown by "
+        "bounded.growth (or bounded.max_closures robust factors) since the last one, when "
+        "a new closure fails its gate, and at the end of the mission; in between one "
+        "Levenberg-Marquardt solve from the current estimate with the last GNC weights "
+        "frozen and new robust factors at weight 1 (docs/backend.md)",
+    )
+    bounded: BoundedScheduleConfig = Field(
+        default_factory=BoundedScheduleConfig,
+        description="options of schedule: bounded",
+    )
 
     @model_validator(mode="after")
     def _one_gate_spelling(self) -> BackendConfig:
         if self.inlier_probability is not None and "inlier_threshold" in self.model_fields_set:
             raise ValueError("set inlier_threshold or inlier_probability, not both")
+        if self.schedule == "bounded" and self.kind != "gnc":
+            raise ValueError(f"schedule: bounded needs kind: gnc (got kind: {self.kind})")
         return self
 
     # ------------------------------------------------------------------ gates

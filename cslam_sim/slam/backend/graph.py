@@ -119,6 +119,23 @@ class PoseGraph:
         self._between_at: dict[int, int] = {}
         """Factor index of a replaceable between -> its position in ``_betweens``."""
         self._isam: Isam2Solver | None = None
+        self.full_solves = 0
+        """GNC solves over the whole graph (every robust solve under ``schedule: every``)."""
+        self.frozen_solves = 0
+        """``schedule: bounded``: cheap solves with the GNC weights frozen."""
+        self.escalations = 0
+        """``schedule: bounded``: cheap solves replaced by a full GNC (a new robust factor
+        outside its gate)."""
+        self._full_size: int | None = None
+        """Graph factors at the last full GNC solve (None: none yet)."""
+        self._full_robust = 0
+        """Robust factors at the last full GNC solve."""
+        self._frozen: gtsam.NonlinearFactorGraph | None = None
+        """``schedule: bounded``: the graph with each robust factor judged at the last full
+        solve scaled by its weight (weight 0 dropped), factors after it as they are; built
+        at the first cheap solve after a full one, then extended."""
+        self._frozen_upto = 0
+        """Factors of the graph already in ``_frozen`` (a prefix)."""
 
     # ------------------------------------------------------------------ building
     def add_vehicle(
@@ -393,6 +410,10 @@ class PoseGraph:
         """The vehicle an anchor or scan-line belongs to (None for generic nodes)."""
         return self._nodes[self._key(label)].vehicle
 
+    def factor_count(self) -> int:
+        """Factors in the graph (priors, odometry, betweens, closures, observations)."""
+        return int(self._graph.size())
+
     def landmark_ids(self) -> list[int]:
         return [int(n.label) for n in self._nodes.values() if n.kind == "landmark"]  # type: ignore[arg-type]
 
@@ -476,9 +497,15 @@ class PoseGraph:
         return self.covariance(int(index))
 
     # ------------------------------------------------------------------ solving
-    def optimize(self) -> OptimizeResult:
+    def optimize(self, final: bool = False) -> OptimizeResult:
         """Optimise the graph: batch GNC over the robust factors (or plain LM when there
-        are none / ``kind: lm``), or one incremental iSAM2 step (``kind: isam2``)."""
+        are none / ``kind: lm``), or one incremental iSAM2 step (``kind: isam2``).
+
+        ``schedule: bounded`` (kind gnc): a full GNC only when :meth:`_full_due` says so
+        (always with ``final``); otherwise one LM solve from the warm start with the last
+        weights frozen (:meth:`_solve_frozen`), replaced by a full GNC when a robust factor
+        added since the last full solve ends outside its gate. ``schedule: every`` ignores
+        ``final``: every call is a full solve."""
         t0 = time.perf_counter()
         robust_idx = [lc.factor_index for lc in self._closures.values()]
         robust_idx += [o.factor_index for o in self._observations if o.robust]
@@ -497,16 +524,30 @@ class PoseGraph:
                 method = "lm"
             else:
                 dims = {idx: self._builders[idx][0] for idx in robust_idx}
-                solved, iters, weights = solve_gnc(
-                    self.cfg,
-                    self._graph,
-                    values,
-                    lm_params,
-                    self._known_inliers,
-                    dims,
-                    self._initial_weights(),
-                )
-                method = f"gnc-{self.cfg.loss}"
+                frozen = None
+                if self.cfg.schedule == "bounded" and not self._full_due(final, len(robust_idx)):
+                    frozen = self._solve_frozen(values, lm_params, robust_idx)
+                    if frozen is None:
+                        self.escalations += 1
+                if frozen is not None:
+                    solved, iters, weights = frozen
+                    method = f"gnc-{self.cfg.loss}-frozen"
+                    self.frozen_solves += 1
+                else:
+                    solved, iters, weights = solve_gnc(
+                        self.cfg,
+                        self._graph,
+                        values,
+                        lm_params,
+                        self._known_inliers,
+                        dims,
+                        self._initial_weights(),
+                    )
+                    method = f"gnc-{self.cfg.loss}"
+                    self.full_solves += 1
+                    self._full_size = int(self._graph.size())
+                    self._full_robust = len(robust_idx)
+                    self._frozen = None
         pose_rows = self._pose_estimates = self._read_poses(solved)
         rows = iter(pose_rows)
         self._estimate = {
@@ -537,6 +578,43 @@ class PoseGraph:
         return self._last
 
     # ------------------------------------------------------------------ internals
+    def _full_due(self, final: bool, robust: int) -> bool:
+        """``schedule: bounded``: whether this solve must be a full GNC — the final one,
+        the first with robust factors, the first after a factor was replaced, or once the
+        graph has grown by ``bounded.growth`` (or ``bounded.max_closures`` robust factors)
+        since the last full solve."""
+        if final or self._full_size is None:
+            return True
+        b = self.cfg.bounded
+        if self._graph.size() >= (1.0 + b.growth) * self._full_size:
+            return True
+        return b.max_closures is not None and robust - self._full_robust >= b.max_closures
+
+    def _solve_frozen(
+        self, values: gtsam.Values, lm_params: gtsam.LevenbergMarquardtParams, robust_idx: list[int]
+    ) -> tuple[gtsam.Values, int, np.ndarray] | None:
+        """One LM solve from ``values`` on the graph with every robust factor at its last
+        weight (new ones at 1): the warm-started step between full GNC solves. ``None``
+        (escalate to a full GNC) when ``bounded.escalate`` and a robust factor added since
+        the last full solve, still at weight ≥ 0.5, ends with d² above its gate."""
+        size = int(self._graph.size())
+        if self._frozen is None:
+            self._frozen = self._weighted_graph()
+        else:
+            for idx in range(self._frozen_upto, size):
+                self._frozen.add(self._graph.at(idx))
+        self._frozen_upto = size
+        solved, iters, _ = solve_lm(self._frozen, values, lm_params)
+        weights = self._initial_weights()
+        if self.cfg.bounded.escalate:
+            for idx in robust_idx:
+                if idx < self._full_size or weights[idx] < 0.5:  # type: ignore[operator]
+                    continue
+                d2 = 2.0 * float(self._graph.at(idx).error(solved))
+                if d2 > self.cfg.gate(self._builders[idx][0]):
+                    return None
+        return solved, iters, weights
+
     def _initial_weights(self) -> np.ndarray:
         """Weights for GNC's first (non-robust) solve: the previous call's weights, 1 for
         new robust factors. GNC recomputes every weight from its own schedule afterwards;
@@ -685,6 +763,8 @@ class PoseGraph:
             self._closures[old] = replace(lc, node_a=a, node_b=b, delta=value, cov=cov)
             self._weights.pop(old, None)  # not judged yet: GNC starts it at weight 1
         self._marginals = None
+        self._frozen = None
+        self._full_size = None  # a bounded schedule re-judges every factor next time
         if self._isam is not None:
             self._isam.replace(index)
         return old

@@ -95,7 +95,8 @@ class OptimizeResult:
     error: float
     """Final error ``0.5·Σ wₖ dₖ²`` of the weighted graph."""
     method: str
-    """What ran: ``gnc-tls``, ``gnc-gm``, ``lm`` or ``isam2``."""
+    """What ran: ``gnc-tls``, ``gnc-gm``, ``lm`` or ``isam2``; ``gnc-tls-frozen`` /
+    ``gnc-gm-frozen`` for a bounded schedule's cheap solve (LM, GNC weights frozen)."""
     wall_s: float = 0.0
     """Wall-clock time of the call."""
     rejected: list[int] = field(default_factory=list)
