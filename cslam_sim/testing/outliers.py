@@ -11,6 +11,8 @@ Test and benchmark support: used by the back-end's tests and its benchmarks.
   (random node pairs, random relative poses).
 - :func:`outlier_robustness` — ATE of the clean graph, of the corrupted graph under the
   configured back-end and under plain LM, plus the GNC weights of the false closures.
+- :func:`replay_incrementally` — build a spec step by step, optimising after each step
+  that added closures (the server's order), for the solve schedules.
 - :func:`synthetic_multi_vehicle` — a seeded multi-vehicle lawnmower survey graph with
   drifting odometry, a lost submap per vehicle and truth-consistent loop closures.
 """
@@ -87,6 +89,48 @@ def spec_from_pose_graph(pg: PoseGraph) -> GraphSpec:
         if lc.kind != "generic"
     ]
     return GraphSpec(vehicles, nodes, odometry, closures)
+
+
+def replay_incrementally(
+    spec: GraphSpec, cfg: BackendConfig, watch: list | None = None
+) -> tuple[PoseGraph, list[int], list[str]]:
+    """Build ``spec`` step by step (one node of every vehicle per step), optimising after
+    each step that added closures and once more with ``final``; returns the graph, the lc
+    ids in closure order and the method of every solve. ``watch``: a list that gets the
+    graph's poses after every solve. This is how the server sees a survey: nodes and
+    odometry in time order, each closure as soon as both of its nodes exist."""
+    pg = PoseGraph(cfg)
+    for v in spec.vehicles:
+        pg.add_vehicle(v.name, v.char, v.prior_pose, v.prior_cov)
+    odometry = {(name, j): (i, delta, cov) for name, i, j, delta, cov in spec.odometry}
+    per_vehicle = {
+        v.name: sorted(k for (n, k) in spec.nodes if n == v.name and k != 0) for v in spec.vehicles
+    }
+    pending = list(enumerate(spec.closures))
+    ids: dict[int, int] = {}
+    methods: list[str] = []
+    have: set[tuple[str, int]] = {(v.name, 0) for v in spec.vehicles}
+    for step in range(max(len(k) for k in per_vehicle.values())):
+        for name, indices in per_vehicle.items():
+            if step < len(indices):
+                j = indices[step]
+                i, delta, cov = odometry[(name, j)]
+                pg.add_node(name, j, spec.nodes[(name, j)])
+                pg.add_odometry(name, i, j, delta, cov)
+                have.add((name, j))
+        ready = [(k, c) for k, c in pending if c.node_a in have and c.node_b in have]
+        for k, c in ready:
+            ids[k] = pg.add_loop_closure(*c.node_a, *c.node_b, c.delta, c.cov)
+        pending = [(k, c) for k, c in pending if k not in ids]
+        if ready:
+            methods.append(pg.optimize().method)
+            if watch is not None:
+                watch.append(pg.poses())
+    methods.append(pg.optimize(final=True).method)
+    if watch is not None:
+        watch.append(pg.poses())
+    return pg, [ids[k] for k in range(len(spec.closures))], methods
+
 
 
 def replace_with_false_closures(

@@ -70,6 +70,14 @@ class BoundedScheduleConfig(BaseModel):
         "robust landmark observations) were added since the last full solve; unset: "
         "growth alone decides",
     )
+    step: Literal["lm", "isam2"] = Field(
+        default="lm",
+        description="the cheap solve between full ones, on the graph with the last GNC "
+        "weights frozen (new robust factors at weight 1): lm: one Levenberg-Marquardt solve "
+        "of the whole graph from the current estimate; isam2: one incremental iSAM2 update "
+        "with the new factors (isam2.relinearize_threshold, relinearize_skip, extra_updates "
+        "apply; no M-estimator), restarted at every full solve",
+    )
     escalate: bool = Field(
         default=True,
         description="a cheap solve whose new robust factor ends outside its chi-square "

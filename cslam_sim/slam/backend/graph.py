@@ -136,6 +136,8 @@ class PoseGraph:
         at the first cheap solve after a full one, then extended."""
         self._frozen_upto = 0
         """Factors of the graph already in ``_frozen`` (a prefix)."""
+        self._step_isam: Isam2Solver | None = None
+        """``bounded.step: isam2``: the iSAM2 holding ``_frozen`` since the last full solve."""
 
     # ------------------------------------------------------------------ building
     def add_vehicle(
@@ -516,17 +518,16 @@ class PoseGraph:
             solved, iters, weights = self._isam.update(self._graph, self._builders, values)
             method = "isam2"
         else:
-            values = self._warm_start()
             lm_params = gtsam.LevenbergMarquardtParams()
             lm_params.setMaxIterations(self.cfg.max_iterations)
             if self.cfg.kind == "lm" or not robust_idx:
-                solved, iters, weights = solve_lm(self._graph, values, lm_params)
+                solved, iters, weights = solve_lm(self._graph, self._warm_start(), lm_params)
                 method = "lm"
             else:
                 dims = {idx: self._builders[idx][0] for idx in robust_idx}
                 frozen = None
                 if self.cfg.schedule == "bounded" and not self._full_due(final, len(robust_idx)):
-                    frozen = self._solve_frozen(values, lm_params, robust_idx)
+                    frozen = self._solve_frozen(lm_params, robust_idx)
                     if frozen is None:
                         self.escalations += 1
                 if frozen is not None:
@@ -534,6 +535,7 @@ class PoseGraph:
                     method = f"gnc-{self.cfg.loss}-frozen"
                     self.frozen_solves += 1
                 else:
+                    values = self._warm_start()
                     solved, iters, weights = solve_gnc(
                         self.cfg,
                         self._graph,
@@ -548,6 +550,7 @@ class PoseGraph:
                     self._full_size = int(self._graph.size())
                     self._full_robust = len(robust_idx)
                     self._frozen = None
+                    self._step_isam = None
         pose_rows = self._pose_estimates = self._read_poses(solved)
         rows = iter(pose_rows)
         self._estimate = {
@@ -559,9 +562,13 @@ class PoseGraph:
             o.obs_id: weights[o.factor_index] for o in self._observations if o.robust
         }
         self._marginals = None
-        error = self._graph.error(solved) - sum(
-            (1.0 - float(weights[idx])) * self._graph.at(idx).error(solved) for idx in robust_idx
-        )
+        if method.endswith("-frozen"):
+            # the frozen graph holds each robust factor at its weight: the same sum, in one call
+            error = self._frozen.error(solved)  # type: ignore[union-attr]
+        else:
+            error = self._graph.error(solved) - sum(
+                (1.0 - float(weights[idx])) * self._graph.at(idx).error(solved) for idx in robust_idx
+            )
         labels = [n.label for n in self._pose_nodes]
         self._last = OptimizeResult(
             poses=dict(zip(labels, pose_rows.copy(), strict=True)),  # = self.poses(), each a copy
@@ -591,20 +598,36 @@ class PoseGraph:
         return b.max_closures is not None and robust - self._full_robust >= b.max_closures
 
     def _solve_frozen(
-        self, values: gtsam.Values, lm_params: gtsam.LevenbergMarquardtParams, robust_idx: list[int]
+        self, lm_params: gtsam.LevenbergMarquardtParams, robust_idx: list[int]
     ) -> tuple[gtsam.Values, int, np.ndarray] | None:
-        """One LM solve from ``values`` on the graph with every robust factor at its last
-        weight (new ones at 1): the warm-started step between full GNC solves. ``None``
-        (escalate to a full GNC) when ``bounded.escalate`` and a robust factor added since
-        the last full solve, still at weight ≥ 0.5, ends with d² above its gate."""
+        """The cheap step between full GNC solves, on the graph with every robust factor at
+        its last weight (new ones at 1): one LM solve from the warm start
+        (``bounded.step: lm``), or one iSAM2 update holding that graph since the last full
+        solve (``isam2``: only the new factors and nodes are fed; ``isam2.*`` tune it, with
+        no M-estimator). ``None`` (escalate to a full GNC) when ``bounded.escalate`` and a
+        robust factor added since the last full solve, still at weight ≥ 0.5, ends with d²
+        above its gate, or when iSAM2 fails."""
         size = int(self._graph.size())
         if self._frozen is None:
             self._frozen = self._weighted_graph()
+            self._step_isam = None
         else:
             for idx in range(self._frozen_upto, size):
                 self._frozen.add(self._graph.at(idx))
         self._frozen_upto = size
-        solved, iters, _ = solve_lm(self._frozen, values, lm_params)
+        if self.cfg.bounded.step == "isam2":
+            if self._step_isam is None:
+                isam2 = self.cfg.isam2.model_copy(update={"robust_loss": "none"})
+                self._step_isam = Isam2Solver(self.cfg.model_copy(update={"isam2": isam2}))
+            try:
+                values = self._warm_start(skip=self._step_isam.fed_keys)
+                solved, iters, _ = self._step_isam.update(self._frozen, {}, values)
+            except RuntimeError:  # e.g. an indeterminant system: let GNC solve it
+                self._step_isam = None
+                self._frozen = None
+                return None
+        else:
+            solved, iters, _ = solve_lm(self._frozen, self._warm_start(), lm_params)
         weights = self._initial_weights()
         if self.cfg.bounded.escalate:
             for idx in robust_idx:
@@ -764,6 +787,7 @@ class PoseGraph:
             self._weights.pop(old, None)  # not judged yet: GNC starts it at weight 1
         self._marginals = None
         self._frozen = None
+        self._step_isam = None
         self._full_size = None  # a bounded schedule re-judges every factor next time
         if self._isam is not None:
             self._isam.replace(index)

@@ -10,53 +10,14 @@ import pytest
 from pydantic import ValidationError
 
 from cslam_sim.core import se2
-from cslam_sim.slam.backend import BackendConfig, PoseGraph
+from cslam_sim.slam.backend import BackendConfig
 from cslam_sim.testing.outliers import (
     ClosureSpec,
     GraphSpec,
     position_rmse,
+    replay_incrementally,
     synthetic_multi_vehicle,
 )
-
-
-def replay(
-    spec: GraphSpec, cfg: BackendConfig, watch: list | None = None
-) -> tuple[PoseGraph, list[int], list[str]]:
-    """Build ``spec`` step by step (one node of every vehicle per step), optimising after
-    each step that added closures and once more with ``final``; returns the graph, the lc
-    ids in closure order and the method of every solve. ``watch``: a list that gets the
-    graph's poses after every solve."""
-    pg = PoseGraph(cfg)
-    for v in spec.vehicles:
-        pg.add_vehicle(v.name, v.char, v.prior_pose, v.prior_cov)
-    odometry = {(name, j): (i, delta, cov) for name, i, j, delta, cov in spec.odometry}
-    per_vehicle = {
-        v.name: sorted(k for (n, k) in spec.nodes if n == v.name and k != 0) for v in spec.vehicles
-    }
-    pending = list(enumerate(spec.closures))
-    ids: dict[int, int] = {}
-    methods: list[str] = []
-    have: set[tuple[str, int]] = {(v.name, 0) for v in spec.vehicles}
-    for step in range(max(len(k) for k in per_vehicle.values())):
-        for name, indices in per_vehicle.items():
-            if step < len(indices):
-                j = indices[step]
-                i, delta, cov = odometry[(name, j)]
-                pg.add_node(name, j, spec.nodes[(name, j)])
-                pg.add_odometry(name, i, j, delta, cov)
-                have.add((name, j))
-        ready = [(k, c) for k, c in pending if c.node_a in have and c.node_b in have]
-        for k, c in ready:
-            ids[k] = pg.add_loop_closure(*c.node_a, *c.node_b, c.delta, c.cov)
-        pending = [(k, c) for k, c in pending if k not in ids]
-        if ready:
-            methods.append(pg.optimize().method)
-            if watch is not None:
-                watch.append(pg.poses())
-    methods.append(pg.optimize(final=True).method)
-    if watch is not None:
-        watch.append(pg.poses())
-    return pg, [ids[k] for k in range(len(spec.closures))], methods
 
 
 @pytest.fixture(scope="module")
@@ -83,8 +44,8 @@ def test_default_schedule_is_every_and_bit_identical_to_plain_optimize(survey: t
     (the solve before the schedule existed), call by call."""
     spec, _ = survey
     assert BackendConfig().schedule == "every"
-    pg_a, ids_a, methods_a = replay(spec, BackendConfig())
-    pg_b, ids_b, methods_b = replay(spec, BackendConfig(schedule="every", bounded={"growth": 0.01}))
+    pg_a, ids_a, methods_a = replay_incrementally(spec, BackendConfig())
+    pg_b, ids_b, methods_b = replay_incrementally(spec, BackendConfig(schedule="every", bounded={"growth": 0.01}))
     assert methods_a == methods_b and set(methods_a) == {"gnc-tls"}
     assert pg_a.full_solves == len(methods_a) and pg_a.frozen_solves == 0
     pa, pb = pg_a.poses(), pg_b.poses()
@@ -101,7 +62,7 @@ def test_default_schedule_is_every_and_bit_identical_to_plain_optimize(survey: t
 def test_bounded_schedule_runs_logarithmically_many_full_solves(survey: tuple) -> None:
     spec, _ = survey
     cfg = BackendConfig(schedule="bounded", bounded={"growth": 0.2})
-    pg, _, methods = replay(spec, cfg)
+    pg, _, methods = replay_incrementally(spec, cfg)
     solves = len(methods)
     assert methods[-1] == "gnc-tls"  # the final solve is a full GNC
     assert pg.full_solves + pg.frozen_solves == solves
@@ -114,15 +75,17 @@ def test_bounded_schedule_runs_logarithmically_many_full_solves(survey: tuple) -
     # max_closures: at most one full solve per K closures (plus the final, the first and
     # the escalations)
     k = 10
-    pg_k, _, methods_k = replay(spec, BackendConfig(schedule="bounded", bounded={"growth": 100.0, "max_closures": k}))
+    pg_k, _, methods_k = replay_incrementally(spec, BackendConfig(schedule="bounded", bounded={"growth": 100.0, "max_closures": k}))
     assert pg_k.full_solves <= len(spec.closures) // k + 2 + pg_k.escalations
     assert pg_k.frozen_solves > 0
 
 
-def test_bounded_final_estimate_close_to_every_schedule(survey: tuple) -> None:
+@pytest.mark.parametrize("step", ["lm", "isam2"])
+def test_bounded_final_estimate_close_to_every_schedule(survey: tuple, step: str) -> None:
     spec, truth = survey
-    pg_e, ids_e, _ = replay(spec, BackendConfig())
-    pg_b, ids_b, _ = replay(spec, BackendConfig(schedule="bounded"))
+    pg_e, ids_e, _ = replay_incrementally(spec, BackendConfig())
+    pg_b, ids_b, methods = replay_incrementally(spec, BackendConfig(schedule="bounded", bounded={"step": step}))
+    assert "gnc-tls-frozen" in methods
     pe, pb = pg_e.poses(), pg_b.poses()
     gap = max(np.hypot(*(pe[k][:2] - pb[k][:2])) for k in pe)
     assert gap < 0.05, gap  # metres, on a 400 m survey with 1 m closure noise
@@ -131,19 +94,20 @@ def test_bounded_final_estimate_close_to_every_schedule(survey: tuple) -> None:
     assert abs(ate_b - ate_e) < 0.01 * ate_e + 1e-3, (ate_e, ate_b)
 
 
-def test_bounded_schedule_rejects_an_injected_outlier(survey: tuple) -> None:
+@pytest.mark.parametrize("step", ["lm", "isam2"])
+def test_bounded_schedule_rejects_an_injected_outlier(survey: tuple, step: str) -> None:
     spec, truth = survey
     bad, k = with_outlier(*survey)
     every_path: list[dict] = []
-    pg_e, ids_e, _ = replay(bad, BackendConfig(), every_path)
+    pg_e, ids_e, _ = replay_incrementally(bad, BackendConfig(), every_path)
     rejected_every = [n for n, i in enumerate(ids_e) if pg_e.lc_weight(i) < 0.5]
     assert k in rejected_every
     ate_every = position_rmse(pg_e.poses(), truth)
     c = bad.closures[k]
     for escalate in (True, False):
-        cfg = BackendConfig(schedule="bounded", bounded={"escalate": escalate})
+        cfg = BackendConfig(schedule="bounded", bounded={"escalate": escalate, "step": step})
         path: list[dict] = []
-        pg, ids, methods = replay(bad, cfg, path)
+        pg, ids, methods = replay_incrementally(bad, cfg, path)
         assert methods[-1] == "gnc-tls"
         assert pg.full_solves < len(methods) / 2
         # the same closure decisions as a full GNC after every closure, the outlier among them
@@ -165,7 +129,7 @@ def test_bounded_schedule_rejects_an_injected_outlier(survey: tuple) -> None:
     def off(poses: dict) -> float:
         return max(float(np.hypot(*(poses[n][:2] - truth[n][:2]))) for n in (c.node_a, c.node_b))
 
-    pg_lm, _, _ = replay(bad, BackendConfig(kind="lm"))
+    pg_lm, _, _ = replay_incrementally(bad, BackendConfig(kind="lm"))
     assert off(pg_lm.poses()) > off(pg.poses()) + 2.0
     assert abs(off(pg.poses()) - off(pg_e.poses())) < 0.05
 
