@@ -7,6 +7,12 @@
 # per client, each as long as the largest frame (max_frame_bytes below), guards from the
 # largest client-to-hub distance the plans allow.
 # CI-sized check: the first two hours, `cslam-sim run scenarios/fleet.yaml --set duration_s=7200`.
+# The server's back-end runs the bounded solve schedule (docs/backend.md, "Solve schedule"):
+# a full GNC when the graph has grown by 20 % and at the end, a warm-started LM with the GNC
+# weights frozen in between. Measured on the 2-hour version, seeds 1 and 2, against a full
+# GNC after every closure (results/backend/bounded_schedule.md): the same closures accepted,
+# 16 and 18 full solves instead of 133 and 150, back-end 4.9 -> 1.6 s and 5.8 -> 2.4 s,
+# ATE 14.33 -> 14.41 m and 9.66 -> 9.67 m, CBEE within 0.015 m.
 name: fleet
 seed: 1
 duration_s: 86400
@@ -81,3 +87,4 @@ comms:
   mac: {kind: tdma, slots: auto, max_range_m: auto}
 server:
   vehicle: hub
+  backend: {schedule: bounded}
