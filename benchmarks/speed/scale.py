@@ -83,7 +83,8 @@ def report(rows: list[dict], skipped: list[dict]) -> str:
     lines = ["# Cost against fleet size and mission length", "",
              ("`python benchmarks/speed/scale.py` (shipped `scenarios/fleet.yaml`: its hub and the first 3, 6 "
              "or 10 AUVs, east-west and north-south lines alternating; IDO at 6 m over the 200 bps channel, "
-             "TDMA sized to the fleet). One process per mission, one thread, missions one after another."), "",
+             "TDMA sized to the fleet, the bounded back-end schedule). One process per mission, one thread, "
+             "missions one after another."), "",
              ("| AUVs | hours | vehicle-hours | wall (s) | CPU (s) | peak RSS (GB) | wall / veh-h (s) | "
              "CPU / veh-h (s) | RSS / veh-h (GB) | real time (sim s / CPU s) | submaps delivered / offered | "
              "ATE (m) | DR ATE (m) | CBEE est / DR (m) |"),
