@@ -4,7 +4,7 @@ Runs ``scenarios/fleet.yaml`` (its hub and the first 3, 6 or 10 of its AUVs, eas
 north-south lines alternating, so every fleet has crossing lines) for 1, 4 or 24 hours,
 each mission a ``cslam-sim run --no-figures`` in its own process, one thread, one after
 another (the CPU time and peak RSS are the process's own, from ``os.wait4``). A mission
-whose peak RSS, projected from a shorter run of the same fleet, exceeds ``--max-rss-gb``
+whose peak RSS, projected from two shorter runs of the same fleet, exceeds ``--max-rss-gb``
 is not run and is listed as such.
 
     python benchmarks/speed/scale.py [--vehicles 3 6 10] [--hours 1 4 24] [--max-rss-gb 20]
@@ -70,13 +70,15 @@ def run_one(vehicles: int, hours: float, folder: Path) -> dict:
 
 
 def projected_rss_gb(rows: list[dict], vehicles: int, hours: float) -> float | None:
-    """Peak RSS of a mission projected from the longest recorded run of the same fleet
-    (linear in vehicle-hours above the import-only floor of 0.2 GB); None without one."""
-    same = [r for r in rows if r["vehicles"] == vehicles and r["hours"] < hours]
-    if not same:
+    """Peak RSS of a mission projected from the recorded runs of the same fleet: the line
+    through its two longest shorter runs (the growth per hour they measured); None with
+    fewer than two."""
+    same = sorted((r for r in rows if r["vehicles"] == vehicles and r["hours"] < hours), key=lambda r: r["hours"])
+    if len(same) < 2:
         return None
-    r = max(same, key=lambda r: r["hours"])
-    return 0.2 + (r["rss_gb"] - 0.2) * hours / r["hours"]
+    a, b = same[-2], same[-1]
+    per_hour = (b["rss_gb"] - a["rss_gb"]) / (b["hours"] - a["hours"])
+    return b["rss_gb"] + per_hour * (hours - b["hours"])
 
 
 def report(rows: list[dict], skipped: list[dict]) -> str:
@@ -98,8 +100,8 @@ def report(rows: list[dict], skipped: list[dict]) -> str:
             f"({r['delivered'] / max(r['offered'], 1):.2f}) | {r['ate_m']:.2f} | {r['dr_ate_m']:.2f} | "
             f"{r['consistency_cbee_m']:.2f} / {r['dr_consistency_cbee_m']:.2f} |")
     if skipped:
-        lines += ["", ("Not run (projected peak RSS above the budget, from the longest run of the same fleet, "
-                  "linear in vehicle-hours):"), ""]
+        lines += ["", ("Not run (projected peak RSS above the budget, on the line through the two longest "
+                  "shorter runs of the same fleet):"), ""]
         lines += [f"- {s['vehicles']} AUVs × {s['hours']:g} h: projected {s['projected_rss_gb']:.1f} GB "
                   f"> {s['budget_gb']:g} GB" for s in skipped]
     lines += ["", "Stage wall seconds per vehicle-hour (the run's own `timing.stages_s`):", "",

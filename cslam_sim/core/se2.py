@@ -7,11 +7,17 @@ world. All functions broadcast over leading axes.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
 def wrap_angle(a: np.ndarray | float) -> np.ndarray:
-    """Wrap angles to [-pi, pi)."""
+    """Wrap angles to [-pi, pi). One float is wrapped in float arithmetic (the same
+    operations and values as numpy's, without its per-call cost) and returned as
+    ``np.float64``, as an array's element would be."""
+    if type(a) is float or type(a) is np.float64:
+        return np.float64((float(a) + math.pi) % (2.0 * math.pi) - math.pi)
     return (np.asarray(a) + np.pi) % (2.0 * np.pi) - np.pi
 
 

@@ -17,7 +17,6 @@ the paper) are dropped.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -141,7 +140,7 @@ class PassSegmenter:
             self._z = float(yaw_rad)
             self._x, self._p = self._z, self._r
         else:
-            self._z += _wrap(float(yaw_rad) - self._z)
+            self._z += float(wrap_angle(float(yaw_rad) - self._z))
             self._p += self._q * max(float(t_s) - self._t, 0.0)  # predict: the heading may wander
             gain = self._p / (self._p + self._r)  # update with the measured heading
             self._x += gain * (self._z - self._x)
@@ -159,12 +158,6 @@ class PassSegmenter:
         self._n += 1
         self._total += h
         return new
-
-
-def _wrap(angle: float) -> float:
-    """:func:`~cslam_sim.core.se2.wrap_angle` of one float in float arithmetic (the same
-    operations, without numpy's per-call cost: the segmenter runs once per ping)."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def smoothed_heading(yaw_rad: np.ndarray, t_s: np.ndarray, cfg: PassConfig = PassConfig()

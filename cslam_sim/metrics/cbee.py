@@ -98,13 +98,16 @@ class _Layout:
     g_count: np.ndarray  # (G,)
     g_cell: np.ndarray  # (G,) flat cell of each group (groups sorted by cell)
     shape: tuple[int, int]
-    cell_m: float = 1.0
-    """The larger side of a cell, metres."""
     x0: float = 0.0
     y0: float = 0.0
     dx: float = 1.0
     dy: float = 1.0
     """The grid's south-west corner and cell sides (metres)."""
+
+    @property
+    def cell_m(self) -> float:
+        """The larger side of a cell, metres."""
+        return max(self.dx, self.dy)
 
     @cached_property
     def xyz(self) -> np.ndarray:
@@ -136,7 +139,7 @@ def consistency_cbee(
     if int(cells) < 1 or int(per_cell) < 1 or int(draws) < 1:
         raise ValueError("cells, per_cell and draws must be >= 1")
     pts, codes = _clean(points_xyz, submap_ids)
-    lay, x0, y0, dx, dy = _layout(pts, codes, int(cells), int(per_cell), rng)
+    lay = _layout(pts, codes, int(cells), int(per_cell), rng)
     picks = _pick(lay, int(draws), rng)
     needed = np.zeros(len(lay), dtype=bool)
     needed[picks] = True
@@ -153,8 +156,8 @@ def consistency_cbee(
         err = float(np.sqrt(np.mean(pos * pos)))
     else:
         err = 0.0 if defined.any() else float("nan")
-    return CbeeResult(error_m=err, cell_values_m=grid.reshape(ny, nx), x0=x0, y0=y0,
-                      cell_dx_m=dx, cell_dy_m=dy)
+    return CbeeResult(error_m=err, cell_values_m=grid.reshape(ny, nx), x0=lay.x0, y0=lay.y0,
+                      cell_dx_m=lay.dx, cell_dy_m=lay.dy)
 
 
 def _clean(points_xyz: np.ndarray, submap_ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -170,11 +173,11 @@ def _clean(points_xyz: np.ndarray, submap_ids: np.ndarray) -> tuple[np.ndarray, 
 
 def _layout(
     pts: np.ndarray, codes: np.ndarray, cells: int, per_cell: int, rng: np.random.Generator
-) -> tuple[_Layout, float, float, float, float]:
+) -> _Layout:
     """Grid the points, subsample each (cell, submap) group to ``per_cell`` and sort."""
     if len(pts) == 0:
         e = np.zeros(0, dtype=np.int64)
-        return _Layout(np.zeros((0, 3)), e, e, e, e, e, e, e, e, (cells, cells)), 0.0, 0.0, 1.0, 1.0
+        return _Layout(np.zeros((0, 3)), e, e, e, e, e, e, e, e, (cells, cells))
     x0, y0 = float(pts[:, 0].min()), float(pts[:, 1].min())
     ext_x = float(pts[:, 0].max()) - x0
     ext_y = float(pts[:, 1].max()) - y0
@@ -246,9 +249,9 @@ def _layout(
     lay = _Layout(
         points=pts, keep=keep, sub=sub_k, cell=cell_k,
         row=row_k, col=col_k, g_start=g_start, g_count=g_count, g_cell=cell_k[g_start],
-        shape=(cells, cells), cell_m=max(dx, dy), x0=x0, y0=y0, dx=dx, dy=dy,
+        shape=(cells, cells), x0=x0, y0=y0, dx=dx, dy=dy,
     )
-    return lay, x0, y0, dx, dy
+    return lay
 
 
 def nearest_other_submap(lay: _Layout, needed: np.ndarray | None = None,
@@ -268,7 +271,7 @@ def nearest_other_submap(lay: _Layout, needed: np.ndarray | None = None,
         backend = "compiled" if k >= COMPILED_MIN_POINTS and cbee_kernel.available() else "numpy"
     if backend == "compiled":
         flags = np.ones(k, dtype=bool) if needed is None else np.asarray(needed, dtype=bool)
-        return cbee_kernel.search(lay.points, lay.keep, lay.sub, lay.cell, lay.row, lay.col, flags, lay.g_start,
+        return cbee_kernel.search(lay.points, lay.keep, lay.sub, lay.row, lay.col, flags, lay.g_start,
                                   lay.g_count, lay.g_cell, lay.shape, lay.x0, lay.y0, lay.dx, lay.dy)
     if backend != "numpy":
         raise ValueError(f"backend must be 'compiled' or 'numpy', got {backend!r}")

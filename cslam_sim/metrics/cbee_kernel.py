@@ -34,12 +34,12 @@ _COL_OFF = np.array([0, -1, 0, 1, -1, 1, -1, 0, 1], dtype=np.int64)
 
 def available() -> bool:
     """True when numba is installed (the compiled search is used). numba itself is
-    imported at the first search: it costs a run ~0.1 GB of memory and 0.3 s that a run
-    without bathymetric scoring need not pay."""
+    imported at the first search: it costs a run ~0.15 GB of memory and ~0.5 s that a
+    run without bathymetric scoring need not pay."""
     return importlib.util.find_spec("numba") is not None
 
 
-def _search(pts, keep, sub, cell, row, col, needed, cell_start, g_start, g_count, g_sub,
+def _search(pts, keep, sub, row, col, needed, cell_start, g_start, g_count, g_sub,
             nrows, ncols, x0, y0, dx, dy, margin, out):
     """Fill ``out[i]`` for every needed kept point ``i`` (row ``keep[i]`` of ``pts``; ``inf``
     where no other submap has a point in its neighbourhood). ``cell_start[c]:cell_start[c + 1]``
@@ -77,10 +77,10 @@ def _search(pts, keep, sub, cell, row, col, needed, cell_start, g_start, g_count
                     continue
                 j0 = g_start[g]
                 for j in range(j0, j0 + g_count[g]):
-                    q = keep[j]
-                    ex = pts[q, 0] - px
-                    ey = pts[q, 1] - py
-                    ez = pts[q, 2] - pz
+                    o = keep[j]
+                    ex = pts[o, 0] - px
+                    ey = pts[o, 1] - py
+                    ez = pts[o, 2] - pz
                     d2 = ex * ex + ey * ey
                     d2 = d2 + ez * ez
                     best = min(best, d2)
@@ -90,8 +90,8 @@ def _search(pts, keep, sub, cell, row, col, needed, cell_start, g_start, g_count
 _compiled = None
 
 
-def search(pts: np.ndarray, keep: np.ndarray, sub: np.ndarray, cell: np.ndarray, row: np.ndarray,
-           col: np.ndarray, needed: np.ndarray, g_start: np.ndarray, g_count: np.ndarray,
+def search(pts: np.ndarray, keep: np.ndarray, sub: np.ndarray, row: np.ndarray, col: np.ndarray,
+           needed: np.ndarray, g_start: np.ndarray, g_count: np.ndarray,
            g_cell: np.ndarray, shape: tuple[int, int], x0: float, y0: float, dx: float,
            dy: float) -> np.ndarray:
     """``d`` of the kept points flagged in ``needed`` (``inf`` elsewhere); the arguments are
@@ -106,7 +106,7 @@ def search(pts: np.ndarray, keep: np.ndarray, sub: np.ndarray, cell: np.ndarray,
     cell_start = np.searchsorted(g_cell, np.arange(nrows * ncols + 1)).astype(np.int64)
     g_sub = sub[g_start]
     out = np.full(len(keep), np.inf)
-    _compiled(np.ascontiguousarray(pts, dtype=np.float64), keep, sub, cell, row, col, needed, cell_start,
+    _compiled(np.ascontiguousarray(pts, dtype=np.float64), keep, sub, row, col, needed, cell_start,
               g_start, g_count, g_sub, nrows, ncols, float(x0), float(y0), float(dx), float(dy),
               _MARGIN_M, out)
     return out

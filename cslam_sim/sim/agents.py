@@ -165,7 +165,7 @@ class CslamPipeline:
     def finalize(self) -> None:
         for srv in self.servers.values():
             last = srv.graph.last_result
-            if srv.graph.loop_closures() or (last is not None and last.method.endswith("-frozen")):
+            if srv.graph.loop_closures() or (last is not None and last.cheap):
                 srv.optimize(final=True)  # a bounded schedule's final full GNC
         self.server.finish()
 

@@ -517,7 +517,7 @@ class Server:
         self._estimated_indices = {}
         for veh, idx in sorted(self._estimate):
             self._estimated_indices.setdefault(veh, []).append(idx)
-        if res.method.endswith("-frozen"):
+        if res.cheap:
             # a bounded schedule's cheap solve: the store gets the estimates of the full
             # solves only (one transaction of every anchor each; finish() writes the final ones)
             self._log_estimates()

@@ -132,7 +132,6 @@ def replay_incrementally(
     return pg, [ids[k] for k in range(len(spec.closures))], methods
 
 
-
 def replace_with_false_closures(
     spec: GraphSpec, fraction: float, rng: np.random.Generator, max_offset_m: float | None = None
 ) -> GraphSpec:

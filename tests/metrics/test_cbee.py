@@ -26,7 +26,7 @@ def _brute_force(points: np.ndarray, ids: np.ndarray, rng: np.random.Generator,
     """Reference: the same subsample and draws (the module's own helpers consume the
     generator in the same order), then plain loops over cells and points."""
     pts, codes = cb._clean(points, ids)
-    lay, *_ = cb._layout(pts, codes, cells, per_cell, rng)
+    lay = cb._layout(pts, codes, cells, per_cell, rng)
     picks = cb._pick(lay, draws, rng)
     values = []
     for cell in np.unique(lay.g_cell):
@@ -111,7 +111,7 @@ def test_tree_fallback_is_exact_when_the_nearest_point_lies_outside_the_neighbou
                     [2.9, 0.5, 0.0]])    # submap 1, cell (0, 2): outside it, nearer in 3-D
     ids = np.array([0, 0, 0, 1, 1])
     pts_, codes = cb._clean(pts, ids)
-    lay, *_ = cb._layout(pts_, codes, 3, 20, np.random.default_rng(0))
+    lay = cb._layout(pts_, codes, 3, 20, np.random.default_rng(0))
     d = cb.nearest_other_submap(lay)
     i = int(np.flatnonzero((lay.xyz == [0.5, 0.5, 0.0]).all(axis=1))[0])
     assert d[i] == pytest.approx(np.hypot(1.0, 100.0))
@@ -174,7 +174,7 @@ def _overlapping_layout(seed: int, cells: int):
     rng = np.random.default_rng(seed)
     swaths = [_swath(rng, 8000, 40 * k, 40 * k + 90) + [0.0, 0.0, 0.25 * k] for k in range(5)]
     pts, codes = cb._clean(np.concatenate(swaths), np.repeat(np.arange(5), 8000))
-    return cb._layout(pts, codes, cells, 20, np.random.default_rng(seed))[0]
+    return cb._layout(pts, codes, cells, 20, np.random.default_rng(seed))
 
 
 @pytest.mark.parametrize("cells", [3, 25, 120])
@@ -199,7 +199,7 @@ def test_compiled_search_handles_the_fallback_case_and_empty_neighbourhoods() ->
     pts = np.array([[0.5, 0.5, 0.0], [0.0, 0.0, 0.0], [3.0, 3.0, 0.0],
                     [1.5, 0.5, 100.0], [2.9, 0.5, 0.0]])
     pts_, codes = cb._clean(pts, np.array([0, 0, 0, 1, 1]))
-    lay, *_ = cb._layout(pts_, codes, 3, 20, np.random.default_rng(0))
+    lay = cb._layout(pts_, codes, 3, 20, np.random.default_rng(0))
     fast = cb.nearest_other_submap(lay, backend="compiled")
     assert np.array_equal(fast, cb.nearest_other_submap(lay, backend="numpy"))
     i = int(np.flatnonzero((lay.xyz == [0.5, 0.5, 0.0]).all(axis=1))[0])

@@ -61,8 +61,9 @@ def rerender(sm: Submap, ping_poses: np.ndarray) -> np.ndarray:
     t = per_ping[sm.point_ping]
     # one cosine and sine per ping, gathered per point (the same values)
     c, s = np.cos(per_ping[:, 2])[sm.point_ping], np.sin(per_ping[:, 2])[sm.point_ping]
-    p = np.asarray(sm.points_anchor, dtype=float)  # world coordinates need float64
-    out = p.copy()
+    p = sm.points_anchor
+    out = np.empty(p.shape)  # float64: world coordinates need it
+    out[:, 2] = p[:, 2]
     out[:, 0] = t[:, 0] + c * p[:, 0] - s * p[:, 1]
     out[:, 1] = t[:, 1] + s * p[:, 0] + c * p[:, 1]
     return out
@@ -133,21 +134,17 @@ def score_pose_sets(
     ``name`` (submap ids ``ids``), and is called twice per set — first for its bounds, its
     consistency and ``each(name, points)`` (e.g. its consistency-based error), then, once
     the lattice spanning every set is known, for its DEM."""
-    bounds, cons = {}, {}
+    cons = {}
+    corners = []  # each set's xy minimum and maximum: the lattice spans them all
     for name in names:
         pts = place(name)
         if len(pts):
-            bounds[name] = (pts[:, 0].min(), pts[:, 0].max(), pts[:, 1].min(), pts[:, 1].max())
+            corners += [pts[:, :2].min(axis=0), pts[:, :2].max(axis=0)]
         cons[name] = consistency_bins(pts, ids, resolution_m)
         if each is not None:
             each(name, pts)
         del pts
-    if bounds:
-        lo_hi = np.array(list(bounds.values()))
-        corners = np.array([[lo_hi[:, 0].min(), lo_hi[:, 2].min()], [lo_hi[:, 1].max(), lo_hi[:, 3].max()]])
-    else:
-        corners = np.zeros((1, 2))
-    x0, y0, rows, cols = grid_bounds(corners, resolution_m)
+    x0, y0, rows, cols = grid_bounds(np.array(corners) if corners else np.zeros((1, 2)), resolution_m)
     like = Grid(z=np.zeros((rows, cols), dtype=np.float32), x0=x0, y0=y0, resolution_m=resolution_m)
     dems, merr, errs = {}, {}, {}
     for name in names:

@@ -511,6 +511,7 @@ class PoseGraph:
         t0 = time.perf_counter()
         robust_idx = [lc.factor_index for lc in self._closures.values()]
         robust_idx += [o.factor_index for o in self._observations if o.robust]
+        frozen = None
         if self.cfg.kind == "isam2":
             if self._isam is None:
                 self._isam = Isam2Solver(self.cfg)
@@ -525,7 +526,6 @@ class PoseGraph:
                 method = "lm"
             else:
                 dims = {idx: self._builders[idx][0] for idx in robust_idx}
-                frozen = None
                 if self.cfg.schedule == "bounded" and not self._full_due(final, len(robust_idx)):
                     frozen = self._solve_frozen(lm_params, robust_idx)
                     if frozen is None:
@@ -562,7 +562,7 @@ class PoseGraph:
             o.obs_id: weights[o.factor_index] for o in self._observations if o.robust
         }
         self._marginals = None
-        if method.endswith("-frozen"):
+        if frozen is not None:
             # the frozen graph holds each robust factor at its weight: the same sum, in one call
             error = self._frozen.error(solved)  # type: ignore[union-attr]
         else:

@@ -107,3 +107,8 @@ class OptimizeResult:
     """Weight per robust landmark-observation id."""
     rejected_observations: list[int] = field(default_factory=list)
     """Robust landmark-observation ids with weight < 0.5."""
+
+    @property
+    def cheap(self) -> bool:
+        """A bounded schedule's cheap solve (weights frozen), not a full one."""
+        return self.method.endswith("-frozen")

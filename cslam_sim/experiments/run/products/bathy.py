@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from cslam_sim.experiments.run.products.base import (
     PRODUCT_RUNS,
     ProductRun,
@@ -40,7 +42,7 @@ def score_bathy(si: ScoringInput) -> ProductScore:
     memo = si.score_cache.memo if si.score_cache is not None else None
     cbee = {}
 
-    def score_cbee(name: str, pts) -> None:  # noqa: ANN001 - one pose set's (N, 3) cloud
+    def score_cbee(name: str, pts: np.ndarray) -> None:  # one pose set's (N, 3) cloud
         cbee[POSE_SET_KEYS[name]] = cbee_of_stream((pts, ids), scenario.seed, f"metrics/cbee/{name}", memo=memo)
 
     # one pose set's cloud in memory at a time (placed again for the DEM)
