@@ -1,0 +1,135 @@
+"""Merged point clouds read submap by submap, and the bands of lattice rows that scoring
+works in, so a map is scored without the whole cloud in memory (docs/performance.md).
+
+A :class:`SubmapCloud` stands for the merged cloud of a run's submaps — the
+concatenation of every submap's finite points in submap order, each point's submap id
+that of its submap — without holding it: ``place(s)`` gives submap ``s``'s points when
+asked, and the cloud keeps only each submap's point count and xy bounds. A banded metric
+asks for the submaps whose bounds reach a band of rows (:meth:`SubmapCloud.reaching`),
+keeps the points in those rows and computes what the band's rows need; the points it
+sees come in the merged cloud's order, so sums over a cell add the same numbers in the
+same order as the whole-array computation does.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+
+import numpy as np
+
+from cslam_sim.core.arrays import finite_rows
+
+BAND_POINTS = 4_000_000
+"""Points a band of rows aims to hold (its working memory: ~100 bytes a point)."""
+
+
+@dataclass
+class SubmapCloud:
+    """A merged cloud given submap by submap (see the module docstring)."""
+
+    place: Callable[[int], np.ndarray]
+    """``place(s)``: submap ``s``'s finite points, (counts[s], 3) float64, in order."""
+    counts: np.ndarray
+    """(S,) int64: finite points of each submap."""
+    bounds: np.ndarray
+    """(S, 4): each submap's x min, x max, y min, y max (NaN for a submap without points)."""
+    ids: np.ndarray
+    """(S,) int64: each submap's id (the merged cloud's submap id of its points)."""
+
+    @classmethod
+    def from_places(cls, place: Callable[[int], np.ndarray], n_submaps: int,
+                    ids: np.ndarray | None = None) -> SubmapCloud:
+        """Place every submap once for its count and bounds (dropping non-finite points,
+        as the whole-array metrics do)."""
+        counts = np.zeros(n_submaps, dtype=np.int64)
+        bounds = np.full((n_submaps, 4), np.nan)
+        for s in range(n_submaps):
+            pts = place(s)
+            counts[s] = len(pts)
+            if len(pts):
+                bounds[s] = (pts[:, 0].min(), pts[:, 0].max(), pts[:, 1].min(), pts[:, 1].max())
+        ids = np.arange(n_submaps, dtype=np.int64) if ids is None else np.asarray(ids, dtype=np.int64)
+        return cls(place=place, counts=counts, bounds=bounds, ids=ids)
+
+    @classmethod
+    def from_arrays(cls, points_xyz: np.ndarray, submap_ids: np.ndarray) -> SubmapCloud:
+        """The cloud of arrays whose submap ids come in runs (each submap's points
+        together, as a run's merged clouds are): for tests and small clouds."""
+        pts = np.asarray(points_xyz, dtype=float)
+        ids = np.asarray(submap_ids)
+        if pts.ndim != 2 or pts.shape[1] != 3 or ids.shape != (len(pts),):
+            raise ValueError(f"points (N, 3) and ids (N,) expected, got {pts.shape} and {ids.shape}")
+        starts = np.flatnonzero(np.r_[True, ids[1:] != ids[:-1]]) if len(ids) else np.zeros(0, dtype=np.int64)
+        ends = np.r_[starts[1:], len(ids)].astype(np.int64)
+        run_ids = ids[starts].astype(np.int64)
+        if len(np.unique(run_ids)) != len(run_ids):
+            raise ValueError("submap ids must come in runs (each submap's points together)")
+        parts = [finite_rows(pts[a:b]) for a, b in zip(starts, ends)]
+        return cls.from_places(lambda s: parts[s], len(parts), run_ids)
+
+    def __len__(self) -> int:
+        return len(self.counts)
+
+    @property
+    def n_points(self) -> int:
+        return int(self.counts.sum())
+
+    @property
+    def offsets(self) -> np.ndarray:
+        """(S,) int64: where each submap's points start in the merged cloud."""
+        return np.cumsum(self.counts) - self.counts
+
+    def bbox(self) -> tuple[float, float, float, float]:
+        """x min, x max, y min, y max of every point (the minimum of the submaps' minima is
+        the cloud's minimum, exactly); NaNs for an empty cloud."""
+        b = self.bounds[self.counts > 0]
+        if len(b) == 0:
+            return (np.nan,) * 4
+        return float(b[:, 0].min()), float(b[:, 1].max()), float(b[:, 2].min()), float(b[:, 3].max())
+
+    def reaching(self, y_lo: float, y_hi: float) -> np.ndarray:
+        """Indices (ascending) of the submaps with a point whose y may lie in [y_lo, y_hi]."""
+        b = self.bounds
+        with np.errstate(invalid="ignore"):
+            hit = (self.counts > 0) & (b[:, 3] >= y_lo) & (b[:, 2] <= y_hi)
+        return np.flatnonzero(hit)
+
+    def gather(self, y_lo: float, y_hi: float,
+               select: Callable[[np.ndarray], np.ndarray]) -> Iterator[tuple[int, np.ndarray, np.ndarray]]:
+        """For each submap reaching [y_lo, y_hi], in order: ``(s, points, rows)`` with
+        ``rows`` the indices (within the submap) that ``select(points)`` flags and
+        ``points`` the submap's placed points (all of them)."""
+        for s in self.reaching(y_lo, y_hi):
+            pts = self.place(int(s))
+            keep = np.flatnonzero(select(pts))
+            if keep.size:
+                yield int(s), pts, keep
+
+
+def row_bands(cloud: SubmapCloud, y0: float, dy: float, rows: int,
+              band_points: int = BAND_POINTS) -> list[tuple[int, int]]:
+    """Split rows ``0..rows-1`` of a lattice (row ``i`` spans ``y0 + i·dy`` to
+    ``y0 + (i+1)·dy``) into consecutive bands ``(r0, r1)`` of about ``band_points``
+    points each, estimating each row's points by spreading each submap's count evenly
+    over the rows its bounds span (a band is the unit of memory, not of the results:
+    any split gives the same numbers)."""
+    if rows <= 0:
+        return []
+    per_row = np.zeros(rows + 1)
+    ok = cloud.counts > 0
+    if ok.any():
+        lo = np.clip(np.floor((cloud.bounds[ok, 2] - y0) / dy), 0, rows - 1).astype(np.int64)
+        hi = np.clip(np.floor((cloud.bounds[ok, 3] - y0) / dy), 0, rows - 1).astype(np.int64)
+        share = cloud.counts[ok] / (hi - lo + 1)
+        np.add.at(per_row, lo, share)  # a difference array: + at the first row, - after the last
+        np.add.at(per_row, hi + 1, -share)
+    per_row = np.cumsum(per_row[:rows])
+    bands, r0, acc = [], 0, 0.0
+    for i in range(rows):
+        acc += per_row[i]
+        if acc >= band_points and i + 1 < rows:
+            bands.append((r0, i + 1))
+            r0, acc = i + 1, 0.0
+    bands.append((r0, rows))
+    return bands
