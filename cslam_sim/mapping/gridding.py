@@ -31,10 +31,11 @@ IDW_CHUNK_POINTS = 1 << 18
 are the same for any chunk size)."""
 
 
-def _idw_offset(pts: np.ndarray, x0: float, y0: float, r: float, rows: int, cols: int, di: int,
+def _idw_offset(pts: np.ndarray, x0: float, y0: float, r: float, rows: tuple[int, int], cols: int, di: int,
                 dj: int, radius_cells: float, power: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(flat cell, w, w · depth)`` of the points' cell centre at offset ``(di, dj)`` from
-    the nearest one; weight 0 beyond ``radius_cells`` or off the grid."""
+    the nearest one, among the lattice rows ``rows = (i0, i1)`` (flat cells counted from
+    row ``i0``); weight 0 beyond ``radius_cells`` or off those rows."""
     fj = (pts[:, 0] - x0) / r - 0.5
     fi = (pts[:, 1] - y0) / r - 0.5
     ii = np.round(fi).astype(np.int64) + di
@@ -42,12 +43,13 @@ def _idw_offset(pts: np.ndarray, x0: float, y0: float, r: float, rows: int, cols
     di_f = fi - ii
     dj_f = fj - jj
     d = np.sqrt(di_f * di_f + dj_f * dj_f)
-    ok = (d <= radius_cells) & (ii >= 0) & (ii < rows) & (jj >= 0) & (jj < cols)
+    i0, i1 = rows
+    ok = (d <= radius_cells) & (ii >= i0) & (ii < i1) & (jj >= 0) & (jj < cols)
     # zero weights instead of masked copies
     t = d + 0.05
     wt = 1.0 / (t * t) if power == 2.0 else t ** -power
     wt[~ok] = 0.0
-    return np.clip(ii, 0, rows - 1) * cols + np.clip(jj, 0, cols - 1), wt, wt * pts[:, 2]
+    return (np.clip(ii, i0, i1 - 1) - i0) * cols + np.clip(jj, 0, cols - 1), wt, wt * pts[:, 2]
 
 
 def idw_grid(
@@ -73,8 +75,21 @@ def idw_grid(
         x0, y0, rows, cols = grid_bounds(pts[:, :2], r)
     else:
         rows, cols = shape
-    num = np.zeros(rows * cols)
-    den = np.zeros(rows * cols)
+    z = idw_rows(pts, x0, y0, r, (0, rows), cols, radius_cells=radius_cells, power=power)
+    return Grid(z=z, x0=float(x0), y0=float(y0), resolution_m=r)
+
+
+def idw_rows(pts: np.ndarray, x0: float, y0: float, r: float, rows: tuple[int, int], cols: int, *,
+             radius_cells: float = 1.0, power: float = 2.0) -> np.ndarray:
+    """(i1 - i0, cols) float64: the IDW depths of rows ``rows = (i0, i1)`` of the lattice
+    with south-west corner ``(x0, y0)`` and cell ``r`` (NaN where no point reaches), from
+    finite (N, 3) points ``pts``. Points that reach none of those rows add nothing, so the
+    rows of a band come out as the whole grid's rows do, bit for bit, from any superset of
+    the points reaching them given in the same order (``metrics.mapping.fuse_cloud``)."""
+    i0, i1 = rows
+    n_cells = (i1 - i0) * cols
+    num = np.zeros(n_cells)
+    den = np.zeros(n_cells)
     if len(pts):
         # a point can reach centre ci + di only if |di| <= radius + 0.5
         reach = int(np.floor(radius_cells + 0.5))
@@ -82,7 +97,7 @@ def idw_grid(
         # per offset: each chunk of points' cells and weights (bounded temporaries), added
         # point by point in point order (np.add.at: the sums a bincount over all points
         # gives), then the offset's sums added to the totals
-        part_num, part_den = np.empty(rows * cols), np.empty(rows * cols)
+        part_num, part_den = np.empty(n_cells), np.empty(n_cells)
         for di in range(-reach, reach + 1):
             for dj in range(-reach, reach + 1):
                 part_num.fill(0.0)
@@ -96,4 +111,4 @@ def idw_grid(
                 den += part_den
     with np.errstate(invalid="ignore", divide="ignore"):
         z = np.where(den > 0, num / np.where(den > 0, den, 1.0), np.nan)
-    return Grid(z=z.reshape(rows, cols), x0=float(x0), y0=float(y0), resolution_m=r)
+    return z.reshape(i1 - i0, cols)

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cslam_sim.core.grid import Grid
+from cslam_sim.metrics.tiles import SubmapCloud, row_bands
 
 _CHUNK_POINTS = 2_000_000
 """Points per streaming chunk: bounds the temporaries to ~100 MB whatever the cloud size."""
@@ -122,14 +123,89 @@ def consistency_bins(
         return _empty_result(r)
     xyz = [pts[:, k] for k in range(3)]  # column views: read chunk by chunk below
     occupied, bins, (rows, cols), (col0, row0) = _bin_points(xyz[0], xyz[1], r, chunk_points)
-    count, mixed, scatter = _bin_moments(xyz, codes, bins, len(occupied), chunk_points)
+    count, mixed, scatter = _bin_moments(xyz, codes, bins, len(occupied), _chunks(len(bins), chunk_points))
+    kept = _kept_bins(count, mixed, scatter, occupied, min_points)
+    return _assemble([kept], r, (rows, cols), (col0, row0))
+
+
+def consistency_bins_banded(
+    cloud: SubmapCloud,
+    resolution_m: float,
+    *,
+    min_points: int = 3,
+    chunk_points: int = _CHUNK_POINTS,
+    band_points: int | None = None,
+) -> ConsistencyResult:
+    """:func:`consistency_bins` of a merged cloud given submap by submap
+    (``metrics.tiles.SubmapCloud``), a band of bin rows at a time, holding one band's
+    points: bit for bit the whole-array result. Each band's bins get the same points in
+    the same order, and their sums are split where the whole-array pass splits its
+    chunks of ``chunk_points`` points (a chunk's partial sum of a bin, then the partial
+    sums in chunk order), so every bin's moments, its plane fit and the mean over the
+    kept bins (in lattice order) come out the same."""
+    r = float(resolution_m)
+    if not r > 0:
+        raise ValueError("resolution_m must be > 0")
+    if min_points < 3:
+        raise ValueError("min_points must be >= 3 (a plane needs three points)")
+    if cloud.n_points == 0:
+        return _empty_result(r)
+    x_min, x_max, y_min, y_max = cloud.bbox()
+    # the lattice of _bin_points: the extreme cells are those of the extreme coordinates
+    col0, row0 = int(np.floor(x_min / r)), int(np.floor(y_min / r))
+    cols = int(np.floor(x_max / r)) - col0 + 1
+    rows = int(np.floor(y_max / r)) - row0 + 1
+    offsets = cloud.offsets
+    kept = []
+    for i0, i1 in row_bands(cloud, row0 * r, r, rows, band_points):
+        y_lo, y_hi = (row0 + i0 - 1) * r, (row0 + i1 + 1) * r  # generous; rows are exact below
+
+        def in_band(p: np.ndarray, i0: int = i0, i1: int = i1) -> np.ndarray:
+            frow = np.floor(np.divide(p[:, 1], r)) - row0
+            return (frow >= i0) & (frow < i1)
+
+        parts, part_codes, part_index = [], [], []
+        for s, pts, keep in cloud.gather(y_lo, y_hi, in_band):
+            parts.append(pts[keep])
+            part_codes.append(np.full(len(keep), cloud.ids[s], dtype=np.int64))
+            part_index.append(offsets[s] + keep)  # the point's place in the merged cloud
+        if not parts:
+            continue
+        pts = np.concatenate(parts)
+        codes = np.concatenate(part_codes)
+        chunk_of = np.concatenate(part_index) // max(int(chunk_points), 1)
+        del parts, part_codes, part_index
+        xyz = [pts[:, k] for k in range(3)]
+        flat = _flat_bins(xyz[0], xyz[1], r, col0, row0, cols)
+        occupied, bins = np.unique(flat, return_inverse=True)
+        del flat
+        # the whole-array pass's chunks, as they fall in this band (points are in order)
+        cut = np.flatnonzero(np.r_[True, chunk_of[1:] != chunk_of[:-1], True])
+        slices = [slice(int(a), int(b)) for a, b in zip(cut[:-1], cut[1:])]
+        count, mixed, scatter = _bin_moments(xyz, codes, bins.ravel(), len(occupied), slices)
+        kept.append(_kept_bins(count, mixed, scatter, occupied, min_points))
+    return _assemble(kept, r, (rows, cols), (col0, row0))
+
+
+def _kept_bins(count: np.ndarray, mixed: np.ndarray, scatter: np.ndarray, occupied: np.ndarray,
+               min_points: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(residual std, points, lattice index)`` of the bins that qualify, in lattice order."""
     kept = np.flatnonzero((count >= min_points) & mixed)
     errors = _plane_residual_std(scatter[kept] / count[kept, None, None])
-    lattice_idx = occupied[kept]
+    return errors, count[kept].astype(np.int64), occupied[kept]
+
+
+def _assemble(parts: list[tuple[np.ndarray, np.ndarray, np.ndarray]], r: float, shape: tuple[int, int],
+              origin: tuple[int, int]) -> ConsistencyResult:
+    """The result from the kept bins of consecutive parts of the lattice (in order)."""
+    errors = np.concatenate([p[0] for p in parts]) if parts else np.zeros(0)
+    points = np.concatenate([p[1] for p in parts]) if parts else np.zeros(0, dtype=np.int64)
+    lattice_idx = np.concatenate([p[2] for p in parts]) if parts else np.zeros(0, dtype=np.int64)
+    (rows, cols), (col0, row0) = shape, origin
     return ConsistencyResult(
         error_m=float(errors.mean()) if errors.size else float("nan"),
         bin_errors_m=errors,
-        bin_points=count[kept].astype(np.int64),
+        bin_points=points,
         bin_rows=lattice_idx // cols,
         bin_cols=lattice_idx % cols,
         x0=col0 * r,
@@ -174,14 +250,7 @@ def _bin_points(
     rows = int(np.floor(y.max() / r)) - row0 + 1
     flat = np.empty(len(x), dtype=np.int64)
     for sl in _chunks(len(x), chunk):
-        fcol = np.floor(np.divide(x[sl], r))
-        frow = np.floor(np.divide(y[sl], r))
-        # integer-valued floats are exact below 2**53, so one cast gives the flat index
-        frow -= row0
-        frow *= cols
-        frow += fcol
-        frow -= col0
-        flat[sl] = frow
+        flat[sl] = _flat_bins(x[sl], y[sl], r, col0, row0, cols)
     n_lattice = rows * cols
     if n_lattice <= max(8 * len(flat), 1 << 22):
         occupied_mask = np.bincount(flat, minlength=n_lattice) > 0
@@ -193,8 +262,20 @@ def _bin_points(
     return occupied, inverse.ravel(), (rows, cols), (col0, row0)
 
 
+def _flat_bins(x: np.ndarray, y: np.ndarray, r: float, col0: int, row0: int, cols: int) -> np.ndarray:
+    """Flat lattice index ``(⌊y/r⌋ - row0)·cols + ⌊x/r⌋ - col0`` of each point (float64
+    arithmetic: integer-valued floats are exact below 2**53, so one cast gives it)."""
+    fcol = np.floor(np.divide(x, r))
+    frow = np.floor(np.divide(y, r))
+    frow -= row0
+    frow *= cols
+    frow += fcol
+    frow -= col0
+    return frow.astype(np.int64)
+
+
 def _bin_moments(
-    xyz: list[np.ndarray], codes: np.ndarray, bins: np.ndarray, n_bins: int, chunk: int
+    xyz: list[np.ndarray], codes: np.ndarray, bins: np.ndarray, n_bins: int, slices: list[slice]
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """One streaming pass: per-bin point count, the "holds ≥ 2 submaps" flag, and the
     (K, 3, 3) centred scatter matrices Σ (p - p̄)(p - p̄)ᵀ.
@@ -205,7 +286,7 @@ def _bin_moments(
     The same reference point's submap decides "≥ 2 submaps": a bin is mixed when any of
     its points has a different submap."""
     ref = np.empty(n_bins, dtype=np.int64)
-    for sl in _chunks(len(bins), chunk):  # one point index per occupied bin: the last of it
+    for sl in slices:  # one point index per occupied bin: the last of it
         ref[bins[sl]] = np.arange(sl.start, sl.stop)
     ref_xyz = [c[ref] for c in xyz]
     ref_code = codes[ref]
@@ -214,7 +295,7 @@ def _bin_moments(
     s1 = np.zeros((3, n_bins))
     pairs = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)]
     s2 = np.zeros((len(pairs), n_bins))
-    for sl in _chunks(len(bins), chunk):
+    for sl in slices:  # each slice's partial sums, added in order
         b = bins[sl]
         count += np.bincount(b, minlength=n_bins)
         mixed[b[codes[sl] != ref_code[b]]] = True

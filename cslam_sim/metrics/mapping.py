@@ -31,7 +31,8 @@ import numpy as np
 
 from cslam_sim.core.grid import Grid
 from cslam_sim.core.submap import Submap
-from cslam_sim.mapping.gridding import idw_grid
+from cslam_sim.mapping.gridding import idw_grid, idw_rows
+from cslam_sim.metrics.tiles import SubmapCloud, row_bands
 
 DepthFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
 """Vectorised true-depth query ``depth(x, y)`` (m, positive down), e.g. ``Terrain.depth``."""
@@ -88,6 +89,26 @@ def fuse_points(
     if not np.isfinite(pts).all(axis=1).any():
         raise ValueError("cannot fuse an empty point cloud without a reference grid (like=)")
     return idw_grid(pts, resolution_m, radius_cells=radius_cells)
+
+
+def fuse_cloud(cloud: SubmapCloud, like: Grid, *, radius_cells: float = 1.0,
+               band_points: int | None = None) -> Grid:
+    """``fuse_points`` of a merged cloud given submap by submap, on ``like``'s lattice, a
+    band of rows at a time: each band's rows from the submaps reaching them (the points
+    in their order), so the DEM is ``fuse_points(whole cloud, like=like)``'s bit for bit
+    while only one band's points are in memory."""
+    r, (rows, cols) = like.resolution_m, like.shape
+    reach = int(np.floor(radius_cells + 0.5))
+    z = np.empty((rows, cols), dtype=np.float64)
+    for i0, i1 in row_bands(cloud, like.y0, r, rows, band_points):
+        # generous: a point reaches rows round((y - y0)/r - 0.5) ± reach only
+        y_lo, y_hi = like.y0 + (i0 - reach - 1) * r, like.y0 + (i1 + reach + 1) * r
+        parts = [pts[keep] for _, pts, keep in
+                 cloud.gather(y_lo, y_hi, lambda p: (p[:, 1] >= y_lo) & (p[:, 1] <= y_hi))]
+        pts = np.concatenate(parts) if parts else np.zeros((0, 3))
+        del parts
+        z[i0:i1] = idw_rows(pts, like.x0, like.y0, r, (i0, i1), cols, radius_cells=radius_cells)
+    return Grid(z=z, x0=float(like.x0), y0=float(like.y0), resolution_m=r)
 
 
 def error_grid(dem: Grid, truth_depth_fn: DepthFn) -> Grid:

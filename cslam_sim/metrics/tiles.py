@@ -108,12 +108,13 @@ class SubmapCloud:
 
 
 def row_bands(cloud: SubmapCloud, y0: float, dy: float, rows: int,
-              band_points: int = BAND_POINTS) -> list[tuple[int, int]]:
+              band_points: int | None = None) -> list[tuple[int, int]]:
     """Split rows ``0..rows-1`` of a lattice (row ``i`` spans ``y0 + i·dy`` to
     ``y0 + (i+1)·dy``) into consecutive bands ``(r0, r1)`` of about ``band_points``
     points each, estimating each row's points by spreading each submap's count evenly
     over the rows its bounds span (a band is the unit of memory, not of the results:
-    any split gives the same numbers)."""
+    any split gives the same numbers; default ``BAND_POINTS``)."""
+    band_points = BAND_POINTS if band_points is None else int(band_points)
     if rows <= 0:
         return []
     per_row = np.zeros(rows + 1)

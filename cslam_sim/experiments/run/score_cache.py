@@ -22,6 +22,7 @@ import json
 import os
 import tempfile
 from collections.abc import Callable, Iterable
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -37,6 +38,22 @@ def _environment() -> dict:
     return environment()
 
 
+@dataclass(frozen=True)
+class StreamedArray:
+    """An array too large to hold, hashed by :meth:`ScoreCache.key` as the array itself
+    would be: its dtype and shape, then its bytes block by block (consecutive row blocks
+    of a C-ordered array), or, for 1-D integers given by their runs, the run starts and
+    values (so a key made from a merged cloud given submap by submap equals the key of
+    the merged arrays)."""
+
+    dtype: np.dtype
+    shape: tuple[int, ...]
+    blocks: Callable[[], Iterable[np.ndarray]] | None = None
+    """Called once: the array's consecutive row blocks, in order."""
+    runs: tuple[np.ndarray, np.ndarray] | None = None
+    """For 1-D integers: (start of each run, its value), as ``key`` encodes them."""
+
+
 class ScoreCache:
     """Float scores by content key, in the folder ``root`` (created on first write)."""
 
@@ -46,7 +63,7 @@ class ScoreCache:
         self.misses = 0
 
     @staticmethod
-    def key(name: str, arrays: Iterable[np.ndarray], params: dict) -> str:
+    def key(name: str, arrays: Iterable[np.ndarray | StreamedArray], params: dict) -> str:
         """Key of score ``name`` of ``arrays`` (hashed with their dtype and shape) under
         ``params`` (JSON-serialisable: the stream, parameters and code fingerprint)."""
         h = hashlib.sha1()  # the fastest of hashlib's here; no adversary picks the inputs
@@ -54,6 +71,17 @@ class ScoreCache:
         head = {"format": _FORMAT, "name": name, "params": params, "environment": _environment()}
         h.update(json.dumps(head, sort_keys=True).encode())
         for a in arrays:
+            if isinstance(a, StreamedArray):
+                h.update(f"|{np.dtype(a.dtype).str}{tuple(a.shape)}|".encode())
+                if a.runs is not None:
+                    if a.shape[0]:
+                        h.update(b"runs")
+                        h.update(memoryview(np.asarray(a.runs[0], dtype=np.int64)).cast("B"))
+                        h.update(memoryview(np.ascontiguousarray(a.runs[1], dtype=a.dtype)).cast("B"))
+                else:
+                    for block in a.blocks():
+                        h.update(memoryview(np.ascontiguousarray(block, dtype=a.dtype)).cast("B"))
+                continue
             a = np.ascontiguousarray(a)
             h.update(f"|{a.dtype.str}{a.shape}|".encode())
             if a.ndim == 1 and a.dtype.kind in "iu" and a.size:

@@ -30,8 +30,12 @@ from cslam_sim.core.submap import Submap
 from cslam_sim.core.truth import TruthTable
 from cslam_sim.mapping.gridding import grid_bounds
 from cslam_sim.mapping.store.dem import COVER_RADIUS_CELLS, placed_cells
-from cslam_sim.metrics.consistency import ConsistencyResult, consistency_bins
-from cslam_sim.metrics.mapping import error_grid, fuse_points, map_coverage, mean_abs_error
+from cslam_sim.core.arrays import finite_rows
+from cslam_sim.experiments.run.score_cache import StreamedArray
+from cslam_sim.metrics.cbee import cbee_memo_params, cbee_of_stream
+from cslam_sim.metrics.consistency import ConsistencyResult, consistency_bins, consistency_bins_banded
+from cslam_sim.metrics.mapping import error_grid, fuse_cloud, fuse_points, map_coverage, mean_abs_error
+from cslam_sim.metrics.tiles import SubmapCloud
 from cslam_sim.metrics.trajectory import ate_over_vehicles, position_pairs
 
 POSE_SETS = ("est", "dr", "true")
@@ -91,18 +95,38 @@ def place_pose_set(
     i = 0
     for sm in submaps:
         n = len(sm.points_anchor)
-        if name == "dr":
-            out[i:i + n] = sm.points_world()
-        elif name == "true":
-            out[i:i + n] = truth[sm.product_key].points_true_world
-        elif est_pings is not None and sm.vehicle in est_pings:
-            t_s, poses = est_pings[sm.vehicle]
-            k = np.clip(np.searchsorted(t_s, sm.ping_times_s - 1e-6), 0, len(t_s) - 1)
-            out[i:i + n] = rerender(sm, poses[k])
-        else:
-            out[i:i + n] = sm.points_world(est_anchor.get(sm.key, sm.anchor_dr))
+        out[i:i + n] = place_submap(sm, truth, name, est_anchor, est_pings)
         i += n
     return out
+
+
+def place_submap(
+    sm: Submap, truth: TruthTable, name: str, est_anchor: dict[tuple[str, int], np.ndarray],
+    est_pings: dict[str, tuple[np.ndarray, np.ndarray]] | None = None,
+) -> np.ndarray:
+    """One submap's (N, 3) world points in pose set ``name`` (:func:`place_pose_set`)."""
+    if name == "dr":
+        return sm.points_world()
+    if name == "true":
+        return np.asarray(truth[sm.product_key].points_true_world, dtype=float)
+    if est_pings is not None and sm.vehicle in est_pings:
+        t_s, poses = est_pings[sm.vehicle]
+        k = np.clip(np.searchsorted(t_s, sm.ping_times_s - 1e-6), 0, len(t_s) - 1)
+        return rerender(sm, poses[k])
+    return sm.points_world(est_anchor.get(sm.key, sm.anchor_dr))
+
+
+def pose_set_cloud(
+    submaps: list[Submap], truth: TruthTable, name: str, est_anchor: dict[tuple[str, int], np.ndarray],
+    est_pings: dict[str, tuple[np.ndarray, np.ndarray]] | None = None,
+) -> SubmapCloud:
+    """Pose set ``name``'s merged cloud as a :class:`SubmapCloud` (submap ids: the index in
+    ``submaps``, as :func:`submap_ids`): each submap is placed once here for its bounds and
+    again whenever a band of the scoring needs it, never all at once."""
+    if name not in POSE_SETS:
+        raise ValueError(f"pose set must be one of {POSE_SETS}, got {name!r}")
+    return SubmapCloud.from_places(
+        lambda s: finite_rows(place_submap(submaps[s], truth, name, est_anchor, est_pings)), len(submaps))
 
 
 def place_submaps(
@@ -120,40 +144,41 @@ def score_maps(
     clouds: dict[str, tuple[np.ndarray, np.ndarray]], resolution_m: float, truth_depth
 ) -> MapScores:
     """DEMs on one common lattice, consistency error, map error and coverage per pose set,
-    from clouds held at once (the same numbers as :func:`score_pose_sets`)."""
-    return score_pose_sets(lambda name: clouds[name][0], next(iter(clouds.values()))[1],
-                           resolution_m, truth_depth, names=tuple(clouds))
+    from clouds held at once (submap ids in runs; the same numbers as
+    :func:`score_clouds`, which it calls)."""
+    return score_clouds({name: SubmapCloud.from_arrays(*cloud) for name, cloud in clouds.items()},
+                        resolution_m, truth_depth)
 
 
-def score_pose_sets(
-    place: Callable[[str], np.ndarray], ids: np.ndarray, resolution_m: float, truth_depth,
-    names: tuple[str, ...] = POSE_SETS, each: Callable[[str, np.ndarray], None] | None = None,
+def score_clouds(
+    clouds: dict[str, SubmapCloud], resolution_m: float, truth_depth,
+    each: Callable[[str, SubmapCloud], None] | None = None,
 ) -> MapScores:
     """DEMs on one common lattice, consistency error, map error and coverage per pose set,
-    holding one pose set's cloud at a time: ``place(name)`` gives the (N, 3) cloud of
-    ``name`` (submap ids ``ids``), and is called twice per set — first for its bounds, its
-    consistency and ``each(name, points)`` (e.g. its consistency-based error), then, once
-    the lattice spanning every set is known, for its DEM."""
+    band by band from clouds given submap by submap (``metrics.tiles``): no pose set's
+    cloud is ever held whole, and the numbers are bit for bit those of the whole-array
+    metrics on the merged clouds. ``each(name, cloud)`` is called once per set (e.g. for
+    its consistency-based error) after its consistency; the DEMs follow once the lattice
+    spanning every set is known."""
     cons = {}
     corners = []  # each set's xy minimum and maximum: the lattice spans them all
-    for name in names:
-        pts = place(name)
-        if len(pts):
-            corners += [pts[:, :2].min(axis=0), pts[:, :2].max(axis=0)]
-        cons[name] = consistency_bins(pts, ids, resolution_m)
+    for name, cloud in clouds.items():
+        if cloud.n_points:
+            x_min, x_max, y_min, y_max = cloud.bbox()
+            corners += [(x_min, y_min), (x_max, y_max)]
+        cons[name] = consistency_bins_banded(cloud, resolution_m)
         if each is not None:
-            each(name, pts)
-        del pts
+            each(name, cloud)
     x0, y0, rows, cols = grid_bounds(np.array(corners) if corners else np.zeros((1, 2)), resolution_m)
     like = Grid(z=np.zeros((rows, cols), dtype=np.float32), x0=x0, y0=y0, resolution_m=resolution_m)
     dems, merr, errs = {}, {}, {}
-    for name in names:
-        # IDW within a disc of 0.49 cells of each centre: one pass over millions of
-        # points (the fleet's MBES data are dense, ~15 soundings per 5 m cell)
-        dems[name] = fuse_points(place(name), resolution_m, like=like, radius_cells=FUSED_RADIUS_CELLS)
+    for name, cloud in clouds.items():
+        # IDW within a disc of 0.49 cells of each centre (the fleet's MBES data are dense,
+        # ~15 soundings per 5 m cell), a band of rows at a time
+        dems[name] = fuse_cloud(cloud, like, radius_cells=FUSED_RADIUS_CELLS)
         errs[name] = error_grid(dems[name], truth_depth)
         merr[name] = mean_abs_error(errs[name])
-    cov = {name: map_coverage(dems[name], dems["true"]) for name in names}
+    cov = {name: map_coverage(dems[name], dems["true"]) for name in clouds}
     return MapScores(dems, cons, merr, cov, errs)
 
 
@@ -197,3 +222,21 @@ def trajectory_scores(trajs: dict) -> tuple[float, float]:
     """``(ate_m, dr_ate_m)``; vehicles without an estimate count with their DR."""
     est_pairs, dr_pairs = position_pairs(trajs)
     return ate_over_vehicles(est_pairs), ate_over_vehicles(dr_pairs)
+
+
+def cloud_cbee(cloud: SubmapCloud, seed: int, stream: str, memo=None) -> float:  # noqa: ANN001 - a Memo
+    """The consistency-based error of a merged cloud given submap by submap, drawing from
+    ``RngStreams(seed).get(stream)``, through ``memo`` when given: its key is that of the
+    merged arrays (``StreamedArray``), so a sweep's cache serves both forms."""
+    def compute() -> float:
+        pts = np.concatenate([cloud.place(s) for s in range(len(cloud))]) if len(cloud) else np.zeros((0, 3))
+        ids = np.repeat(cloud.ids.astype(np.int32), cloud.counts)
+        return cbee_of_stream((pts, ids), seed, stream)
+
+    if memo is None:
+        return compute()
+    nonempty = cloud.counts > 0
+    points = StreamedArray(np.dtype(np.float64), (cloud.n_points, 3),
+                           blocks=lambda: (cloud.place(s) for s in range(len(cloud))))
+    ids = StreamedArray(np.dtype(np.int32), (cloud.n_points,), runs=(cloud.offsets[nonempty], cloud.ids[nonempty]))
+    return memo("cbee", [points, ids], cbee_memo_params(seed, stream), compute)

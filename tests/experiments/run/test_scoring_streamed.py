@@ -1,4 +1,5 @@
-"""Scoring one pose set at a time, in chunks, gives the numbers of whole-array scoring."""
+"""Scoring one pose set at a time, band by band and in chunks, gives the numbers of
+whole-array scoring."""
 
 from __future__ import annotations
 
@@ -10,15 +11,19 @@ from cslam_sim.core.submap import Submap
 from cslam_sim.core.truth import ProductTruth, TruthTable
 from cslam_sim.experiments.run.scoring import (
     FUSED_RADIUS_CELLS,
+    cloud_cbee,
     place_pose_set,
-    score_pose_sets,
+    pose_set_cloud,
+    score_clouds,
     submap_ids,
 )
+from cslam_sim.experiments.run.score_cache import ScoreCache
 from cslam_sim.mapping import gridding
 from cslam_sim.mapping.gridding import grid_bounds
 from cslam_sim.metrics import cbee
-from cslam_sim.metrics.consistency import _bin_points, consistency_bins
-from cslam_sim.metrics.mapping import error_grid, fuse_points, map_coverage, mean_abs_error
+from cslam_sim.metrics.consistency import _bin_points, consistency_bins, consistency_bins_banded
+from cslam_sim.metrics.mapping import error_grid, fuse_cloud, fuse_points, map_coverage, mean_abs_error
+from cslam_sim.metrics.tiles import SubmapCloud
 
 
 def _depth(x, y):
@@ -46,30 +51,85 @@ def _clouds(seed: int = 3) -> tuple[dict[str, np.ndarray], np.ndarray]:
     return {k: clouds[k] for k in ("est", "dr", "true")}, ids
 
 
-def test_scoring_one_pose_set_at_a_time_equals_scoring_them_together() -> None:
+@pytest.mark.parametrize("band_points", [10**9, 2500])
+def test_scoring_band_by_band_equals_scoring_whole_clouds(band_points, monkeypatch) -> None:
     """DEMs on the lattice of all three clouds, plane-fit consistency, map error and
-    coverage: bit for bit those of the three clouds held at once; every cloud is placed
-    twice and handed to ``each`` once."""
+    coverage from clouds given submap by submap, in one band or in many: bit for bit those
+    of the whole-array metrics on the three clouds; ``each`` sees every set once."""
+    from cslam_sim.metrics import tiles
+
     clouds, ids = _clouds()
-    calls: list[str] = []
     seen: list[str] = []
-
-    def place(name: str) -> np.ndarray:
-        calls.append(name)
-        return clouds[name].copy()
-
-    got = score_pose_sets(place, ids, 2.0, _depth, each=lambda name, pts: seen.append(name))
-    assert sorted(calls) == sorted(2 * list(clouds)) and seen == list(clouds)
+    monkeypatch.setattr(tiles, "BAND_POINTS", band_points)  # the bands the scoring plans
+    got = score_clouds({k: SubmapCloud.from_arrays(c, ids) for k, c in clouds.items()}, 2.0, _depth,
+                       each=lambda name, cloud: seen.append(name))
+    assert seen == list(clouds)
     x0, y0, rows, cols = grid_bounds(np.concatenate([c[:, :2] for c in clouds.values()]), 2.0)
     like = Grid(z=np.zeros((rows, cols), dtype=np.float32), x0=x0, y0=y0, resolution_m=2.0)
     dems = {k: fuse_points(c, 2.0, like=like, radius_cells=FUSED_RADIUS_CELLS) for k, c in clouds.items()}
     for name, pts in clouds.items():
         assert np.array_equal(got.dems[name].z, dems[name].z, equal_nan=True)
         assert (got.dems[name].x0, got.dems[name].y0) == (x0, y0)
-        assert got.consistency[name].error_m == consistency_bins(pts, ids, 2.0).error_m
+        whole = consistency_bins(pts, ids, 2.0)
+        assert got.consistency[name].error_m == whole.error_m
+        assert np.array_equal(got.consistency[name].bin_errors_m, whole.bin_errors_m)
         assert got.map_error_m[name] == mean_abs_error(error_grid(dems[name], _depth))
         assert got.coverage[name] == map_coverage(dems[name], dems["true"])
     assert got.consistency["dr"].error_m > got.consistency["true"].error_m  # the shifts show
+
+
+def _strips(n_sub: int = 12, seed: int = 4) -> tuple[np.ndarray, np.ndarray]:
+    """Overlapping strips in a 2-D arrangement: bands cut across many submaps."""
+    rng = np.random.default_rng(seed)
+    parts, ids = [], []
+    for k in range(n_sub):
+        c = rng.uniform(0, 150, 2)
+        n = int(rng.integers(0, 4000))  # some submaps are empty
+        xy = c + rng.normal(0, 25, (n, 2))
+        parts.append(np.column_stack([xy, _depth(xy[:, 0], xy[:, 1]) + rng.normal(0, 0.1, n) + 0.3 * (k % 3)]))
+        ids.append(np.full(n, 2 * k + 5))
+    return np.concatenate(parts), np.concatenate(ids)
+
+
+@pytest.mark.parametrize("chunk", [1 << 21, 1700])
+@pytest.mark.parametrize("band_points", [10**9, 3000, 200])
+def test_banded_plane_fit_consistency_is_the_whole_arrays(chunk, band_points) -> None:
+    """Every kept bin's residual std, points, row and column, and the mean, bit for bit,
+    also when the whole-array pass splits its sums into chunks that cut submaps."""
+    pts, ids = _strips()
+    whole = consistency_bins(pts, ids, 3.0, chunk_points=chunk)
+    got = consistency_bins_banded(SubmapCloud.from_arrays(pts, ids), 3.0, chunk_points=chunk,
+                                  band_points=band_points)
+    assert got.n_bins == whole.n_bins > 50 and got.error_m == whole.error_m
+    for field in ("bin_errors_m", "bin_points", "bin_rows", "bin_cols"):
+        assert np.array_equal(getattr(got, field), getattr(whole, field)), field
+    assert (got.x0, got.y0, got.shape) == (whole.x0, whole.y0, whole.shape)
+
+
+@pytest.mark.parametrize("radius", [FUSED_RADIUS_CELLS, 1.3])
+def test_banded_fusion_is_the_whole_clouds(radius) -> None:
+    pts, ids = _strips()
+    x0, y0, rows, cols = grid_bounds(pts[:, :2], 2.0)
+    like = Grid(z=np.zeros((rows, cols), dtype=np.float32), x0=x0, y0=y0, resolution_m=2.0)
+    whole = fuse_points(pts, 2.0, like=like, radius_cells=radius)
+    for band_points in (10**9, 2000):
+        got = fuse_cloud(SubmapCloud.from_arrays(pts, ids), like, radius_cells=radius, band_points=band_points)
+        assert np.array_equal(got.z, whole.z, equal_nan=True) and np.isfinite(got.z).sum() > 1000
+
+
+def test_a_streamed_clouds_cache_key_is_the_merged_arrays(tmp_path) -> None:
+    """The score cache keys a cloud given submap by submap as the merged arrays it stands
+    for, so a cached consistency-based error serves both forms."""
+    pts, ids = _strips()
+    cloud = SubmapCloud.from_arrays(pts, ids)
+    merged = np.repeat(cloud.ids.astype(np.int32), cloud.counts)  # the ids as a run scores them
+    cache = ScoreCache(tmp_path)
+    first = cloud_cbee(cloud, 3, "metrics/cbee/est", memo=cache.memo)
+    assert cache.misses == 1
+    again = cache.memo("cbee", [pts, merged], cbee.cbee_memo_params(3, "metrics/cbee/est"), lambda: -1.0)
+    assert again == first and cache.hits == 1
+    ref = cbee.consistency_cbee(pts, merged, cbee.RngStreams(3).get("metrics/cbee/est")).error_m
+    assert first == ref
 
 
 @pytest.mark.parametrize("radius", [FUSED_RADIUS_CELLS, 1.0])
@@ -96,9 +156,8 @@ def test_plane_fit_binning_is_the_same_for_any_chunk_size() -> None:
     assert all(np.array_equal(u, v) for u, v in zip(a[:2], b[:2])) and a[2:] == b[2:]
 
 
-def test_place_pose_set_writes_each_submap_where_concatenation_would() -> None:
-    """DR (the submap's own anchor), true (the truth table's points, float32 widened) and
-    estimate (moved rigidly by est ⊖ DR without per-ping poses) clouds, and the ids."""
+def _submaps() -> tuple[list[Submap], TruthTable, dict]:
+    """Three submaps of one vehicle, their truth and an estimate of the second's anchor."""
     rng = np.random.default_rng(1)
     truth = TruthTable()
     subs = []
@@ -111,7 +170,13 @@ def test_place_pose_set_writes_each_submap_where_concatenation_would() -> None:
         truth.record(sm.product_key, ProductTruth(anchor_true=sm.anchor_dr,
                                                   points_true_world=(pts + 1.0).astype(np.float32)))
         subs.append(sm)
-    est_anchor = {("auv1", 1): np.array([12.0, 4.0, 0.2])}
+    return subs, truth, {("auv1", 1): np.array([12.0, 4.0, 0.2])}
+
+
+def test_place_pose_set_writes_each_submap_where_concatenation_would() -> None:
+    """DR (the submap's own anchor), true (the truth table's points, float32 widened) and
+    estimate (moved rigidly by est ⊖ DR without per-ping poses) clouds, and the ids."""
+    subs, truth, est_anchor = _submaps()
     assert np.array_equal(place_pose_set(subs, truth, "dr", est_anchor),
                           np.concatenate([sm.points_world() for sm in subs]))
     assert np.array_equal(place_pose_set(subs, truth, "true", est_anchor),
@@ -121,3 +186,13 @@ def test_place_pose_set_writes_each_submap_where_concatenation_would() -> None:
     assert submap_ids(subs).tolist() == [0] * 50 + [1] * 80 + [2] * 30
     with pytest.raises(ValueError, match="pose set"):
         place_pose_set(subs, truth, "other", est_anchor)
+
+
+def test_pose_set_clouds_place_what_place_pose_set_places() -> None:
+    subs, truth, est_anchor = _submaps()
+    for name in ("dr", "true", "est"):
+        cloud = pose_set_cloud(subs, truth, name, est_anchor)
+        merged = np.concatenate([cloud.place(s) for s in range(len(cloud))])
+        assert np.array_equal(merged, place_pose_set(subs, truth, name, est_anchor))
+        assert list(cloud.counts) == [50, 80, 30] and list(cloud.ids) == [0, 1, 2]
+        assert cloud.bbox() == (merged[:, 0].min(), merged[:, 0].max(), merged[:, 1].min(), merged[:, 1].max())

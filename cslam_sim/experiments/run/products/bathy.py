@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 
 from cslam_sim.experiments.run.products.base import (
     PRODUCT_RUNS,
@@ -21,11 +20,12 @@ from cslam_sim.experiments.run.products.base import (
 )
 from cslam_sim.experiments.run.result import RunResult
 from cslam_sim.experiments.run.scoring import (
-    place_pose_set,
-    score_pose_sets,
+    POSE_SETS,
+    cloud_cbee,
+    pose_set_cloud,
+    score_clouds,
     score_server_map,
     server_map_cloud,
-    submap_ids,
 )
 from cslam_sim.io.raster import write_geotiff
 from cslam_sim.metrics.cbee import POSE_SET_KEYS, cbee_of_stream
@@ -38,16 +38,15 @@ def score_bathy(si: ScoringInput) -> ProductScore:
     server = pipeline.servers.get(scenario.server_vehicle)
     est_anchor = pipeline.anchor_estimates()
     est_pings = {n: (tr.t_s, tr.est) for n, tr in si.trajectories.items() if tr.est is not None}
-    ids = submap_ids(submaps)
     memo = si.score_cache.memo if si.score_cache is not None else None
     cbee = {}
 
-    def score_cbee(name: str, pts: np.ndarray) -> None:  # one pose set's (N, 3) cloud
-        cbee[POSE_SET_KEYS[name]] = cbee_of_stream((pts, ids), scenario.seed, f"metrics/cbee/{name}", memo=memo)
+    def score_cbee(name: str, cloud) -> None:  # noqa: ANN001 - one pose set's SubmapCloud
+        cbee[POSE_SET_KEYS[name]] = cloud_cbee(cloud, scenario.seed, f"metrics/cbee/{name}", memo=memo)
 
-    # one pose set's cloud in memory at a time (placed again for the DEM)
-    scores = score_pose_sets(lambda name: place_pose_set(submaps, mission.truth, name, est_anchor, est_pings),
-                             ids, scenario.submaps.resolution_m, mission.terrain.depth, each=score_cbee)
+    # each pose set's cloud given submap by submap and scored band by band
+    clouds = {name: pose_set_cloud(submaps, mission.truth, name, est_anchor, est_pings) for name in POSE_SETS}
+    scores = score_clouds(clouds, scenario.submaps.resolution_m, mission.terrain.depth, each=score_cbee)
     entries = server.own_entries() if server is not None else {}
     server_cloud = server_map_cloud(entries, server.anchor_estimates() if server is not None else {})
     server_map = score_server_map(server_cloud, len(entries), scores.dems["true"], mission.terrain.depth)
