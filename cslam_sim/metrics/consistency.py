@@ -177,12 +177,12 @@ def consistency_bins_banded(
         del parts, part_codes, part_index
         xyz = [pts[:, k] for k in range(3)]
         flat = _flat_bins(xyz[0], xyz[1], r, col0, row0, cols)
-        occupied, bins = np.unique(flat, return_inverse=True)
+        occupied, bins = _number_cells(flat, (i1 - i0) * cols, base=i0 * cols)
         del flat
         # the whole-array pass's chunks, as they fall in this band (points are in order)
         cut = np.flatnonzero(np.r_[True, chunk_of[1:] != chunk_of[:-1], True])
         slices = [slice(int(a), int(b)) for a, b in zip(cut[:-1], cut[1:])]
-        count, mixed, scatter = _bin_moments(xyz, codes, bins.ravel(), len(occupied), slices)
+        count, mixed, scatter = _bin_moments(xyz, codes, bins, len(occupied), slices)
         kept.append(_kept_bins(count, mixed, scatter, occupied, min_points))
     return _assemble(kept, r, (rows, cols), (col0, row0))
 
@@ -251,15 +251,22 @@ def _bin_points(
     flat = np.empty(len(x), dtype=np.int64)
     for sl in _chunks(len(x), chunk):
         flat[sl] = _flat_bins(x[sl], y[sl], r, col0, row0, cols)
-    n_lattice = rows * cols
+    occupied, bins = _number_cells(flat, rows * cols)
+    return occupied, bins, (rows, cols), (col0, row0)
+
+
+def _number_cells(flat: np.ndarray, n_lattice: int, base: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """(ascending lattice index of each occupied cell, its number 0..K-1 for each point) of
+    points in cells ``flat`` of the lattice cells ``base .. base + n_lattice - 1``: by a
+    count over the cells when they are not many more than the points, else by a sort."""
     if n_lattice <= max(8 * len(flat), 1 << 22):
-        occupied_mask = np.bincount(flat, minlength=n_lattice) > 0
+        occupied_mask = np.bincount(flat - base if base else flat, minlength=n_lattice) > 0
         renumber = np.cumsum(occupied_mask) - 1
         if len(flat) < (1 << 31):  # bin numbers as int32: the same values in half the memory
             renumber = renumber.astype(np.int32)
-        return np.flatnonzero(occupied_mask), renumber[flat], (rows, cols), (col0, row0)
+        return np.flatnonzero(occupied_mask) + base, renumber[flat - base if base else flat]
     occupied, inverse = np.unique(flat, return_inverse=True)
-    return occupied, inverse.ravel(), (rows, cols), (col0, row0)
+    return occupied, inverse.ravel()
 
 
 def _flat_bins(x: np.ndarray, y: np.ndarray, r: float, col0: int, row0: int, cols: int) -> np.ndarray:

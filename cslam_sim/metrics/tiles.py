@@ -13,8 +13,9 @@ same order as the whole-array computation does.
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -22,26 +23,59 @@ from cslam_sim.core.arrays import finite_rows
 
 BAND_POINTS = 4_000_000
 """Points a band of rows aims to hold (its working memory: ~100 bytes a point)."""
+CACHE_POINTS = 12_000_000
+"""Placed points a cloud keeps for reuse (24 bytes each), the most recently used submaps
+first: bands are taken in order, so the submaps reaching the next band are mostly those
+of the last one, and each is placed about once per pass."""
 
 
 @dataclass
 class SubmapCloud:
     """A merged cloud given submap by submap (see the module docstring)."""
 
-    place: Callable[[int], np.ndarray]
-    """``place(s)``: submap ``s``'s finite points, (counts[s], 3) float64, in order."""
+    placer: Callable[[int], np.ndarray]
+    """``placer(s)``: submap ``s``'s finite points, (counts[s], 3) float64, in order."""
     counts: np.ndarray
     """(S,) int64: finite points of each submap."""
     bounds: np.ndarray
     """(S, 4): each submap's x min, x max, y min, y max (NaN for a submap without points)."""
     ids: np.ndarray
     """(S,) int64: each submap's id (the merged cloud's submap id of its points)."""
+    cache_points: int | None = None
+    """How many placed points to keep for reuse (default ``CACHE_POINTS``; 0: none)."""
+    _cache: OrderedDict = field(default_factory=OrderedDict, init=False, repr=False)
+    _cached: int = field(default=0, init=False, repr=False)
+
+    def place(self, s: int) -> np.ndarray:
+        """Submap ``s``'s finite points (read-only; kept for reuse while they are among the
+        ``cache_points`` most recently used)."""
+        s = int(s)
+        pts = self._cache.get(s)
+        if pts is not None:
+            self._cache.move_to_end(s)
+            return pts
+        pts = self.placer(s)
+        budget = CACHE_POINTS if self.cache_points is None else int(self.cache_points)
+        if len(pts) <= budget:
+            pts = pts.view()
+            pts.setflags(write=False)
+            self._cache[s] = pts
+            self._cached += len(pts)
+            while self._cached > budget:
+                _, old = self._cache.popitem(last=False)
+                self._cached -= len(old)
+        return pts
+
+    def forget(self) -> None:
+        """Drop the kept placed points."""
+        self._cache.clear()
+        self._cached = 0
 
     @classmethod
     def from_places(cls, place: Callable[[int], np.ndarray], n_submaps: int,
                     ids: np.ndarray | None = None) -> SubmapCloud:
-        """Place every submap once for its count and bounds (dropping non-finite points,
-        as the whole-array metrics do)."""
+        """Place every submap once for its count and bounds (``place`` must drop non-finite
+        points, as the whole-array metrics do)."""
         counts = np.zeros(n_submaps, dtype=np.int64)
         bounds = np.full((n_submaps, 4), np.nan)
         for s in range(n_submaps):
@@ -50,7 +84,7 @@ class SubmapCloud:
             if len(pts):
                 bounds[s] = (pts[:, 0].min(), pts[:, 0].max(), pts[:, 1].min(), pts[:, 1].max())
         ids = np.arange(n_submaps, dtype=np.int64) if ids is None else np.asarray(ids, dtype=np.int64)
-        return cls(place=place, counts=counts, bounds=bounds, ids=ids)
+        return cls(placer=place, counts=counts, bounds=bounds, ids=ids)
 
     @classmethod
     def from_arrays(cls, points_xyz: np.ndarray, submap_ids: np.ndarray) -> SubmapCloud:

@@ -157,25 +157,25 @@ def score_clouds(
     """DEMs on one common lattice, consistency error, map error and coverage per pose set,
     band by band from clouds given submap by submap (``metrics.tiles``): no pose set's
     cloud is ever held whole, and the numbers are bit for bit those of the whole-array
-    metrics on the merged clouds. ``each(name, cloud)`` is called once per set (e.g. for
-    its consistency-based error) after its consistency; the DEMs follow once the lattice
-    spanning every set is known."""
-    cons = {}
+    metrics on the merged clouds. The lattice spans every set's bounds (known from the
+    clouds); then each set in turn gets its consistency, ``each(name, cloud)`` (e.g. its
+    consistency-based error) and its DEM."""
     corners = []  # each set's xy minimum and maximum: the lattice spans them all
-    for name, cloud in clouds.items():
+    for cloud in clouds.values():
         if cloud.n_points:
             x_min, x_max, y_min, y_max = cloud.bbox()
             corners += [(x_min, y_min), (x_max, y_max)]
+    x0, y0, rows, cols = grid_bounds(np.array(corners) if corners else np.zeros((1, 2)), resolution_m)
+    like = Grid(z=np.zeros((rows, cols), dtype=np.float32), x0=x0, y0=y0, resolution_m=resolution_m)
+    cons, dems, merr, errs = {}, {}, {}, {}
+    for name, cloud in clouds.items():  # one set after the other, reusing its placed points
         cons[name] = consistency_bins_banded(cloud, resolution_m)
         if each is not None:
             each(name, cloud)
-    x0, y0, rows, cols = grid_bounds(np.array(corners) if corners else np.zeros((1, 2)), resolution_m)
-    like = Grid(z=np.zeros((rows, cols), dtype=np.float32), x0=x0, y0=y0, resolution_m=resolution_m)
-    dems, merr, errs = {}, {}, {}
-    for name, cloud in clouds.items():
         # IDW within a disc of 0.49 cells of each centre (the fleet's MBES data are dense,
         # ~15 soundings per 5 m cell), a band of rows at a time
         dems[name] = fuse_cloud(cloud, like, radius_cells=FUSED_RADIUS_CELLS)
+        cloud.forget()
         errs[name] = error_grid(dems[name], truth_depth)
         merr[name] = mean_abs_error(errs[name])
     cov = {name: map_coverage(dems[name], dems["true"]) for name in clouds}
