@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from cslam_sim.core.product import ProductKey
+from cslam_sim.core.spill import SpilledArray
 
 __all__ = ["ProductKey", "ProductTruth", "TruthTable"]
 
@@ -28,9 +29,10 @@ class ProductTruth:
 
     anchor_true: np.ndarray
     """(3,) true pose of the product's anchor."""
-    points_true_world: np.ndarray | None = None
+    points_true_world: np.ndarray | SpilledArray | None = None
     """(N, 3) the product's points placed with the true poses (float32), for the products
-    that hold points (a submap)."""
+    that hold points (a submap); a handle when its builder spilled them
+    (``cslam_sim.core.spill``: ``np.asarray`` reads them, a fresh copy each time)."""
     extra: dict = field(default_factory=dict)
     """Product-specific truth for its own scoring (arrays or plain values)."""
 

@@ -17,6 +17,11 @@ middle ping), each ping's DR pose relative to the anchor, and an IDW grid at
 ``resolution_m``, axis-aligned in the world frame as estimated by DR (docs/outputs.md,
 "Frames and grids"). The true anchor pose and the true-pose points go to the mission's
 truth side table (``cslam_sim.core.truth``), never into the submap.
+
+Given a spill file (a mission's, ``cslam_sim.core.spill``), the builder writes the three
+arrays only scoring reads — the points in the anchor frame, each point's ping and the
+true-pose points — to it when it closes a submap, and the submap and its truth row hold
+handles that read them back; without one they hold the arrays.
 """
 
 from __future__ import annotations
@@ -27,6 +32,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from cslam_sim.core import se2
+from cslam_sim.core.spill import SpillFile, spill_or_keep
 from cslam_sim.core.submap import Submap
 from cslam_sim.core.truth import ProductTruth, TruthTable
 from cslam_sim.mapping.gridding import idw_grid
@@ -80,10 +86,12 @@ class SubmapBuilder:
     """Accumulates one vehicle's pings and emits ``Submap`` objects."""
 
     def __init__(self, vehicle: str, cfg: SubmapConfig, noise_level: float,
-                 truth: TruthTable | None = None) -> None:
+                 truth: TruthTable | None = None, spill: SpillFile | None = None) -> None:
         self.vehicle = vehicle
         self.truth = truth if truth is not None else TruthTable()
         """Where the truth of each closed submap is recorded (scoring only)."""
+        self.spill = spill
+        """Where the soundings of each closed submap go (``None``: kept in memory)."""
         self.cfg = cfg
         self.qd = q_matrix(noise_level)
         self.count = 0
@@ -205,19 +213,20 @@ class SubmapBuilder:
             t_end_s=self.t[-1],
             # kept for scoring only (the grid above is made from the float64 points):
             # float32 in the anchor frame (a 1e-5 m step within 100 m of the anchor) and
-            # 16-bit ping numbers, 14 bytes a sounding instead of 32
-            points_anchor=pts_anchor.astype(np.float32),
+            # 16-bit ping numbers, 14 bytes a sounding instead of 32; on disk with a spill
+            points_anchor=spill_or_keep(self.spill, pts_anchor.astype(np.float32)),
             ping_times_s=np.array(self.t),
             ping_poses_rel=rel,
-            point_ping=ping_of_point.astype(np.int16 if n <= np.iinfo(np.int16).max else np.int32),
+            point_ping=spill_or_keep(self.spill, ping_of_point.astype(
+                np.int16 if n <= np.iinfo(np.int16).max else np.int32)),
             anchor_dr=anchor.copy(),
             anchor_cov=self.cov[mid].copy(),
             grid=grid,
             anchor_ping=mid,
             meta={"relative_std_m": self.relative_std_m()},
         )
-        self.truth.record(sm.product_key, ProductTruth(anchor_true=true[mid].copy(),
-                                               points_true_world=pts_true.astype(np.float32)))
+        self.truth.record(sm.product_key, ProductTruth(
+            anchor_true=true[mid].copy(), points_true_world=spill_or_keep(self.spill, pts_true.astype(np.float32))))
         self.count += 1
         self._reset()
         return sm

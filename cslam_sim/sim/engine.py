@@ -19,6 +19,11 @@ times, so the other processes see exactly what they saw when sensing ran inside 
 Because sensing depends only on part of the scenario (:func:`sensing_key`), a process that
 runs many missions (a sweep's worker: the codecs and losses of one seed share their
 vehicles, seabed and sensors) can reuse it: ``Mission(scenario, reuse_sensing=True)``.
+
+A mission that senses writes the soundings of its closed bathymetric submaps (and their
+true-pose points) to one spill file (``cslam_sim.core.spill``) instead of keeping them in
+memory; the submaps and truth rows hold handles, which keep the file alive, so a kept
+``Sensed`` keeps its file as long as the memo keeps it.
 """
 
 from __future__ import annotations
@@ -38,6 +43,7 @@ import simpy
 
 from cslam_sim.core.product import Product, product_key
 from cslam_sim.core.rng import RngStreams
+from cslam_sim.core.spill import SpillFile
 from cslam_sim.core.submap import Submap
 from cslam_sim.core.truth import TruthTable
 from cslam_sim.mapping.products import PRODUCTS, BuildContext, ProductBuilder
@@ -151,7 +157,9 @@ def clear_sensing_memo() -> None:
 def _read_only(obj: Any) -> None:
     """Mark the arrays of a product, track or truth row (and of the grids and dicts they
     hold) read-only: a reused mission's objects are shared with later missions, so an
-    in-place write must fail loudly instead of changing another run's data."""
+    in-place write must fail loudly instead of changing another run's data. Spilled arrays
+    (``cslam_sim.core.spill``) are left as they are: a handle refuses item assignment and
+    every read gives a fresh array, so a write into one cannot reach another run either."""
     if isinstance(obj, np.ndarray):
         obj.setflags(write=False)
     elif isinstance(obj, dict):
@@ -199,6 +207,9 @@ class Mission:
         self.pings: dict[str, PingLog] = {}
         self.stage_wall_s: dict[str, float] = {"sensing": 0.0, "submapping": 0.0}
         self._sensing_truth = TruthTable()  # the builders' truth of every product they close
+        # where the builders spill the soundings of what they close (none when reused: the
+        # reused products' handles keep their own mission's file)
+        self._spill = SpillFile() if self.sensed is None else None
         for k, vc in enumerate(scenario.vehicles):
             if self.sensed is not None:
                 track = self.sensed.tracks[vc.name]
@@ -213,7 +224,7 @@ class Mission:
                 seen[cfg.kind] = nth + 1
                 sensor = SENSORS.get(cfg.kind)(cfg, self.terrain,
                                                self.streams.get(sensor_stream_name(vc.name, cfg.kind, nth)))
-                ctx = BuildContext(vc.name, cfg, scenario.submaps, vc.dr, self._sensing_truth)
+                ctx = BuildContext(vc.name, cfg, scenario.submaps, vc.dr, self._sensing_truth, self._spill)
                 builders = tuple(PRODUCTS.get(kind).builder(ctx) for kind in sensor_products(cfg))
                 self.sensors.append(SensorSlot(vc.name, cfg.kind, sensor, builders))
         self.product_events.subscribe(self._collect)

@@ -56,12 +56,15 @@ class MapScores:
 
 def rerender(sm: Submap, ping_poses: np.ndarray) -> np.ndarray:
     """A submap's points placed ping by ping: ``pose_k ⊕ rel_k⁻¹ ⊕ p`` for each point ``p``
-    (anchor frame) of ping ``k`` (``rel_k`` = the ping's DR pose relative to the anchor)."""
+    (anchor frame) of ping ``k`` (``rel_k`` = the ping's DR pose relative to the anchor).
+    The submap's points and ping numbers are read once each (they may be spilled to disk,
+    ``cslam_sim.core.spill``: every read is a copy)."""
     per_ping = se2.compose(ping_poses, se2.inverse(sm.ping_poses_rel))
-    t = per_ping[sm.point_ping]
+    ping = np.asarray(sm.point_ping)
+    t = per_ping[ping]
     # one cosine and sine per ping, gathered per point (the same values)
-    c, s = np.cos(per_ping[:, 2])[sm.point_ping], np.sin(per_ping[:, 2])[sm.point_ping]
-    p = sm.points_anchor
+    c, s = np.cos(per_ping[:, 2])[ping], np.sin(per_ping[:, 2])[ping]
+    p = np.asarray(sm.points_anchor)
     out = np.empty(p.shape)  # float64: world coordinates need it
     out[:, 2] = p[:, 2]
     out[:, 0] = t[:, 0] + c * p[:, 0] - s * p[:, 1]
@@ -94,7 +97,7 @@ def place_pose_set(
         if name == "dr":
             out[i:i + n] = sm.points_world()
         elif name == "true":
-            out[i:i + n] = truth[sm.product_key].points_true_world
+            out[i:i + n] = np.asarray(truth[sm.product_key].points_true_world)
         elif est_pings is not None and sm.vehicle in est_pings:
             t_s, poses = est_pings[sm.vehicle]
             k = np.clip(np.searchsorted(t_s, sm.ping_times_s - 1e-6), 0, len(t_s) - 1)

@@ -38,6 +38,7 @@ import numpy as np
 
 from cslam_sim.core.product import Product, ProductKey, product_key
 from cslam_sim.core.registry import Registry
+from cslam_sim.core.spill import SpillFile
 from cslam_sim.core.truth import ProductTruth, TruthTable
 from cslam_sim.mapping.products.navheader import NavHeader
 
@@ -75,7 +76,9 @@ class ProductBuilder(Protocol, Generic[M, P]):
 @dataclass(frozen=True)
 class BuildContext:
     """What a builder is made from: the vehicle, its sensor's parameters, the sections of
-    the scenario products read, and the truth table it records into."""
+    the scenario products read, the truth table it records into and the mission's spill
+    file, if any (where a builder may write the big arrays of what it closes, read back
+    only for scoring: ``cslam_sim.core.spill``)."""
 
     vehicle: str
     sensor: Any
@@ -85,6 +88,7 @@ class BuildContext:
     dr: DrConfig
     """The vehicle's dead-reckoning parameters."""
     truth: TruthTable
+    spill: SpillFile | None = None
 
 
 @dataclass(frozen=True)

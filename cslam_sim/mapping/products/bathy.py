@@ -29,8 +29,9 @@ WIRE_ID = 0
 
 
 def build_bathy(ctx: BuildContext) -> SubmapBuilder:
-    """A submap builder for one vehicle's MBES pings."""
-    return SubmapBuilder(ctx.vehicle, ctx.submaps, ctx.dr.noise_level, ctx.truth)
+    """A submap builder for one vehicle's MBES pings (its soundings spilled to the
+    mission's spill file, if it has one)."""
+    return SubmapBuilder(ctx.vehicle, ctx.submaps, ctx.dr.noise_level, ctx.truth, ctx.spill)
 
 
 def _nav(sm: Submap, vehicle_index: int) -> NavHeader:
