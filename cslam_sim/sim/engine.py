@@ -12,13 +12,21 @@ channel needs ranges). Ground truth of every product goes to ``Mission.truth``.
 Determinism: every component draws from ``RngStreams(seed).get(<component name>)``.
 
 Sensing does not depend on anything that happens after it (the sensors measure from the
-precomputed true track, the builders see only their own measurements), so ``run`` senses
-first, every measurement of every sensor (:class:`Sensed`), and the SimPy processes then
-replay it: the same measurement times, the same products published at the same simulated
-times, so the other processes see exactly what they saw when sensing ran inside them.
+precomputed true track, the builders see only their own measurements), so a sensor's
+measurements may be sensed ahead of the simulated time they belong to: each sensor process
+senses a block of them (``MEASURE_BLOCK``, the rays of a block cast at once) when the
+simulated time reaches the block's first one, then logs each measurement and publishes the
+products it closed at its own time, and forgets it (windowed sensing: the mission holds
+one block per sensor, not the whole mission's measurements). Each sensor has its own
+random stream and builders, so sensing sensor by sensor or interleaved in time gives the
+same values, and the other processes see the same events in the same order.
+
 Because sensing depends only on part of the scenario (:func:`sensing_key`), a process that
 runs many missions (a sweep's worker: the codecs and losses of one seed share their
 vehicles, seabed and sensors) can reuse it: ``Mission(scenario, reuse_sensing=True)``.
+Such a mission senses every measurement of every sensor before the simulation starts
+(:meth:`Mission.sense`, a :class:`Sensed` kept for the later missions) and its sensor
+processes replay it: the same measurement times, the same products at the same times.
 
 A mission that senses writes the soundings of its closed bathymetric submaps (and their
 true-pose points) to one spill file (``cslam_sim.core.spill``) instead of keeping them in
@@ -33,7 +41,7 @@ import hashlib
 import json
 import time
 from collections import OrderedDict
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -110,7 +118,8 @@ class Sensed:
     """Everything a mission's sensing produced, ready to be replayed: the seabed, the
     tracks, each sensor's measurements in order (``slots``, as ``Mission.sensors``), the
     products its builders closed at the end (``finals``) and the builders' ground truth of
-    every product they closed."""
+    every product they closed. Made only by :meth:`Mission.sense` (a mission with
+    ``reuse_sensing``); windowed sensing keeps no such record."""
 
     terrain: Terrain
     tracks: dict[str, VehicleTrack]
@@ -179,7 +188,9 @@ class Mission:
     ``reuse_sensing``: take the sensing of an earlier mission of this process with the same
     :func:`sensing_key` if one is kept (and keep this one's for later missions). The
     products are then the same objects, with read-only arrays; everything downstream is
-    the same as when sensing runs afresh. Not with an explicit ``terrain``."""
+    the same as when sensing runs afresh. Not with an explicit ``terrain``. A mission with
+    ``reuse_sensing`` senses its whole mission up front (:meth:`sense`) to keep it; without
+    it, each sensor process senses block by block as simulated time goes (:meth:`survey`)."""
 
     def __init__(self, scenario: Scenario, terrain: Terrain | None = None,
                  reuse_sensing: bool = False) -> None:
@@ -188,7 +199,10 @@ class Mission:
         self.env = simpy.Environment()
         self._memo_key = sensing_key(scenario) if reuse_sensing and terrain is None else None
         self.sensed: Sensed | None = _SENSING_MEMO.get(self._memo_key) if self._memo_key else None
-        """The mission's sensing once done (before ``run`` only if reused)."""
+        """The mission's whole sensing, when it is sensed up front (``reuse_sensing``: the
+        reused one from the start, or this mission's own once ``run`` starts) or ``sense``
+        was called before ``run``; ``None`` with windowed sensing, which keeps no record
+        (``sensing_truth`` has the builders' truth either way)."""
         self.sensing_reused = self.sensed is not None
         """True when this mission replays an earlier mission's sensing."""
         if self.sensed is not None:
@@ -210,6 +224,7 @@ class Mission:
         # where the builders spill the soundings of what they close (none when reused: the
         # reused products' handles keep their own mission's file)
         self._spill = SpillFile() if self.sensed is None else None
+        self._windowed = False  # a sensor process has started sensing block by block
         for k, vc in enumerate(scenario.vehicles):
             if self.sensed is not None:
                 track = self.sensed.tracks[vc.name]
@@ -248,6 +263,13 @@ class Mission:
         return [p for p in self.products if p.product == kind]
 
     @property
+    def sensing_truth(self) -> TruthTable:
+        """The builders' ground truth of everything they closed or recorded so far, the
+        rows of products not yet published and of records that are no product (an
+        on-board summary) included; scoring reads it after ``run``."""
+        return self.sensed.truth if self.sensed is not None else self._sensing_truth
+
+    @property
     def submaps(self) -> list[Submap]:
         """The closed bathymetric submaps of every vehicle, in closing order (the MBES's
         products: ``products_of("bathy")``)."""
@@ -255,15 +277,18 @@ class Mission:
 
     # -- sensing ---------------------------------------------------------------------
     def sense(self) -> Sensed:
-        """Every measurement of every sensor, with the products they close (done once,
-        by ``run``; a mission with ``reuse_sensing`` may have it already)."""
+        """Every measurement of every sensor, with the products they close (done once: by
+        ``run`` for a mission with ``reuse_sensing``, which may have it already, or when
+        called before ``run``; the sensor processes then replay it)."""
         if self.sensed is not None:
             return self.sensed
+        if self._windowed:
+            raise RuntimeError("the sensor processes are already sensing block by block: "
+                               "call sense() before run() to sense the whole mission up front")
         slots, finals = [], []
         for slot in self.sensors:
-            measured, final = self._sense_slot(slot)
-            slots.append(measured)
-            finals.append(final)
+            slots.append(tuple(self._measure(slot)))
+            finals.append(self._finish(slot))
         sensed = Sensed(terrain=self.terrain, tracks=dict(self.tracks), slots=tuple(slots),
                         finals=tuple(finals), truth=self._sensing_truth)
         if self._memo_key is not None:
@@ -275,13 +300,14 @@ class Mission:
         self.sensed = sensed
         return sensed
 
-    def _sense_slot(self, slot: SensorSlot) -> tuple[tuple[Measured, ...], tuple[Product, ...]]:
+    def _measure(self, slot: SensorSlot) -> Iterator[Measured]:
         """One sensor's measurements from the true pose at each measurement time, each
-        added with the DR pose of that time to every product being built from it."""
+        added with the DR pose of that time to every product being built from it. Lazy:
+        a block of measurements is sensed when its first one is asked for, and each is
+        added to the builders when it is asked for."""
         track = self.tracks[slot.vehicle]
         dt = 1.0 / slot.sensor.rate_hz
         states = track.states_at(measurement_times(track, slot.sensor.rate_hz))
-        out: list[Measured] = []
         many = hasattr(slot.sensor, "measure_many")
         size = getattr(slot.sensor, "measure_block", MEASURE_BLOCK) if many else 1
         for block in _blocks(states, size):
@@ -302,20 +328,31 @@ class Mission:
                                if p is not None)
                 w2 = time.perf_counter()
                 self.stage_wall_s["submapping"] += w2 - w1
-                out.append(Measured(float(t), sense_s + w2 - w1, closed))
-        finals = tuple(p for p in (b.finish(final=True) for b in slot.builders) if p is not None)
-        return tuple(out), finals
+                yield Measured(float(t), sense_s + w2 - w1, closed)
+
+    @staticmethod
+    def _finish(slot: SensorSlot) -> tuple[Product, ...]:
+        """What a sensor's builders close at the mission's end, after its last measurement."""
+        return tuple(p for p in (b.finish(final=True) for b in slot.builders) if p is not None)
 
     # -- processes -------------------------------------------------------------------
     def survey(self, k: int):
         """Sensor process of ``self.sensors[k]``: at each of its measurement times, log
-        the measurement and publish the product it closed, if any (as sensed by
-        ``sense``)."""
+        the measurement and publish the product it closed, if any. The measurements are
+        sensed block by block as simulated time reaches them and dropped once replayed
+        (windowed sensing), or replayed from ``sense`` when the mission senses up front
+        (``reuse_sensing``, or ``sense`` called before ``run``)."""
         slot = self.sensors[k]
-        sensed = self.sense()
         log = self.pings[slot.vehicle]
         dt = 1.0 / slot.sensor.rate_hz
-        for m in sensed.slots[k]:
+        if self.sensed is None and self._memo_key is None:
+            self._windowed = True
+            measured: Iterable[Measured] = self._measure(slot)
+            finals: tuple[Product, ...] | None = None
+        else:
+            sensed = self.sense()
+            measured, finals = sensed.slots[k], sensed.finals[k]
+        for m in measured:
             if m.t_s > self.env.now:
                 yield self.env.timeout(m.t_s - self.env.now)
             log.t_s.append(m.t_s)
@@ -323,14 +360,15 @@ class Mission:
             log.interval_s.append(dt)
             for product in m.products:
                 self._publish(product)
-        for product in sensed.finals[k]:
+        for product in self._finish(slot) if finals is None else finals:
             self._publish(product)
 
     def _publish(self, product: Product) -> None:
         # its truth (if its builder keeps one) enters the mission's table when it is
-        # published, as it did when it closed
+        # published, not when it closed (windowed sensing closes a product up to a block
+        # of measurements ahead)
         key = product_key(product)
-        truth = self.sensed.truth.get(key)
+        truth = self.sensing_truth.get(key)
         if truth is not None:
             self.truth.record(key, truth)
         self.product_events.publish(product)

@@ -68,7 +68,7 @@ def score_onboard(si: ScoringInput) -> ProductScore:
     final = server.product_estimates()
     keys = [k for k in server.anchors if k[1] == KIND]
     # the vehicles' on-board summaries are no product: they stay in the sensing's truth
-    summaries = {key[0]: t.extra for key, t in mission.sensed.truth.of_product(SUMMARY)}
+    summaries = {key[0]: t.extra for key, t in mission.sensing_truth.of_product(SUMMARY)}
     vehicles = sorted(summaries)
     per: dict[str, dict] = {m: {} for m in ("dr", "onboard_sent", "ssf", "onboard")}
     figure: dict = {"vehicles": {}, "links": []}
