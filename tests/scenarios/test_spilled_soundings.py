@@ -4,6 +4,7 @@ their truth rows hold handles, and the run scores exactly as with the arrays in 
 from __future__ import annotations
 
 import dataclasses
+import json
 
 import numpy as np
 
@@ -11,6 +12,7 @@ from cslam_sim.core.spill import SpilledArray
 from cslam_sim.core.truth import TruthTable
 from cslam_sim.experiments.run.mission import run_scenario
 from cslam_sim.experiments.run.scoring import POSE_SETS, place_pose_set
+from cslam_sim.io.jsonsafe import to_jsonable
 from cslam_sim.metrics.mapping import merged_cloud
 from cslam_sim.scenario import scenario_from_dict
 from cslam_sim.sim import engine
@@ -21,16 +23,9 @@ from tests.scenarios.conftest import TINY
 SPILLED = ("points_anchor", "point_ping")
 
 
-def _same(a: object, b: object) -> bool:
-    if isinstance(a, dict) and isinstance(b, dict):
-        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
-    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
-        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
-    return a == b or (a != a and b != b)  # NaN equals NaN here
-
-
-def _untimed(metrics: dict) -> dict:
-    return {k: v for k, v in metrics.items() if k != "timing"}
+def _untimed(metrics: dict) -> str:
+    """The metrics but their timing, as text (a NaN equals a NaN there)."""
+    return json.dumps(to_jsonable({k: v for k, v in metrics.items() if k != "timing"}), sort_keys=True)
 
 
 def test_a_missions_submaps_hold_handles_and_place_as_arrays_do():
@@ -73,7 +68,7 @@ def test_the_run_scores_as_with_the_soundings_in_memory(monkeypatch):
     assert mission.submaps and all(type(sm.points_anchor) is np.ndarray for sm in mission.submaps)
     in_memory = run_scenario(scenario_from_dict(TINY))
     assert spilled.metrics["submaps"] == in_memory.metrics["submaps"]
-    assert _same(_untimed(spilled.metrics), _untimed(in_memory.metrics))
+    assert _untimed(spilled.metrics) == _untimed(in_memory.metrics)
     for name, traj in in_memory.trajectories.items():
         for f in dataclasses.fields(traj):
             np.testing.assert_array_equal(getattr(spilled.trajectories[name], f.name), getattr(traj, f.name))
