@@ -95,6 +95,18 @@ class SubmapCloud:
             hit = (self.counts > 0) & (b[:, 3] >= y_lo) & (b[:, 2] <= y_hi)
         return np.flatnonzero(hit)
 
+    def row_span(self, y0: float, dy: float, rows: int) -> tuple[np.ndarray, np.ndarray]:
+        """(S,), (S,): the first and last row of the lattice ``lattice_index(y, y0, dy, rows)``
+        that each submap's points can fall in (exact: the index is monotone in y, so the
+        rows of a submap's y bounds bracket those of its points); ``rows`` and -1 for a
+        submap without points (it reaches no row)."""
+        lo = np.full(len(self), rows, dtype=np.int64)
+        hi = np.full(len(self), -1, dtype=np.int64)
+        ok = self.counts > 0
+        lo[ok] = lattice_index(self.bounds[ok, 2], y0, dy, rows)
+        hi[ok] = lattice_index(self.bounds[ok, 3], y0, dy, rows)
+        return lo, hi
+
     def gather(self, y_lo: float, y_hi: float,
                select: Callable[[np.ndarray], np.ndarray]) -> Iterator[tuple[int, np.ndarray, np.ndarray]]:
         """For each submap reaching [y_lo, y_hi], in order: ``(s, points, rows)`` with
@@ -105,6 +117,13 @@ class SubmapCloud:
             keep = np.flatnonzero(select(pts))
             if keep.size:
                 yield int(s), pts, keep
+
+
+def lattice_index(v: np.ndarray, v0: float, step: float, n: int) -> np.ndarray:
+    """int64 index of each coordinate ``v`` on a lattice of ``n`` steps from ``v0``
+    (``⌊(v - v0) / step⌋``, clipped to 0..n-1): the cell row or column of a point. One
+    formula for everything that bins or bands points, so they agree on every point."""
+    return np.clip(((np.asarray(v) - v0) / step).astype(np.int64), 0, n - 1)
 
 
 def row_bands(cloud: SubmapCloud, y0: float, dy: float, rows: int,
@@ -119,12 +138,20 @@ def row_bands(cloud: SubmapCloud, y0: float, dy: float, rows: int,
     per_row = np.zeros(rows + 1)
     ok = cloud.counts > 0
     if ok.any():
-        lo = np.clip(np.floor((cloud.bounds[ok, 2] - y0) / dy), 0, rows - 1).astype(np.int64)
-        hi = np.clip(np.floor((cloud.bounds[ok, 3] - y0) / dy), 0, rows - 1).astype(np.int64)
+        lo, hi = (span[ok] for span in cloud.row_span(y0, dy, rows))
         share = cloud.counts[ok] / (hi - lo + 1)
         np.add.at(per_row, lo, share)  # a difference array: + at the first row, - after the last
         np.add.at(per_row, hi + 1, -share)
-    per_row = np.cumsum(per_row[:rows])
+    return split_rows(np.cumsum(per_row[:rows]), band_points)
+
+
+def split_rows(per_row: np.ndarray, band_points: int = BAND_POINTS) -> list[tuple[int, int]]:
+    """Consecutive bands ``(r0, r1)`` of the rows ``0..len(per_row)-1``, each closed at the
+    first row where its points (``per_row``: each row's points, counted or estimated)
+    reach ``band_points``."""
+    rows = len(per_row)
+    if rows <= 0:
+        return []
     bands, r0, acc = [], 0, 0.0
     for i in range(rows):
         acc += per_row[i]
