@@ -27,13 +27,30 @@ footprint of ``t``: the tree's nearest point is the neighbourhood's nearest when
 lies in the query's 3 × 3 neighbourhood, and the few queries where it does not are
 resolved by brute force over ``t``'s points in those nine cells. Both are exact and sum
 squared differences in axis order, so they give the same ``d`` bit for bit.
+
+The random draws: one 32-bit tie per finite point, in cloud order, orders each
+(cell, submap) group (sorted by (group, tie), equal ties by the points' order: a stable
+sort) and the first ``per_cell`` are kept; then ``rng.random((draws, G))`` over the G
+groups in sorted order picks the draws' points.
+
+Band by band (:func:`consistency_cbee_banded`, for a cloud given submap by submap as a
+``tiles.SubmapCloud``): a first pass places each submap once to count every grid row's
+points and groups (the grid itself comes from the submaps' bounds); then each band of
+rows, with one row of halo on either side for the 3 × 3 neighbourhoods, gathers its
+points from the submaps reaching it, in cloud order, with the ties of their positions
+in the whole cloud (drawn by advancing a copy of the generator's state), and lays them
+out as the whole cloud would: a group lies in one row, so the band's groups are whole
+and keep the same points in the same order. The band's groups' draws are taken at their
+positions in ``rng.random((draws, G))`` the same way, its cells' values computed, and the
+RMS runs over all bands' positive values in ascending cell order: the same numbers bit
+for bit as the whole-array computation, with one band's points in memory.
 """
 
 from __future__ import annotations
 
 import hashlib
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -49,6 +66,7 @@ except ImportError:  # pragma: no cover - scipy's tree gives the same values
 from cslam_sim.core.rng import RngStreams
 from cslam_sim.metrics import cbee_kernel
 from cslam_sim.metrics.consistency import clean_point_inputs
+from cslam_sim.metrics.tiles import BAND_POINTS, SubmapCloud, lattice_index, split_rows
 
 DEFAULT_CELLS = 500
 DEFAULT_PER_CELL = 20
@@ -85,6 +103,47 @@ class CbeeResult:
 
 
 @dataclass(frozen=True)
+class _Grid:
+    """The ``cells × cells`` grid over the cloud's xy bounding box, and the number of each
+    (cell, submap) group: ``(row · cells + col) · n_sub + submap code``."""
+
+    cells: int
+    n_sub: int
+    x0: float = 0.0
+    y0: float = 0.0
+    dx: float = 1.0
+    dy: float = 1.0
+    """The grid's south-west corner and cell sides (metres)."""
+
+    @classmethod
+    def over(cls, x_min: float, x_max: float, y_min: float, y_max: float, cells: int,
+             n_sub: int) -> _Grid:
+        """The grid spanning [x_min, x_max] × [y_min, y_max] (sides of 1 m along an axis
+        without extent)."""
+        x0, y0 = float(x_min), float(y_min)
+        ext_x, ext_y = float(x_max) - x0, float(y_max) - y0
+        return cls(cells, n_sub, x0, y0, ext_x / cells if ext_x > 0 else 1.0,
+                   ext_y / cells if ext_y > 0 else 1.0)
+
+    @property
+    def packs(self) -> bool:
+        """Whether every group number fits the high half of one int64 sort key."""
+        return self.cells * self.cells * self.n_sub <= (1 << 31)
+
+    def rows(self, y: np.ndarray) -> np.ndarray:
+        return lattice_index(y, self.y0, self.dy, self.cells)
+
+    def cols(self, x: np.ndarray) -> np.ndarray:
+        return lattice_index(x, self.x0, self.dx, self.cells)
+
+    def groups(self, pts: np.ndarray, codes: np.ndarray | int,
+               rows: np.ndarray | None = None) -> np.ndarray:
+        """int64 group of each point (``rows``: their rows, when already known)."""
+        rows = self.rows(pts[:, 1]) if rows is None else rows
+        return (rows * self.cells + self.cols(pts[:, 0])) * self.n_sub + codes
+
+
+@dataclass(frozen=True)
 class _Layout:
     """Kept points sorted by (cell, submap) and the (cell, submap) groups they form."""
 
@@ -97,12 +156,27 @@ class _Layout:
     g_start: np.ndarray  # (G,) first kept point of each group
     g_count: np.ndarray  # (G,)
     g_cell: np.ndarray  # (G,) flat cell of each group (groups sorted by cell)
-    shape: tuple[int, int]
-    x0: float = 0.0
-    y0: float = 0.0
-    dx: float = 1.0
-    dy: float = 1.0
-    """The grid's south-west corner and cell sides (metres)."""
+    grid: _Grid
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.grid.cells, self.grid.cells
+
+    @property
+    def x0(self) -> float:
+        return self.grid.x0
+
+    @property
+    def y0(self) -> float:
+        return self.grid.y0
+
+    @property
+    def dx(self) -> float:
+        return self.grid.dx
+
+    @property
+    def dy(self) -> float:
+        return self.grid.dy
 
     @property
     def cell_m(self) -> float:
@@ -136,82 +210,123 @@ def consistency_cbee(
     and the draws (derive it from the scenario seed, e.g.
     ``RngStreams(seed).get("metrics/cbee/est")``). ``search``: the nearest-point search's
     backend (``nearest_other_submap``; the same values either way)."""
+    cells, per_cell, draws = _sizes(cells, per_cell, draws)
+    pts, codes = _clean(points_xyz, submap_ids)
+    lay = _layout(pts, codes, cells, per_cell, rng)
+    picks = _pick(lay, draws, rng)
+    return _result([_band_values(lay, picks, lay.g_cell, search)], lay.grid)
+
+
+def consistency_cbee_banded(
+    cloud: SubmapCloud,
+    rng: np.random.Generator,
+    *,
+    cells: int = DEFAULT_CELLS,
+    per_cell: int = DEFAULT_PER_CELL,
+    draws: int = DEFAULT_DRAWS,
+    search: str | None = None,
+    band_points: int = BAND_POINTS,
+) -> CbeeResult:
+    """:func:`consistency_cbee` of the merged cloud ``cloud`` stands for (its submaps'
+    points concatenated, each point's submap id its submap's), computed band by band of
+    grid rows with about ``band_points`` points each (see the module docstring): the same
+    result bit for bit, and ``rng`` left in the same state, holding one band's points at a
+    time. ``rng`` must be driven by a PCG64 or PCG64DXSM bit generator (its draws are
+    taken out of order, by position); each submap is placed once to count the rows'
+    points and groups, then once for each band its rows reach."""
+    cells, per_cell, draws = _sizes(cells, per_cell, draws)
+    source = _Stream(rng)
+    filled = np.flatnonzero(cloud.counts > 0)
+    n = cloud.n_points
+    if n == 0:
+        return _result([], _Grid(cells, 1))
+    codes = np.zeros(len(cloud), dtype=np.int64)
+    codes[filled] = _dense_codes(cloud.ids[filled])
+    grid = _Grid.over(*cloud.bbox(), cells, int(codes[filled].max()) + 1)
+    row_points, row_groups = _census(cloud, grid, codes, filled)
+    n_groups = int(row_groups.sum())
+    groups_before = np.cumsum(row_groups) - row_groups
+    span_lo, span_hi = cloud.row_span(grid.y0, grid.dy, cells)
+    offsets = cloud.offsets
+    parts = []
+    for r0, r1 in split_rows(row_points, band_points):
+        a, b = max(r0 - 1, 0), min(r1 + 1, cells)  # the band and one row of halo each side
+        subs = np.flatnonzero((span_lo < b) & (span_hi >= a))
+        lay = _band_layout(cloud, subs, offsets, codes, grid, a, b, int(row_points[a:b].sum()),
+                           per_cell, source)
+        h0, h1 = (int(i) for i in np.searchsorted(lay.g_cell, [r0 * cells, r1 * cells]))
+        if h1 - h0 != int(row_groups[r0:r1].sum()):
+            raise RuntimeError("a submap placed different points on a second call")
+        u = source.doubles(n, (d * n_groups + int(groups_before[r0]) for d in range(draws)), h1 - h0)
+        parts.append(_band_values(lay, _picks_of(lay, u, h0), lay.g_cell[h0:h1], search))
+        del lay
+    source.finish(n, draws * n_groups)
+    return _result(parts, grid)
+
+
+def _sizes(cells: int, per_cell: int, draws: int) -> tuple[int, int, int]:
     if int(cells) < 1 or int(per_cell) < 1 or int(draws) < 1:
         raise ValueError("cells, per_cell and draws must be >= 1")
-    pts, codes = _clean(points_xyz, submap_ids)
-    lay = _layout(pts, codes, int(cells), int(per_cell), rng)
-    picks = _pick(lay, int(draws), rng)
-    needed = np.zeros(len(lay), dtype=bool)
-    needed[picks] = True
-    d = nearest_other_submap(lay, needed, backend=search)
-    values = _cell_values(lay, d, picks)
-    ny, nx = lay.shape
-    grid = np.full(ny * nx, np.nan)
-    defined = np.isfinite(values)
-    if lay.g_cell.size:
-        cells_present = lay.g_cell[np.r_[True, lay.g_cell[1:] != lay.g_cell[:-1]]]  # sorted
-        grid[cells_present[defined]] = values[defined]
-    pos = values[defined & (values > 0)]
-    if pos.size:
-        err = float(np.sqrt(np.mean(pos * pos)))
-    else:
-        err = 0.0 if defined.any() else float("nan")
-    return CbeeResult(error_m=err, cell_values_m=grid.reshape(ny, nx), x0=lay.x0, y0=lay.y0,
-                      cell_dx_m=lay.dx, cell_dy_m=lay.dy)
+    return int(cells), int(per_cell), int(draws)
 
 
 def _clean(points_xyz: np.ndarray, submap_ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The plane-fit metric's input checks, then submap codes made dense (0..K-1)."""
     pts, ids = clean_point_inputs(points_xyz, submap_ids)
+    return pts, _dense_codes(ids)
+
+
+def _dense_codes(ids: np.ndarray) -> np.ndarray:
+    """Integer ids as codes from 0: ``ids - min`` over a small range, else their ranks among
+    the distinct ids (the same codes from each point's id or from each submap's)."""
     if ids.size:
         lo, hi = int(ids.min()), int(ids.max())
         if hi - lo < 1_000_000:  # small integer range: no sort needed
-            return pts, ids - lo
-    codes = np.unique(ids, return_inverse=True)[1].astype(np.int64).ravel()
-    return pts, codes
+            return ids - lo
+    return np.unique(ids, return_inverse=True)[1].astype(np.int64).ravel()
 
 
 def _layout(
     pts: np.ndarray, codes: np.ndarray, cells: int, per_cell: int, rng: np.random.Generator
 ) -> _Layout:
     """Grid the points, subsample each (cell, submap) group to ``per_cell`` and sort."""
-    if len(pts) == 0:
-        e = np.zeros(0, dtype=np.int64)
-        return _Layout(np.zeros((0, 3)), e, e, e, e, e, e, e, e, (cells, cells))
-    x0, y0 = float(pts[:, 0].min()), float(pts[:, 1].min())
-    ext_x = float(pts[:, 0].max()) - x0
-    ext_y = float(pts[:, 1].max()) - y0
-    dx = ext_x / cells if ext_x > 0 else 1.0
-    dy = ext_y / cells if ext_y > 0 else 1.0
     n = len(pts)
-    n_sub = int(codes.max()) + 1
-    # each point's group (cell, submap) = cell * n_sub + submap, cell = row * cells + col;
-    # computed in chunks of points, so only the group numbers take a full-length array
-    group = np.empty(n, dtype=np.int64)
+    if n == 0:
+        return _subsampled(np.zeros((0, 3)), np.zeros(0, dtype=np.int64), None, _Grid(cells, 1), per_cell)
+    grid = _Grid.over(pts[:, 0].min(), pts[:, 0].max(), pts[:, 1].min(), pts[:, 1].max(), cells,
+                      int(codes.max()) + 1)
+    # random rank within each group: sort by (group, random 32-bit tie), keep the first
+    # per_cell; one int64 sort key (group << 32) | tie when the groups fit, built in place
+    # chunk by chunk (no full-length group array), else the groups apart
+    tie = rng.integers(0, 1 << 32, n, dtype=np.int64)
+    group = None if grid.packs else np.empty(n, dtype=np.int64)
     for start in range(0, n, _CHUNK_POINTS):
         sl = slice(start, min(start + _CHUNK_POINTS, n))
-        col = np.clip(((pts[sl, 0] - x0) / dx).astype(np.int64), 0, cells - 1)
-        row = np.clip(((pts[sl, 1] - y0) / dy).astype(np.int64), 0, cells - 1)
-        group[sl] = (row * cells + col) * n_sub + codes[sl]
-    # random rank within each group: sort by (group, random key), keep the first per_cell
-    # one int64 sort key: group in the high bits, a random 32-bit tie-break below
-    tie = rng.integers(0, 1 << 32, n, dtype=np.int64)
-    if int(group.max()) < (1 << 31):
-        for start in range(0, n, _CHUNK_POINTS):  # the key (group << 32) | tie, in place
-            sl = slice(start, min(start + _CHUNK_POINTS, n))
-            tie[sl] |= group[sl] << 32
-        del group
-        key = tie
-        order = np.argsort(key)
+        g = grid.groups(pts[sl], codes[sl])
+        if group is None:
+            tie[sl] |= g << 32
+        else:
+            group[sl] = g
+    return _subsampled(pts, tie, group, grid, per_cell)
+
+
+def _subsampled(pts: np.ndarray, tie: np.ndarray, group: np.ndarray | None, grid: _Grid,
+                per_cell: int) -> _Layout:
+    """The layout of the points ``pts`` with random ties ``tie`` and groups ``group`` (or,
+    when ``group`` is None, the groups in the high bits of ``tie``): sorted by (group, tie)
+    and, for equal ones, by position (a stable sort, so a band of points in cloud order
+    sorts as the whole cloud does), the first ``per_cell`` of each group kept."""
+    n = len(pts)
+    if group is None:
+        order = np.argsort(tie, kind="stable")
 
         def groups_at(idx: np.ndarray) -> np.ndarray:  # the points' groups: their keys' high bits
-            return key[idx] >> 32
+            return tie[idx] >> 32
     else:  # too many (cell, submap) groups for one 63-bit key
-        order = np.lexsort((tie, group))
+        order = np.lexsort((tie, group))  # stable
 
         def groups_at(idx: np.ndarray) -> np.ndarray:
             return group[idx]
-    del tie
     # where each group's run starts in sorted order, read chunk by chunk
     first = np.empty(n, dtype=bool)
     prev = None
@@ -224,7 +339,7 @@ def _layout(
     del first
     counts = np.diff(np.r_[starts, n])
     kept = np.zeros(n, dtype=bool)  # the first per_cell positions of each group's run
-    for k in range(min(per_cell, int(counts.max()))):
+    for k in range(min(per_cell, int(counts.max(initial=0)))):
         kept[starts[counts > k] + k] = True
     keep = order[kept]  # still sorted by (group, key)
     del order, kept
@@ -234,24 +349,179 @@ def _layout(
     # numbers (group = cell * n_sub + submap, cell = row * cells + col)
     g_kept = groups_at(keep)
     del groups_at
-    first_k = np.r_[True, g_kept[1:] != g_kept[:-1]]
+    first_k = np.r_[True, g_kept[1:] != g_kept[:-1]] if len(keep) else np.zeros(0, dtype=bool)
     g_start = np.flatnonzero(first_k)
     del first_k
     g_count = np.diff(np.r_[g_start, len(keep)])
     # cells, rows, columns and submap codes as 32-bit integers where they fit (the same
     # values in half the memory)
-    small = np.int32 if max(cells * cells, n_sub) < (1 << 31) else np.int64
-    cell_k, sub_k = np.divmod(g_kept, n_sub)
+    small = np.int32 if max(grid.cells * grid.cells, grid.n_sub) < (1 << 31) else np.int64
+    cell_k, sub_k = np.divmod(g_kept, grid.n_sub)
     del g_kept
     sub_k = sub_k.astype(small)
     cell_k = cell_k.astype(small)
-    row_k, col_k = np.divmod(cell_k, small(cells))
-    lay = _Layout(
-        points=pts, keep=keep, sub=sub_k, cell=cell_k,
-        row=row_k, col=col_k, g_start=g_start, g_count=g_count, g_cell=cell_k[g_start],
-        shape=(cells, cells), x0=x0, y0=y0, dx=dx, dy=dy,
-    )
-    return lay
+    row_k, col_k = np.divmod(cell_k, small(grid.cells))
+    return _Layout(points=pts, keep=keep, sub=sub_k, cell=cell_k, row=row_k, col=col_k,
+                   g_start=g_start, g_count=g_count, g_cell=cell_k[g_start], grid=grid)
+
+
+def _census(cloud: SubmapCloud, grid: _Grid, codes: np.ndarray,
+            filled: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(cells,), (cells,): each grid row's points and (cell, submap) groups, placing each
+    submap once (the submaps of one code together: their points form one group per cell)."""
+    cells = grid.cells
+    row_points = np.zeros(cells, dtype=np.int64)
+    row_groups = np.zeros(cells, dtype=np.int64)
+    seen = np.zeros((cells, cells), dtype=bool)  # the cells the current code occupies
+    by_code = filled[np.argsort(codes[filled], kind="stable")]
+    ends = np.flatnonzero(np.r_[codes[by_code][1:] != codes[by_code][:-1], True]) + 1
+    for members in np.split(by_code, ends[:-1]):
+        r_lo, r_hi = cells, -1
+        for s in members:
+            pts = cloud.place(int(s))
+            if len(pts) != cloud.counts[s]:
+                raise RuntimeError(f"submap {s} placed {len(pts)} points, its count is {cloud.counts[s]}")
+            rows = grid.rows(pts[:, 1])
+            row_points += np.bincount(rows, minlength=cells)
+            seen[rows, grid.cols(pts[:, 0])] = True
+            r_lo, r_hi = min(r_lo, int(rows.min())), max(r_hi, int(rows.max()))
+        row_groups[r_lo:r_hi + 1] += seen[r_lo:r_hi + 1].sum(axis=1)
+        seen[r_lo:r_hi + 1] = False
+    return row_points, row_groups
+
+
+def _band_layout(cloud: SubmapCloud, subs: np.ndarray, offsets: np.ndarray, codes: np.ndarray,
+                 grid: _Grid, a: int, b: int, size: int, per_cell: int, source: _Stream) -> _Layout:
+    """The layout of the points in grid rows ``a..b-1`` (``size`` of them), gathered from
+    the submaps ``subs`` (ascending) in cloud order with the ties of their places in the
+    whole cloud: the whole cloud's layout restricted to those rows, since every point of
+    a (cell, submap) group lies in the group's row."""
+    pts = np.empty((size, 3))
+    tie = np.empty(size, dtype=np.int64)
+    group = None if grid.packs else np.empty(size, dtype=np.int64)
+    at = 0
+    for s in subs:
+        placed = cloud.place(int(s))
+        rows = grid.rows(placed[:, 1])
+        sel = np.flatnonzero((rows >= a) & (rows < b))
+        if sel.size == 0:
+            continue
+        end = at + sel.size
+        if end > size:
+            raise RuntimeError("a submap placed different points on a second call")
+        pts[at:end] = placed[sel]
+        del placed
+        t = source.ties(int(offsets[s] + sel[0]), int(sel[-1] - sel[0]) + 1)[sel - sel[0]]
+        g = grid.groups(pts[at:end], codes[s], rows[sel])
+        if group is None:
+            tie[at:end] = t | (g << 32)
+        else:
+            tie[at:end], group[at:end] = t, g
+        at = end
+    if at != size:
+        raise RuntimeError("a submap placed different points on a second call")
+    return _subsampled(pts, tie, group, grid, per_cell)
+
+
+class _Stream:
+    """Random access, by position, to what :func:`consistency_cbee` draws from ``rng``: ``n``
+    ties ``rng.integers(0, 1 << 32, n, dtype=np.int64)`` (one 32-bit half of a 64-bit
+    output each, the low half first, a half left buffered by earlier draws first of all),
+    then ``rng.random((draws, G))`` (one 64-bit output a double; a half left over by an odd
+    number of ties stays buffered, unused). ``advance`` on a copy of the starting state
+    reaches any output (and drops the buffered half)."""
+
+    def __init__(self, rng: np.random.Generator) -> None:
+        if not isinstance(rng.bit_generator, (np.random.PCG64, np.random.PCG64DXSM)):
+            raise TypeError("the banded CBEE needs a PCG64 or PCG64DXSM generator (advance), "
+                            f"got {type(rng.bit_generator).__name__}")
+        self._rng = rng
+        self._state = rng.bit_generator.state
+        self._held = int(bool(self._state["has_uint32"]))
+
+    def _at(self, outputs: int) -> np.random.Generator:
+        bits = type(self._rng.bit_generator)()
+        bits.state = self._state
+        bits.advance(outputs)
+        return np.random.Generator(bits)
+
+    def _halves(self, ties: int) -> int:
+        """Halves of fresh outputs that the first ``ties`` ties take."""
+        return max(ties - self._held, 0)
+
+    def ties(self, start: int, count: int) -> np.ndarray:
+        """Ties ``start .. start + count - 1``."""
+        out = np.empty(count, dtype=np.int64)
+        k = 1 if self._held and start == 0 and count else 0
+        if k:
+            out[0] = self._state["uinteger"]
+        j = self._halves(start + k)
+        gen = self._at(j // 2)
+        if j % 2:
+            gen.integers(0, 1 << 32, 1, dtype=np.int64)  # the low half, tie start - 1
+        out[k:] = gen.integers(0, 1 << 32, count - k, dtype=np.int64)
+        return out
+
+    def doubles(self, n_ties: int, offsets: Iterable[int], count: int) -> np.ndarray:
+        """(len(offsets), count): row ``i`` the ``count`` doubles from the ``offsets[i]``-th
+        drawn after the ``n_ties`` ties."""
+        skip = (self._halves(n_ties) + 1) // 2
+        return np.array([self._at(skip + o).random(count) for o in offsets]).reshape(-1, count)
+
+    def finish(self, n_ties: int, n_doubles: int) -> None:
+        """Leave ``rng`` as drawing the ``n_ties`` ties, then ``n_doubles`` doubles, does
+        (down to the buffered half: the high half of the last output a tie was cut from)."""
+        j = self._halves(n_ties)
+        state = self._at((j + 1) // 2 + n_doubles).bit_generator.state
+        held, last = self._state["has_uint32"], self._state["uinteger"]
+        if n_ties:
+            held = j % 2  # an odd count leaves the high half of the last output, the next tie
+            if j:
+                last = int(self.ties(n_ties if held else n_ties - 1, 1)[0])
+        state["has_uint32"], state["uinteger"] = held, last
+        self._rng.bit_generator.state = state
+
+
+def _pick(lay: _Layout, draws: int, rng: np.random.Generator) -> np.ndarray:
+    """(draws, G) kept-point index of one uniformly random kept point per group per draw."""
+    return _picks_of(lay, rng.random((draws, len(lay.g_start))), 0)
+
+
+def _picks_of(lay: _Layout, u: np.ndarray, g0: int) -> np.ndarray:
+    """(draws, Gb) kept-point index picked in groups ``g0 .. g0 + Gb - 1`` by the uniform
+    draws ``u`` (draws, Gb)."""
+    start = lay.g_start[None, g0:g0 + u.shape[1]]
+    count = lay.g_count[None, g0:g0 + u.shape[1]]
+    return start + np.minimum((u * count).astype(np.int64), count - 1)
+
+
+def _band_values(lay: _Layout, picks: np.ndarray, g_cell: np.ndarray,
+                 search: str | None) -> tuple[np.ndarray, np.ndarray]:
+    """(occupied cells ascending, their values) of the groups picked in ``picks`` (the
+    groups of cells ``g_cell``)."""
+    needed = np.zeros(len(lay), dtype=bool)
+    needed[picks] = True
+    d = nearest_other_submap(lay, needed, backend=search)
+    return _cell_values(g_cell, d, picks)
+
+
+def _result(parts: Sequence[tuple[np.ndarray, np.ndarray]], grid: _Grid) -> CbeeResult:
+    """The result from each band's (occupied cells, values), bands in ascending cells."""
+    cells = grid.cells
+    values_grid = np.full(cells * cells, np.nan)
+    positive, defined_any = [np.zeros(0)], False
+    for cells_present, values in parts:
+        defined = np.isfinite(values)
+        values_grid[cells_present[defined]] = values[defined]
+        positive.append(values[defined & (values > 0)])
+        defined_any = defined_any or bool(defined.any())
+    pos = np.concatenate(positive)
+    if pos.size:
+        err = float(np.sqrt(np.mean(pos * pos)))
+    else:
+        err = 0.0 if defined_any else float("nan")
+    return CbeeResult(error_m=err, cell_values_m=values_grid.reshape(cells, cells), x0=grid.x0,
+                      y0=grid.y0, cell_dx_m=grid.dx, cell_dy_m=grid.dy)
 
 
 def nearest_other_submap(lay: _Layout, needed: np.ndarray | None = None,
@@ -376,28 +646,23 @@ def _brute_nearest(lay: _Layout, t_idx: np.ndarray, q_idx: np.ndarray) -> np.nda
     return np.sqrt(best)
 
 
-def _pick(lay: _Layout, draws: int, rng: np.random.Generator) -> np.ndarray:
-    """(draws, G) kept-point index of one uniformly random kept point per group per draw."""
-    n_groups = len(lay.g_start)
-    u = rng.random((draws, n_groups))
-    return lay.g_start[None, :] + np.minimum((u * lay.g_count[None, :]).astype(np.int64),
-                                             lay.g_count[None, :] - 1)
-
-
-def _cell_values(lay: _Layout, d: np.ndarray, picks: np.ndarray) -> np.ndarray:
-    """Mean over the draws of each occupied cell's largest ``d`` over its picked points
-    (one per submap); NaN for cells where no submap has another submap in its
-    neighbourhood. Returned in the order of the occupied cells (ascending flat index)."""
+def _cell_values(g_cell: np.ndarray, d: np.ndarray, picks: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The occupied cells of the groups ``g_cell`` (ascending) and the mean over the draws
+    of each one's largest ``d`` over its picked points (one per submap); NaN for cells
+    where no submap has another submap in its neighbourhood."""
     if picks.shape[1] == 0:
-        return np.zeros(0)
-    cell_first = np.flatnonzero(np.r_[True, lay.g_cell[1:] != lay.g_cell[:-1]])
+        return np.zeros(0, dtype=np.int64), np.zeros(0)
+    cell_first = np.flatnonzero(np.r_[True, g_cell[1:] != g_cell[:-1]])
     vals = d[picks]  # (draws, G); inf where undefined
     vals = np.where(np.isfinite(vals), vals, -1.0)
     cell_max = np.maximum.reduceat(vals, cell_first, axis=1)  # (draws, cells)
     defined = cell_max[0] >= 0  # definedness is per group, so equal across draws
-    out = np.full(len(cell_first), np.nan)
-    out[defined] = cell_max[:, defined].mean(axis=0)
-    return out
+    # each cell's mean over its draws, the draws laid side by side: numpy sums a
+    # contiguous run pairwise, so a cell's value is the same in a band of cells as among
+    # all of them (a reduction across rows would add draw by draw for many cells and
+    # pairwise for one)
+    means = np.ascontiguousarray(cell_max.T).mean(axis=1)
+    return g_cell[cell_first], np.where(defined, means, np.nan)
 
 
 POSE_SET_KEYS = {"est": "consistency_cbee_m", "dr": "dr_consistency_cbee_m",
@@ -435,6 +700,15 @@ def cbee_of_stream(cloud: tuple[np.ndarray, np.ndarray], seed: int, stream: str,
     return memo("cbee", cloud, cbee_memo_params(seed, stream, cells=cells), compute)
 
 
+def cbee_of_cloud(cloud: SubmapCloud, seed: int, stream: str, *, cells: int = DEFAULT_CELLS,
+                  band_points: int = BAND_POINTS) -> float:
+    """:func:`cbee_of_stream`'s value for the merged cloud ``cloud`` stands for, computed
+    band by band (:func:`consistency_cbee_banded`) in bands of about ``band_points`` points;
+    no memo (the caller keeps any cache, e.g. keyed by :func:`cbee_memo_params`)."""
+    return consistency_cbee_banded(cloud, RngStreams(int(seed)).get(stream), cells=cells,
+                                   band_points=band_points).error_m
+
+
 Memo = Callable[[str, Sequence[np.ndarray], dict, Callable[[], float]], float]
 """``memo(name, arrays, params, compute) -> value``: ``compute()`` or a stored equal value."""
 
@@ -445,11 +719,12 @@ def cbee_memo_params(seed: int, stream: str, *, cells: int = DEFAULT_CELLS,
     parameters, and the source of the code computing it."""
     from cslam_sim.core import rng as rng_module
     from cslam_sim.metrics import consistency as consistency_module
+    from cslam_sim.metrics import tiles as tiles_module
 
     global _FINGERPRINT
     if _FINGERPRINT is None:
         h = hashlib.blake2b(digest_size=16)
-        for mod in (sys.modules[__name__], consistency_module, rng_module):
+        for mod in (sys.modules[__name__], consistency_module, tiles_module, rng_module):
             h.update(Path(mod.__file__).read_bytes())
         _FINGERPRINT = h.hexdigest()
     return {"seed": int(seed), "stream": stream, "cells": int(cells), "per_cell": int(per_cell),
