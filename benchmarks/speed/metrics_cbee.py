@@ -29,9 +29,9 @@ ROOT = Path(__file__).resolve().parents[2]
 OUT = ROOT / "results" / "metrics" / "cbee_benchmark.md"
 
 
-def main() -> int:
-    argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
+def default_clouds() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """The default scenario's merged clouds (seed 1, ideal channel, IDO) as the run places
+    them: ``{"est"|"dr"|"true": (points, submap ids)}``."""
     scenario = load_scenario(ROOT / "scenarios" / "default.yaml", ["comms.channel.kind=ideal"], seed=1)
     mission = Mission(scenario)
     pipeline = attach_pipeline(mission)
@@ -39,13 +39,19 @@ def main() -> int:
     pipeline.finalize()
     est = pipeline.trajectory_estimates()
     pings = {n: (tr.t_s, est[n]) for n, tr in mission.tracks.items() if n in est}
-    clouds = place_submaps(mission.products_of("bathy"), mission.truth, pipeline.anchor_estimates(), pings)
+    return place_submaps(mission.products_of("bathy"), mission.truth, pipeline.anchor_estimates(), pings)
+
+
+def main() -> int:
+    argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
+    clouds = default_clouds()
     n_points = len(clouds["est"][0])
     lines = ["# Consistency-based error: timing and grid size", "",
-             f"`python benchmarks/speed/metrics_cbee.py` — default scenario, seed 1, ideal channel, IDO; "
+             (f"`python benchmarks/speed/metrics_cbee.py` — default scenario, seed 1, ideal channel, IDO; "
              f"{n_points} points, {int(np.max(clouds['est'][1])) + 1} submaps. CPU seconds of one "
              "`consistency_cbee` call (single thread; the compiled search's first call, which may "
-             "compile it, is not timed).", "",
+             "compile it, is not timed)."), "",
              ("| cells | estimate (m) | DR (m) | true poses (m) | estimate / DR | CPU s per pose set (max), "
               "compiled search | numpy search | same errors |"),
              "|---|---|---|---|---|---|---|---|"]
