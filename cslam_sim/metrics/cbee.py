@@ -66,7 +66,7 @@ except ImportError:  # pragma: no cover - scipy's tree gives the same values
 from cslam_sim.core.rng import RngStreams
 from cslam_sim.metrics import cbee_kernel
 from cslam_sim.metrics.consistency import clean_point_inputs
-from cslam_sim.metrics.tiles import BAND_POINTS, SubmapCloud, lattice_index, split_rows
+from cslam_sim.metrics.tiles import SubmapCloud, lattice_index, split_rows
 
 DEFAULT_CELLS = 500
 DEFAULT_PER_CELL = 20
@@ -225,7 +225,7 @@ def consistency_cbee_banded(
     per_cell: int = DEFAULT_PER_CELL,
     draws: int = DEFAULT_DRAWS,
     search: str | None = None,
-    band_points: int = BAND_POINTS,
+    band_points: int | None = None,
 ) -> CbeeResult:
     """:func:`consistency_cbee` of the merged cloud ``cloud`` stands for (its submaps'
     points concatenated, each point's submap id its submap's), computed band by band of
@@ -260,6 +260,7 @@ def consistency_cbee_banded(
         u = source.doubles(n, (d * n_groups + int(groups_before[r0]) for d in range(draws)), h1 - h0)
         parts.append(_band_values(lay, _picks_of(lay, u, h0), lay.g_cell[h0:h1], search))
         del lay
+    cloud.drop_extras(source)
     source.finish(n, draws * n_groups)
     return _result(parts, grid)
 
@@ -400,10 +401,16 @@ def _band_layout(cloud: SubmapCloud, subs: np.ndarray, offsets: np.ndarray, code
     tie = np.empty(size, dtype=np.int64)
     group = None if grid.packs else np.empty(size, dtype=np.int64)
     at = 0
+    # rows a..b-1 lie within these y (generous by a row; rows are exact below), the
+    # clipped first and last rows reach to the cloud's edges
+    y_lo = grid.y0 + (a - 1) * grid.dy if a > 0 else -np.inf
+    y_hi = grid.y0 + (b + 1) * grid.dy if b < grid.cells else np.inf
     for s in subs:
-        placed = cloud.place(int(s))
-        rows = grid.rows(placed[:, 1])
-        sel = np.flatnonzero((rows >= a) & (rows < b))
+        s = int(s)
+        placed, cand = cloud.between(s, y_lo, y_hi)
+        rows = grid.rows(placed[cand, 1])
+        inside = (rows >= a) & (rows < b)
+        sel, rows = cand[inside], rows[inside]
         if sel.size == 0:
             continue
         end = at + sel.size
@@ -411,8 +418,9 @@ def _band_layout(cloud: SubmapCloud, subs: np.ndarray, offsets: np.ndarray, code
             raise RuntimeError("a submap placed different points on a second call")
         pts[at:end] = placed[sel]
         del placed
-        t = source.ties(int(offsets[s] + sel[0]), int(sel[-1] - sel[0]) + 1)[sel - sel[0]]
-        g = grid.groups(pts[at:end], codes[s], rows[sel])
+        # the submap's ties, drawn once while its points are kept (bands share them)
+        t = cloud.extra(s, source, lambda s=s: source.ties(int(offsets[s]), int(cloud.counts[s])))[sel]
+        g = grid.groups(pts[at:end], codes[s], rows)
         if group is None:
             tie[at:end] = t | (g << 32)
         else:
@@ -701,7 +709,7 @@ def cbee_of_stream(cloud: tuple[np.ndarray, np.ndarray], seed: int, stream: str,
 
 
 def cbee_of_cloud(cloud: SubmapCloud, seed: int, stream: str, *, cells: int = DEFAULT_CELLS,
-                  band_points: int = BAND_POINTS) -> float:
+                  band_points: int | None = None) -> float:
     """:func:`cbee_of_stream`'s value for the merged cloud ``cloud`` stands for, computed
     band by band (:func:`consistency_cbee_banded`) in bands of about ``band_points`` points;
     no memo (the caller keeps any cache, e.g. keyed by :func:`cbee_memo_params`)."""

@@ -21,12 +21,32 @@ import numpy as np
 
 from cslam_sim.core.arrays import finite_rows
 
-BAND_POINTS = 4_000_000
-"""Points a band of rows aims to hold (its working memory: ~100 bytes a point)."""
-CACHE_POINTS = 12_000_000
-"""Placed points a cloud keeps for reuse (24 bytes each), the most recently used submaps
-first: bands are taken in order, so the submaps reaching the next band are mostly those
-of the last one, and each is placed about once per pass."""
+BAND_POINTS = 1_000_000
+"""Points a band of rows aims to hold (its working memory: ~100 to ~300 bytes a point)."""
+CACHE_POINTS = 16_000_000
+"""Placed points a cloud keeps for reuse (~40 bytes each with their y order), the most
+recently used submaps first: bands are taken in order, so the submaps reaching the next
+band are mostly those of the last one, and each is placed about once per pass."""
+
+
+@dataclass
+class _Placed:
+    """A submap's placed points as the cloud keeps them: the points, their order by y
+    (made when a band first asks), and what a metric keeps beside them (``extra``)."""
+
+    points: np.ndarray
+    order: np.ndarray | None = None
+    y_sorted: np.ndarray | None = None
+    extras: dict = field(default_factory=dict)
+
+    def between(self, y_lo: float, y_hi: float) -> np.ndarray:
+        """Ascending indices of the points with ``y_lo <= y <= y_hi`` (a slice of the y
+        order, re-sorted: O(k log k) for k points, not a pass over the submap)."""
+        if self.order is None:
+            self.order = np.argsort(self.points[:, 1], kind="stable").astype(np.int32)
+            self.y_sorted = self.points[self.order, 1]
+        a, b = np.searchsorted(self.y_sorted, y_lo, "left"), np.searchsorted(self.y_sorted, y_hi, "right")
+        return np.sort(self.order[a:b]).astype(np.int64)
 
 
 @dataclass
@@ -46,25 +66,47 @@ class SubmapCloud:
     _cache: OrderedDict = field(default_factory=OrderedDict, init=False, repr=False)
     _cached: int = field(default=0, init=False, repr=False)
 
-    def place(self, s: int) -> np.ndarray:
-        """Submap ``s``'s finite points (read-only; kept for reuse while they are among the
-        ``cache_points`` most recently used)."""
+    def _entry(self, s: int) -> _Placed:
         s = int(s)
-        pts = self._cache.get(s)
-        if pts is not None:
+        entry = self._cache.get(s)
+        if entry is not None:
             self._cache.move_to_end(s)
-            return pts
-        pts = self.placer(s)
+            return entry
+        pts = self.placer(s).view()
+        pts.setflags(write=False)
+        entry = _Placed(pts)
         budget = CACHE_POINTS if self.cache_points is None else int(self.cache_points)
         if len(pts) <= budget:
-            pts = pts.view()
-            pts.setflags(write=False)
-            self._cache[s] = pts
+            self._cache[s] = entry
             self._cached += len(pts)
             while self._cached > budget:
                 _, old = self._cache.popitem(last=False)
-                self._cached -= len(old)
-        return pts
+                self._cached -= len(old.points)
+        return entry
+
+    def place(self, s: int) -> np.ndarray:
+        """Submap ``s``'s finite points (read-only; kept for reuse while they are among the
+        ``cache_points`` most recently used)."""
+        return self._entry(s).points
+
+    def between(self, s: int, y_lo: float, y_hi: float) -> tuple[np.ndarray, np.ndarray]:
+        """``(points, idx)``: submap ``s``'s placed points and the ascending indices of those
+        with ``y_lo <= y <= y_hi`` (found in the kept y order, not by a pass over them)."""
+        entry = self._entry(s)
+        return entry.points, entry.between(y_lo, y_hi)
+
+    def extra(self, s: int, key: object, make: Callable[[], np.ndarray]) -> np.ndarray:
+        """A per-submap array a metric keeps beside the placed points while they are kept
+        (``make()`` when it is not there yet); :meth:`drop_extras` forgets them."""
+        entry = self._entry(s)
+        if key not in entry.extras:
+            entry.extras[key] = make()
+        return entry.extras[key]
+
+    def drop_extras(self, key: object) -> None:
+        """Forget every submap's extra ``key``."""
+        for entry in self._cache.values():
+            entry.extras.pop(key, None)
 
     def forget(self) -> None:
         """Drop the kept placed points."""
@@ -144,11 +186,12 @@ class SubmapCloud:
     def gather(self, y_lo: float, y_hi: float,
                select: Callable[[np.ndarray], np.ndarray]) -> Iterator[tuple[int, np.ndarray, np.ndarray]]:
         """For each submap reaching [y_lo, y_hi], in order: ``(s, points, rows)`` with
-        ``rows`` the indices (within the submap) that ``select(points)`` flags and
-        ``points`` the submap's placed points (all of them)."""
+        ``rows`` the ascending indices (within the submap) of its points with y in
+        [y_lo, y_hi] that ``select(points[those])`` flags, and ``points`` the submap's
+        placed points (all of them)."""
         for s in self.reaching(y_lo, y_hi):
-            pts = self.place(int(s))
-            keep = np.flatnonzero(select(pts))
+            pts, idx = self.between(int(s), y_lo, y_hi)
+            keep = idx[select(pts[idx])]
             if keep.size:
                 yield int(s), pts, keep
 
@@ -180,10 +223,11 @@ def row_bands(cloud: SubmapCloud, y0: float, dy: float, rows: int,
     return split_rows(np.cumsum(per_row[:rows]), band_points)
 
 
-def split_rows(per_row: np.ndarray, band_points: int = BAND_POINTS) -> list[tuple[int, int]]:
+def split_rows(per_row: np.ndarray, band_points: int | None = None) -> list[tuple[int, int]]:
     """Consecutive bands ``(r0, r1)`` of the rows ``0..len(per_row)-1``, each closed at the
     first row where its points (``per_row``: each row's points, counted or estimated)
-    reach ``band_points``."""
+    reach ``band_points`` (default ``BAND_POINTS``)."""
+    band_points = BAND_POINTS if band_points is None else int(band_points)
     rows = len(per_row)
     if rows <= 0:
         return []

@@ -25,16 +25,26 @@ from dataclasses import dataclass
 import numpy as np
 
 from cslam_sim.core import se2
+from cslam_sim.core.arrays import finite_rows
 from cslam_sim.core.grid import Grid
 from cslam_sim.core.submap import Submap
 from cslam_sim.core.truth import TruthTable
+from cslam_sim.experiments.run.score_cache import StreamedArray
 from cslam_sim.mapping.gridding import grid_bounds
 from cslam_sim.mapping.store.dem import COVER_RADIUS_CELLS, placed_cells
-from cslam_sim.core.arrays import finite_rows
-from cslam_sim.experiments.run.score_cache import StreamedArray
-from cslam_sim.metrics.cbee import cbee_memo_params, cbee_of_stream
-from cslam_sim.metrics.consistency import ConsistencyResult, consistency_bins, consistency_bins_banded
-from cslam_sim.metrics.mapping import error_grid, fuse_cloud, fuse_points, map_coverage, mean_abs_error
+from cslam_sim.metrics.cbee import cbee_memo_params, cbee_of_cloud
+from cslam_sim.metrics.consistency import (
+    ConsistencyResult,
+    consistency_bins,
+    consistency_bins_banded,
+)
+from cslam_sim.metrics.mapping import (
+    error_grid,
+    fuse_cloud,
+    fuse_points,
+    map_coverage,
+    mean_abs_error,
+)
 from cslam_sim.metrics.tiles import SubmapCloud
 from cslam_sim.metrics.trajectory import ate_over_vehicles, position_pairs
 
@@ -228,13 +238,12 @@ def trajectory_scores(trajs: dict) -> tuple[float, float]:
 
 
 def cloud_cbee(cloud: SubmapCloud, seed: int, stream: str, memo=None) -> float:  # noqa: ANN001 - a Memo
-    """The consistency-based error of a merged cloud given submap by submap, drawing from
+    """The consistency-based error of a merged cloud given submap by submap, band by band
+    (``cbee_of_cloud``: bit for bit ``cbee_of_stream`` of the merged arrays), drawing from
     ``RngStreams(seed).get(stream)``, through ``memo`` when given: its key is that of the
     merged arrays (``StreamedArray``), so a sweep's cache serves both forms."""
     def compute() -> float:
-        pts = np.concatenate([cloud.place(s) for s in range(len(cloud))]) if len(cloud) else np.zeros((0, 3))
-        ids = np.repeat(cloud.ids.astype(np.int32), cloud.counts)
-        return cbee_of_stream((pts, ids), seed, stream)
+        return cbee_of_cloud(cloud, seed, stream)
 
     if memo is None:
         return compute()
