@@ -8,10 +8,11 @@ whose peak RSS, projected from two shorter runs of the same fleet, exceeds ``--m
 is not run and is listed as such.
 
     python benchmarks/speed/scale.py [--vehicles 3 6 10] [--hours 1 4 24] [--max-rss-gb 20]
-        [--keep DIR] [--report]
+        [--keep DIR] [--record FILE] [--report [FILE ...]]
 
 Writes results/scale/scale.md, scale.json and scale.png (``--report`` rewrites them from
-the recorded runs; ``--keep`` keeps the run folders and reuses complete ones).
+the recorded runs, merging the records named after it: two sets of missions can run side
+by side on two cores, each into its own ``--record``; ``--keep`` keeps the run folders).
 """
 
 from __future__ import annotations
@@ -85,8 +86,10 @@ def report(rows: list[dict], skipped: list[dict]) -> str:
     lines = ["# Cost against fleet size and mission length", "",
              ("`python benchmarks/speed/scale.py` (shipped `scenarios/fleet.yaml`: its hub and the first 3, 6 "
              "or 10 AUVs, east-west and north-south lines alternating; IDO at 6 m over the 200 bps channel, "
-             "TDMA sized to the fleet, the bounded back-end schedule). One process per mission, one thread, "
-             "missions one after another."), "",
+             "TDMA sized to the fleet, the bounded back-end schedule). One process per mission, one thread; "
+             "missions one after another, or two record sets side by side on two cores (`--record`, merged "
+             "by `--report FILE`): CPU time and peak RSS are each process's own, wall time includes any "
+             "wait for the core."), "",
              ("| AUVs | hours | vehicle-hours | wall (s) | CPU (s) | peak RSS (GB) | wall / veh-h (s) | "
              "CPU / veh-h (s) | RSS / veh-h (GB) | real time (sim s / CPU s) | submaps delivered / offered | "
              "ATE (m) | DR ATE (m) | CBEE est / DR (m) |"),
@@ -155,12 +158,21 @@ def main() -> int:
     ap.add_argument("--hours", type=float, nargs="+", default=[1, 4, 24])
     ap.add_argument("--max-rss-gb", type=float, default=20.0)
     ap.add_argument("--keep", type=Path, default=None, help="keep run folders here (reuse complete ones)")
-    ap.add_argument("--report", action="store_true", help="rewrite the report from results/scale/scale.json")
+    ap.add_argument("--record", type=Path, default=OUT / "scale.json",
+                    help="the JSON record the runs are added to (default results/scale/scale.json)")
+    ap.add_argument("--report", type=Path, nargs="*", default=None,
+                    help="rewrite the report from the record, first merging into it the runs of these records")
     args = ap.parse_args()
     OUT.mkdir(parents=True, exist_ok=True)
-    record = OUT / "scale.json"
+    record = args.record
     data = json.loads(record.read_text()) if record.exists() else {"runs": [], "skipped": []}
-    if not args.report:
+    for other in args.report or []:
+        more = json.loads(other.read_text())
+        done = {(r["vehicles"], r["hours"]) for r in more["runs"]} | {(r["vehicles"], r["hours"]) for r in more["skipped"]}
+        for key in ("runs", "skipped"):
+            data[key] = [r for r in data[key] if (r["vehicles"], r["hours"]) not in done] + more[key]
+    data["runs"].sort(key=lambda r: (r["vehicles"], r["hours"]))
+    if args.report is None:
         with tempfile.TemporaryDirectory() as tmp:
             where = args.keep or Path(tmp)
             for vehicles in args.vehicles:
@@ -175,6 +187,7 @@ def main() -> int:
                     data["runs"].append(run_one(vehicles, hours, where / f"{vehicles}x{hours:g}h"))
                     record.write_text(json.dumps(data, indent=1) + "\n")
         record.write_text(json.dumps(data, indent=1) + "\n")
+    record.write_text(json.dumps(data, indent=1) + "\n")
     (OUT / "scale.md").write_text(report(data["runs"], data["skipped"]))
     if data["runs"]:
         figure(data["runs"], OUT / "scale.png")

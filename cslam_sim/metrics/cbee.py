@@ -405,6 +405,7 @@ def _band_layout(cloud: SubmapCloud, subs: np.ndarray, offsets: np.ndarray, code
     # clipped first and last rows reach to the cloud's edges
     y_lo = grid.y0 + (a - 1) * grid.dy if a > 0 else -np.inf
     y_hi = grid.y0 + (b + 1) * grid.dy if b < grid.cells else np.inf
+    cloud.drop_below(y_lo)  # bands go south to north: submaps below this one are done
     for s in subs:
         s = int(s)
         placed, cand = cloud.between(s, y_lo, y_hi)

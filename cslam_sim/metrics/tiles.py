@@ -23,30 +23,51 @@ from cslam_sim.core.arrays import finite_rows
 
 BAND_POINTS = 1_000_000
 """Points a band of rows aims to hold (its working memory: ~100 to ~300 bytes a point)."""
-CACHE_POINTS = 16_000_000
+CACHE_POINTS = 24_000_000
 """Placed points a cloud keeps for reuse (~40 bytes each with their y order), the most
 recently used submaps first: bands are taken in order, so the submaps reaching the next
 band are mostly those of the last one, and each is placed about once per pass."""
 
 
+Y_BUCKETS = 4096
+"""Strips of y a kept submap's points are sorted into (a radix sort of 16-bit strip
+numbers): a band finds its points among the strips it overlaps."""
+
+
 @dataclass
 class _Placed:
-    """A submap's placed points as the cloud keeps them: the points, their order by y
-    (made when a band first asks), and what a metric keeps beside them (``extra``)."""
+    """A submap's placed points as the cloud keeps them: the points, their order by strip
+    of y (made when a band first asks), and what a metric keeps beside them (``extra``)."""
 
     points: np.ndarray
     order: np.ndarray | None = None
-    y_sorted: np.ndarray | None = None
+    strips: np.ndarray | None = None
+    """The strip of each point in ``order``, ascending."""
+    y0: float = 0.0
+    strip_m: float = 1.0
     extras: dict = field(default_factory=dict)
 
     def between(self, y_lo: float, y_hi: float) -> np.ndarray:
-        """Ascending indices of the points with ``y_lo <= y <= y_hi`` (a slice of the y
-        order, re-sorted: O(k log k) for k points, not a pass over the submap)."""
+        """Ascending indices of the points of the strips that ``[y_lo, y_hi]`` overlaps (a
+        superset of those with ``y_lo <= y <= y_hi``, which callers keep exactly): a slice
+        of the strip order, re-sorted, not a pass over the submap."""
         if self.order is None:
-            self.order = np.argsort(self.points[:, 1], kind="stable").astype(np.int32)
-            self.y_sorted = self.points[self.order, 1]
-        a, b = np.searchsorted(self.y_sorted, y_lo, "left"), np.searchsorted(self.y_sorted, y_hi, "right")
+            y = self.points[:, 1]
+            self.y0 = float(y.min()) if len(y) else 0.0
+            span = float(y.max()) - self.y0 if len(y) else 0.0
+            self.strip_m = span / (Y_BUCKETS - 1) if span > 0 else 1.0
+            strip = self._strip(y)
+            self.order = np.argsort(strip, kind="stable").astype(np.int32)  # radix: 16-bit keys
+            self.strips = strip[self.order]
+        lo = self._strip(np.array([y_lo]))[0]
+        hi = self._strip(np.array([y_hi]))[0]
+        a, b = np.searchsorted(self.strips, lo, "left"), np.searchsorted(self.strips, hi, "right")
         return np.sort(self.order[a:b]).astype(np.int64)
+
+    def _strip(self, y: np.ndarray) -> np.ndarray:
+        with np.errstate(invalid="ignore"):
+            k = np.floor((np.asarray(y, dtype=float) - self.y0) / self.strip_m)
+        return np.clip(np.nan_to_num(k, nan=0.0, posinf=Y_BUCKETS, neginf=-1), -1, Y_BUCKETS).astype(np.int16)
 
 
 @dataclass
@@ -91,7 +112,9 @@ class SubmapCloud:
 
     def between(self, s: int, y_lo: float, y_hi: float) -> tuple[np.ndarray, np.ndarray]:
         """``(points, idx)``: submap ``s``'s placed points and the ascending indices of those
-        with ``y_lo <= y <= y_hi`` (found in the kept y order, not by a pass over them)."""
+        in the strips of y that ``[y_lo, y_hi]`` overlaps — every point with
+        ``y_lo <= y <= y_hi`` and a few near it, which the caller sorts out exactly (found
+        in the kept strip order, not by a pass over the points)."""
         entry = self._entry(s)
         return entry.points, entry.between(y_lo, y_hi)
 
@@ -107,6 +130,14 @@ class SubmapCloud:
         """Forget every submap's extra ``key``."""
         for entry in self._cache.values():
             entry.extras.pop(key, None)
+
+    def drop_below(self, y: float) -> None:
+        """Drop the kept submaps whose points all lie below ``y``: bands are taken from
+        south to north, so a band starting at ``y`` and those after it never need them
+        (a pass that starts again from the south places them again)."""
+        dead = [s for s in self._cache if self.bounds[s, 3] < y]
+        for s in dead:
+            self._cached -= len(self._cache.pop(s).points)
 
     def forget(self) -> None:
         """Drop the kept placed points."""
@@ -186,9 +217,11 @@ class SubmapCloud:
     def gather(self, y_lo: float, y_hi: float,
                select: Callable[[np.ndarray], np.ndarray]) -> Iterator[tuple[int, np.ndarray, np.ndarray]]:
         """For each submap reaching [y_lo, y_hi], in order: ``(s, points, rows)`` with
-        ``rows`` the ascending indices (within the submap) of its points with y in
-        [y_lo, y_hi] that ``select(points[those])`` flags, and ``points`` the submap's
-        placed points (all of them)."""
+        ``rows`` the ascending indices (within the submap) of the points near [y_lo, y_hi]
+        (:meth:`between`: a superset of those inside) that ``select(points[those])``
+        flags, and ``points`` the submap's placed points (all of them). Kept submaps wholly
+        below ``y_lo`` are dropped first (:meth:`drop_below`)."""
+        self.drop_below(y_lo)
         for s in self.reaching(y_lo, y_hi):
             pts, idx = self.between(int(s), y_lo, y_hi)
             keep = idx[select(pts[idx])]
