@@ -62,7 +62,14 @@ class _Placed:
         lo = self._strip(np.array([y_lo]))[0]
         hi = self._strip(np.array([y_hi]))[0]
         a, b = np.searchsorted(self.strips, lo, "left"), np.searchsorted(self.strips, hi, "right")
-        return np.sort(self.order[a:b]).astype(np.int64)
+        n = len(self.points)
+        if b - a == n:
+            return np.arange(n, dtype=np.int64)
+        if 16 * (b - a) < n:  # a few points: sort them
+            return np.sort(self.order[a:b]).astype(np.int64)
+        mask = np.zeros(n, dtype=bool)  # many: flag them (the same ascending indices)
+        mask[self.order[a:b]] = True
+        return np.flatnonzero(mask)
 
     def _strip(self, y: np.ndarray) -> np.ndarray:
         with np.errstate(invalid="ignore"):
