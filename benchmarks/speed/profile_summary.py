@@ -29,8 +29,9 @@ STAGES = (
     ("extract_features", "feature extraction"),
     ("TttFrontend.register", "registration and verification"),
     ("Server.optimize", "back-end optimisation"),
-    ("score_maps", "scoring: fused maps and plane-fit consistency"),
-    ("cbee_by_pose_set", "scoring: CBEE of the three pose sets"),
+    ("consistency_bins_banded", "scoring: plane-fit consistency, band by band"),
+    ("fuse_cloud", "scoring: fused maps, band by band"),
+    ("cbee_of_cloud", "scoring: CBEE of a pose set, band by band"),
     ("nearest_other_submap", "CBEE nearest-other-submap search"),
 )
 

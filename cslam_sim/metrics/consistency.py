@@ -260,11 +260,12 @@ def _number_cells(flat: np.ndarray, n_lattice: int, base: int = 0) -> tuple[np.n
     points in cells ``flat`` of the lattice cells ``base .. base + n_lattice - 1``: by a
     count over the cells when they are not many more than the points, else by a sort."""
     if n_lattice <= max(8 * len(flat), 1 << 22):
-        occupied_mask = np.bincount(flat - base if base else flat, minlength=n_lattice) > 0
+        local = flat - base if base else flat
+        occupied_mask = np.bincount(local, minlength=n_lattice) > 0
         renumber = np.cumsum(occupied_mask) - 1
         if len(flat) < (1 << 31):  # bin numbers as int32: the same values in half the memory
             renumber = renumber.astype(np.int32)
-        return np.flatnonzero(occupied_mask) + base, renumber[flat - base if base else flat]
+        return np.flatnonzero(occupied_mask) + base, renumber[local]
     occupied, inverse = np.unique(flat, return_inverse=True)
     return occupied, inverse.ravel()
 

@@ -59,9 +59,8 @@ class _Placed:
             strip = self._strip(y)
             self.order = np.argsort(strip, kind="stable").astype(np.int32)  # radix: 16-bit keys
             self.strips = strip[self.order]
-        lo = self._strip(np.array([y_lo]))[0]
-        hi = self._strip(np.array([y_hi]))[0]
-        a, b = np.searchsorted(self.strips, lo, "left"), np.searchsorted(self.strips, hi, "right")
+        a = np.searchsorted(self.strips, self._strip(y_lo), "left")
+        b = np.searchsorted(self.strips, self._strip(y_hi), "right")
         n = len(self.points)
         if b - a == n:
             return np.arange(n, dtype=np.int64)
@@ -71,10 +70,11 @@ class _Placed:
         mask[self.order[a:b]] = True
         return np.flatnonzero(mask)
 
-    def _strip(self, y: np.ndarray) -> np.ndarray:
-        with np.errstate(invalid="ignore"):
-            k = np.floor((np.asarray(y, dtype=float) - self.y0) / self.strip_m)
-        return np.clip(np.nan_to_num(k, nan=0.0, posinf=Y_BUCKETS, neginf=-1), -1, Y_BUCKETS).astype(np.int16)
+    def _strip(self, y: np.ndarray | float) -> np.ndarray:
+        """Strip number of each ``y``, clipped to -1 .. Y_BUCKETS (an infinite query bound
+        lands past every strip)."""
+        k = np.floor((np.asarray(y, dtype=float) - self.y0) / self.strip_m)
+        return np.clip(k, -1, Y_BUCKETS).astype(np.int16)
 
 
 @dataclass

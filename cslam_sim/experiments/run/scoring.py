@@ -147,20 +147,10 @@ def place_submaps(
     est_pings: dict[str, tuple[np.ndarray, np.ndarray]] | None = None,
 ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Merged point clouds ``(points (N,3), submap ids (N,))`` for each pose set, all held
-    at once (:func:`place_pose_set` for one; a run scores them one at a time,
-    :func:`score_pose_sets`)."""
+    at once (:func:`place_pose_set` for one; a run scores them band by band,
+    :func:`score_clouds`)."""
     ids = submap_ids(submaps)
     return {k: (place_pose_set(submaps, truth, k, est_anchor, est_pings), ids) for k in POSE_SETS}
-
-
-def score_maps(
-    clouds: dict[str, tuple[np.ndarray, np.ndarray]], resolution_m: float, truth_depth
-) -> MapScores:
-    """DEMs on one common lattice, consistency error, map error and coverage per pose set,
-    from clouds held at once (submap ids in runs; the same numbers as
-    :func:`score_clouds`, which it calls)."""
-    return score_clouds({name: SubmapCloud.from_arrays(*cloud) for name, cloud in clouds.items()},
-                        resolution_m, truth_depth)
 
 
 def score_clouds(
