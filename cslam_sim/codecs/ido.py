@@ -144,6 +144,12 @@ class IdoParams(BaseModel):
     essential_rounds: int = Field(1, ge=1, le=10,
                                   description="ID(O)-N: pick the N essential orientations in this "
                                   "many rounds, re-estimating the rest in between (the paper: 1).")
+    max_bytes: int | None = Field(
+        None, ge=64, le=65535,
+        description="Payload budget (bytes, the codec's own header included): a payload that would "
+        "be larger sends the orientations of only the N essential blocks (ID(O)-N, Algorithm 2) "
+        "with the largest N that fits, or none (ID) when even one does not; a grid whose ID "
+        "payload is still larger is sent as ID, over the budget. None = no budget.")
     search_angles: int = Field(72, ge=8, le=720,
                                description="Orientation estimation: coarse angles over 360°.")
     search_levels: int = Field(3, ge=0, le=8,
@@ -539,28 +545,53 @@ class IdoCodec:
         else:
             index = cb.nearest(shapes)                                                 # eq. 6
         depth_q, d_min, d_step, wide = quantise_depths(depth, p.depth_step_m)
-        mode, essential = self._mode(n)
+        count = self._orientation_count(n, len(encode_mask(mask)), wide)
+        mode, essential = self._mode(n, count)
         enc = IdoEncoding(layout, mask, index, depth_q, d_min, d_step, wide, theta_q, mode, essential)
         if mode == MODE_ESSENTIAL:
-            essential = self._essential(enc, cb, canvas, mask)
+            essential = self._essential(enc, cb, canvas, mask, count)
             enc = IdoEncoding(layout, mask, index, depth_q, d_min, d_step, wide, theta_q, mode, essential)
         return enc
 
-    def _mode(self, n_active: int) -> tuple[int, np.ndarray]:
+    def _orientation_count(self, n_active: int, mask_bytes: int, wide_depth: bool) -> int:
+        """How many main orientations go into the payload: ``orientations`` (all = every
+        active block), cut to the largest count whose payload fits ``max_bytes``."""
         o = self.params.orientations
-        if o == "all" or o >= n_active:
+        want = n_active if o == "all" else min(int(o), n_active)
+        budget = self.params.max_bytes
+        if budget is None:
+            return want
+
+        def size(count: int) -> int:
+            mode = MODE_IDO if count >= n_active else MODE_ID if count == 0 else MODE_ESSENTIAL
+            return packet_size(mask_bytes, n_active, mode, count, wide_depth)
+
+        if size(want) <= budget:
+            return want
+        # below all, the payload grows with the count (an index and an angle each): the
+        # largest count that fits, by bisection over [0, want)
+        lo, hi = 0, want - 1
+        if size(lo) > budget:
+            return 0
+        while lo < hi:
+            mid = (lo + hi + 1) // 2
+            lo, hi = (mid, hi) if size(mid) <= budget else (lo, mid - 1)
+        return lo
+
+    def _mode(self, n_active: int, count: int) -> tuple[int, np.ndarray]:
+        if count >= n_active:
             return MODE_IDO, np.arange(n_active)
-        if o == 0:
+        if count == 0:
             return MODE_ID, np.zeros(0, np.int64)
         return MODE_ESSENTIAL, np.zeros(0, np.int64)
 
-    def _essential(self, enc: IdoEncoding, cb: Codebook, canvas: np.ndarray, mask: np.ndarray) -> np.ndarray:
-        """Algorithm 2: the blocks with the highest error (eq. 18, covered cells) after an
-        ID restoration. With ``essential_rounds`` R > 1 the N picks are made in R rounds,
-        each re-estimating the others with the picks so far held fixed."""
+    def _essential(self, enc: IdoEncoding, cb: Codebook, canvas: np.ndarray, mask: np.ndarray,
+                   total: int) -> np.ndarray:
+        """Algorithm 2: the ``total`` blocks with the highest error (eq. 18, covered cells)
+        after an ID restoration. With ``essential_rounds`` R > 1 the picks are made in R
+        rounds, each re-estimating the others with the picks so far held fixed."""
         lay = enc.layout
         truth = canvas[_MARGIN:_MARGIN + lay.rows, _MARGIN:_MARGIN + lay.cols]
-        total = int(self.params.orientations)
         rounds = max(1, min(self.params.essential_rounds, total))
         chosen = np.zeros(0, np.int64)
         fixed = np.full(lay.n_active, np.nan)

@@ -101,6 +101,33 @@ def test_packet_size_equals_documented_layout(ctx, shape, orientations) -> None:
         assert len(data) == HEADER_BYTES + mask_bytes + 12 + 3 * n + extra + 7
 
 
+def test_byte_budget_sends_the_most_orientations_that_fit(ctx) -> None:
+    """With ``max_bytes`` a payload never exceeds the budget while ID fits it; it carries the
+    largest count of orientations that fits (one more would not), picked by Algorithm 2
+    exactly as ID(O)-N picks them; within the budget it is the unbudgeted payload byte for
+    byte; over even ID's size it is the ID payload."""
+    grid = swath_grid((64, 64), seed=6)
+    full = make_ido(params()).encode(grid, ctx)
+    ident = make_ido(params(orientations=0)).encode(grid, ctx)
+    assert make_ido(params(max_bytes=len(full))).encode(grid, ctx) == full
+    seen = set()
+    for budget in (len(full) - 1, (len(full) + len(ident)) // 2, len(ident) + 12):
+        codec = make_ido(params(max_bytes=budget))
+        enc = codec.analyse(grid, ctx)
+        data = codec.pack(grid, enc)
+        assert len(data) <= budget
+        assert enc.mode == MODE_ESSENTIAL
+        count = enc.essential.size
+        seen.add(count)
+        assert data == make_ido(params(orientations=count)).encode(grid, ctx)
+        assert len(make_ido(params(orientations=count + 1)).encode(grid, ctx)) > budget
+        out = codec.decode(data, ctx)
+        np.testing.assert_array_equal(np.isfinite(out.z), np.isfinite(grid.z))
+    assert len(seen) == 3  # the count follows the budget
+    assert make_ido(params(max_bytes=len(ident) - 1)).encode(grid, ctx) == ident
+    assert make_ido(params(max_bytes=len(ident))).encode(grid, ctx) == ident
+
+
 def test_full_coverage_block_count(ctx) -> None:
     """The grid is padded to whole blocks: a fully covered 61×77 grid has 7·9 blocks."""
     grid = Grid(z=smooth_surface((61, 77), 6).astype(np.float32), x0=0.0, y0=0.0, resolution_m=5.0)
