@@ -387,6 +387,12 @@ class LinkConfig(_Model):
     reassembly_timeout_s: float = Field(
         3600.0, gt=0.0, description="A partial message is discarded this long after its first frame (s)."
     )
+    max_overtakes: int | None = Field(
+        None, ge=0, le=1000,
+        description="ARQ: how many higher-priority messages may go ahead of one waiting message; "
+        "then it takes the next turn (0 = first come, first served). null = strict priority: a "
+        "steady stream of higher-priority messages can hold the others back for good.",
+    )
 
 
 # --------------------------------------------------------------------------- section

@@ -17,6 +17,7 @@ sending time through a zero-delay SimPy event (in send order).
 
 from __future__ import annotations
 
+import heapq
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -83,6 +84,8 @@ class _Message:
     """Dropped by ``comms.map_loss`` before the link layer (a ``map_loss`` row per receiver)."""
     priority: int = 0
     """Messages of a higher priority leave the sender's queue first (``send``)."""
+    overtaken: int = 0
+    """Under ARQ, how many messages of a higher priority have gone ahead of it so far."""
 
 
 class _ArqState:
@@ -245,6 +248,8 @@ class Network:
         env, modem, link = self.env, self.modems[src], self.cfg.link
         while True:
             msg: _Message = (yield self._arq_queues[src].get()).item
+            if link.max_overtakes is not None:
+                msg = self._fair_turn(self._arq_queues[src], msg, link.max_overtakes)
             frags, _k = fragment(msg.payload, self._chunk[msg.kind], "arq", 0.0)
             n = len(frags)
             state = _ArqState(env)
@@ -274,6 +279,27 @@ class Network:
             if len(state.acked) < n:
                 self.arq_gave_up += 1
             del self._arq[(src, msg.seq)]
+
+    @staticmethod
+    def _fair_turn(queue: simpy.PriorityStore, msg: _Message, max_overtakes: int) -> _Message:
+        """The message whose turn it is on an ARQ link, given ``msg``, the highest-priority
+        one just taken from ``queue``: the oldest message it would pass (waiting, offered
+        before it, of a lower priority) if that one has been passed ``max_overtakes`` times
+        already (``msg`` goes back into the queue); otherwise ``msg``, and every message it
+        passes counts one more overtake."""
+        passed = [item.item for item in queue.items
+                  if item.item.priority < msg.priority and item.item.msg_id < msg.msg_id]
+        if not passed:
+            return msg
+        oldest = min(passed, key=lambda m: m.msg_id)
+        if oldest.overtaken < max_overtakes:
+            for m in passed:
+                m.overtaken += 1
+            return msg
+        queue.items[:] = [it for it in queue.items if it.item is not oldest]
+        queue.items.append(simpy.PriorityItem((-msg.priority, msg.msg_id), msg))
+        heapq.heapify(queue.items)
+        return oldest
 
     def _send_ack(self, node: str, msg: _Message, n: int, held: set[int]) -> None:
         st = self._arq.get((msg.src, msg.seq))

@@ -201,6 +201,38 @@ def test_a_higher_priority_message_overtakes_queued_data_but_not_its_own_rank(mo
     assert [d.msg_id for d in got] == expected
 
 
+@pytest.mark.parametrize("max_overtakes", [None, 0, 1, 2])
+def test_bounded_overtaking_lets_waiting_messages_take_their_turn(max_overtakes) -> None:
+    """Under ARQ, three bulk messages wait behind the one on the link while a stream of six
+    priority messages is offered. Strict priority (None) sends every priority message
+    before the waiting bulk; with ``max_overtakes`` k each bulk message is passed at most k
+    times, then goes (k = 0: first come, first served); the priority messages keep their
+    order among themselves and so do the bulk ones."""
+    cfg = {"link": {"mode": "arq", "max_overtakes": max_overtakes},
+           "channel": {"kind": "protocol", "p_detection": 1, "p_decoding": 1}}
+    env, net = build_network(cfg, PAPER)
+    got = []
+    net.subscribe("b", got.append)
+    ids = {}
+
+    def offer():
+        ids["bulk"] = [net.send("a", "b", bytes(300)) for _ in range(4)]
+        yield env.timeout(0.1)
+        ids["urgent"] = [net.send("a", "b", bytes(40), priority=1) for _ in range(6)]
+
+    env.process(offer())
+    env.run()
+    bulk, urgent = ids["bulk"], ids["urgent"]
+    order = [d.msg_id for d in got]
+    expected = {
+        None: [bulk[0], *urgent, *bulk[1:]],
+        0: [*bulk, *urgent],
+        1: [bulk[0], urgent[0], bulk[1], bulk[2], bulk[3], *urgent[1:]],
+        2: [bulk[0], urgent[0], urgent[1], bulk[1], bulk[2], bulk[3], *urgent[2:]],
+    }[max_overtakes]
+    assert order == expected
+
+
 def test_priority_zero_keeps_the_order_messages_were_offered() -> None:
     """Without priorities the queue is first in, first out (the behaviour every
     bathymetric scenario keeps)."""
