@@ -112,23 +112,28 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--keep", type=Path, default=None,
                     help="keep the run folders here and reuse those already complete (default: a temporary folder)")
+    ap.add_argument("--mixed-set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a scenario override for both mixed runs of each seed (repeatable), e.g. a link setting")
+    ap.add_argument("--mixed-only", action="store_true", help="run the mixed scenario only")
+    ap.add_argument("--report", default="runs", help="name of the report files under results/sidescan (runs)")
     args = ap.parse_args()
+    sets = [a for kv in args.mixed_set for a in ("--set", kv)]
     jobs = []
     for s in args.seeds:
-        jobs += [("sidescan_targets", s, []), ("mixed", s, []),
-                 ("mixed", s, ["--set", "server.discard_products=[landmarks]"])]
+        jobs += ([] if args.mixed_only else [("sidescan_targets", s, [])]) + [
+            ("mixed", s, sets), ("mixed", s, [*sets, "--set", "server.discard_products=[landmarks]"])]
     with tempfile.TemporaryDirectory() as tmp, ThreadPoolExecutor(args.jobs) as pool:
         where = args.keep if args.keep is not None else Path(tmp)
-        futures = {(sc, s, bool(x)): pool.submit(run, sc, s, where / f"{sc}-{s}-{int(bool(x))}", x)
-                   for sc, s, x in jobs}
+        futures = {(sc, s, "discard_products" in " ".join(x)): pool.submit(
+            run, sc, s, where / f"{sc}-{s}-{int('discard_products' in ' '.join(x))}", x) for sc, s, x in jobs}
         res = {k: f.result() for k, f in futures.items()}
     OUT.mkdir(parents=True, exist_ok=True)
     plain = {f"{k[0]}/{k[1]}/{'discard' if k[2] else 'landmarks'}": {**v, "metrics": {
         kk: vv for kk, vv in v["metrics"].items() if kk in ("ate_m", "dr_ate_m", "landmarks", "sim_time_s",
                                                              "timing", "loop_closures")}} for k, v in res.items()}
-    (OUT / "runs.json").write_text(json.dumps(plain, indent=1, default=float) + "\n")
-    (OUT / "runs.md").write_text(report(res, args.seeds))
-    print((OUT / "runs.md").read_text())
+    (OUT / f"{args.report}.json").write_text(json.dumps(plain, indent=1, default=float) + "\n")
+    (OUT / f"{args.report}.md").write_text(report(res, args.seeds, args.mixed_set))
+    print((OUT / f"{args.report}.md").read_text())
 
 
 def _realtime(sim_s: float, cpu_s: float | None) -> str:
@@ -139,13 +144,22 @@ def _f(x: float | None, nd: int = 2) -> str:
     return "–" if x is None or (isinstance(x, float) and not np.isfinite(x)) else f"{x:.{nd}f}"
 
 
-def report(res: dict, seeds: list[int]) -> str:
+def report(res: dict, seeds: list[int], mixed_set: list[str] | None = None) -> str:
+    mixed_set = mixed_set or []
+    targets = all(("sidescan_targets", s, False) in res for s in seeds)
+    command = ("`python benchmarks/studies/sidescan_runs.py --seeds " + " ".join(map(str, seeds))
+               + "".join(f" --mixed-set {kv}" for kv in mixed_set) + ("" if targets else " --mixed-only") + "`")
     lines = ["# Side-scan runs: detection, navigation, bytes, speed", "",
-             "`python benchmarks/studies/sidescan_runs.py --seeds " + " ".join(map(str, seeds)) + "` "
-             "(docs/sidescan.md, \"Results\"). Each run in its own process; CPU and peak RSS are the "
+             command + " (docs/sidescan.md, \"Results\"). Each run in its own process; CPU and peak RSS are the "
              "process's own. Shipped defaults throughout (detector and association fixed before these seeds "
-             "were scored).", "",
-             "## sidescan_targets", "",
+             "were scored)" + (", mixed with the overrides named" if mixed_set else "") + ".", ""]
+    if targets:
+        lines += _targets_section(res, seeds)
+    return "\n".join(lines + _mixed_section(res, seeds)) + "\n"
+
+
+def _targets_section(res: dict, seeds: list[int]) -> list[str]:
+    lines = ["## sidescan_targets", "",
              "| seed | detections | precision | recall | targets seen / found (pass pairs) | associations "
              "(inter-vehicle) | assoc. precision | assoc. recall | ATE (m) | DR ATE (m) | ATE / DR | "
              "landmark bytes on air | bytes / landmark received | bytes / landmark offered | bytes / factor | "
@@ -175,7 +189,11 @@ def report(res: dict, seeds: list[int]) -> str:
     for s in seeds:
         curve = res[("sidescan_targets", s, False)]["metrics"]["landmarks"]["pr_curve"]
         lines.append(f"- seed {s}: " + ", ".join(f"[{t:g}, {p:.2f}, {q:.2f}]" for t, p, q in curve))
-    lines += ["", "## mixed: the MBES + side-scan vehicle with and without its landmark factors", "",
+    return lines + [""]
+
+
+def _mixed_section(res: dict, seeds: list[int]) -> list[str]:
+    lines = ["## mixed: the MBES + side-scan vehicle with and without its landmark factors", "",
               f"`{SIDESCAN_VEHICLE}` carries both sonars; the paired run discards landmark messages on receipt "
               "(`server.discard_products=[landmarks]`), so both runs have the same traffic.", "",
               f"| seed | {SIDESCAN_VEHICLE} ATE with / without landmarks (m) | ratio | MBES vehicles' ATE ratio | "
@@ -200,7 +218,7 @@ def report(res: dict, seeds: list[int]) -> str:
                      f"{_f(lmk / ido if ido else None)} | {_f(lm['bytes_per_landmark'], 1)} | "
                      f"{_f(lm['bytes_on_air'] / a['offered'] if a['offered'] else None, 1)} | "
                      f"{_f(lm['bytes_per_constraint'], 1)} | {_f(bathy_all / closures if closures else None, 0)} |")
-    return "\n".join(lines) + "\n"
+    return lines
 
 
 if __name__ == "__main__":
