@@ -53,7 +53,10 @@ comms:
   # 200 bps channel loses; landmark messages also go ahead of queued submaps (their
   # product's link priority). Without both the server received 13 of auv3's 29 landmarks
   # on seed 2, and auv3, whose narrow 10 m-altitude swath makes few MBES closures, lost
-  # most of the revisits its landmark factors are for
-  link: {mode: arq}
+  # most of the revisits its landmark factors are for. But each ARQ message takes a minute
+  # or more on this lossy channel, so under strict priority auv3's landmarks held its
+  # submaps back (seed 2: one of 13 sent); a submap lets one landmark message pass, then
+  # goes (docs/comms.md, link priorities; results/sidescan/runs.md)
+  link: {mode: arq, max_overtakes: 1}
 server:
   vehicle: auv1
