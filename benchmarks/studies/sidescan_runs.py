@@ -132,7 +132,7 @@ def main() -> None:
         kk: vv for kk, vv in v["metrics"].items() if kk in ("ate_m", "dr_ate_m", "landmarks", "sim_time_s",
                                                              "timing", "loop_closures")}} for k, v in res.items()}
     (OUT / f"{args.report}.json").write_text(json.dumps(plain, indent=1, default=float) + "\n")
-    (OUT / f"{args.report}.md").write_text(report(res, args.seeds, args.mixed_set))
+    (OUT / f"{args.report}.md").write_text(report(res, args.seeds, args.mixed_set, args.report))
     print((OUT / f"{args.report}.md").read_text())
 
 
@@ -144,11 +144,12 @@ def _f(x: float | None, nd: int = 2) -> str:
     return "–" if x is None or (isinstance(x, float) and not np.isfinite(x)) else f"{x:.{nd}f}"
 
 
-def report(res: dict, seeds: list[int], mixed_set: list[str] | None = None) -> str:
+def report(res: dict, seeds: list[int], mixed_set: list[str] | None = None, name: str = "runs") -> str:
     mixed_set = mixed_set or []
     targets = all(("sidescan_targets", s, False) in res for s in seeds)
     command = ("`python benchmarks/studies/sidescan_runs.py --seeds " + " ".join(map(str, seeds))
-               + "".join(f" --mixed-set {kv}" for kv in mixed_set) + ("" if targets else " --mixed-only") + "`")
+               + "".join(f" --mixed-set {kv}" for kv in mixed_set) + ("" if targets else " --mixed-only")
+               + ("" if name == "runs" else f" --report {name}") + "`")
     lines = ["# Side-scan runs: detection, navigation, bytes, speed", "",
              command + " (docs/sidescan.md, \"Results\"). Each run in its own process; CPU and peak RSS are the "
              "process's own. Shipped defaults throughout (detector and association fixed before these seeds "
