@@ -75,10 +75,15 @@ vehicles:
     dr: {noise_level: 0.05}
 submaps:
   pings: 200
-  # 6 m cells keep an IDO submap within one 372-byte frame (results/comms/fleet_mac.md)
+  # 6 m cells keep most IDO submaps within one 372-byte frame (results/comms/fleet_mac.md)
   resolution_m: 6
 codec:
   kind: ido
+  # and the byte budget keeps every one within it (docs/ido.md, "A byte budget for the
+  # modem"): 372 - 8 modem header - 8 link header - 44 navigation header. Over it, a submap
+  # sends the orientations of its worst-restored blocks only (ID(O)-N) instead of taking
+  # a second frame a whole TDMA cycle later.
+  max_bytes: 312
 comms:
   modem:
     # the largest frame on air (headers included): the slot the TDMA cycle gives each client

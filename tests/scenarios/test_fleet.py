@@ -52,6 +52,18 @@ def test_fleet_cycle_fits_ten_percent_below_the_submap_period(fleet):
     assert sum(f + g for *_, f, g in full) > 1.5 * fleet.submaps.pings
 
 
+def test_fleet_submap_messages_fit_one_frame(fleet):
+    """The IDO byte budget plus the navigation, link and modem headers is one frame, so no
+    submap takes a second frame (and a second TDMA cycle)."""
+    from cslam_sim.comms.link import LINK_HEADER_BYTES
+    from cslam_sim.mapping.products.navheader import NAV_HEADER_BYTES
+
+    modem = fleet.comms.modem
+    assert fleet.codec.max_bytes is not None
+    assert fleet.codec.max_bytes + NAV_HEADER_BYTES + LINK_HEADER_BYTES + modem.header_bytes \
+        == modem.max_frame_bytes
+
+
 def test_fleet_two_hour_version_validates():
     sc = load_scenario(FLEET, TWO_HOURS)
     assert sc.duration_s == 7200 and sc.comms.mac == load_scenario(FLEET).comms.mac
