@@ -74,8 +74,9 @@ DEFAULT_DRAWS = 10
 _SEARCH_BOUND_CELLS = 2.0
 """First-pass bound of the nearest-point search, in cells (a speed setting only)."""
 COMPILED_MIN_POINTS = 200_000
-"""Kept points from which the compiled search is the default: below, the numpy search
-takes well under a second and a process need not load numba (~0.15 GB, ~0.5 s)."""
+"""Kept points from which the compiled search is the default while the process has not
+loaded it: below, the numpy search takes well under a second and a process need not load
+numba (~0.15 GB, ~0.5 s). Once loaded (``cbee_kernel.loaded``), every layout uses it."""
 _CHUNK_POINTS = 1 << 18
 """Points per chunk of the layout's per-point arithmetic (its working memory only)."""
 
@@ -540,14 +541,16 @@ def nearest_other_submap(lay: _Layout, needed: np.ndarray | None = None,
     neighbourhood of ``p``'s cell; ``inf`` where there is none (or ``p`` is not needed).
 
     ``backend`` ``"compiled"`` (the loop of ``cbee_kernel``: the default when numba is
-    installed and the layout holds at least ``COMPILED_MIN_POINTS`` points) or ``"numpy"``
-    (k-d trees per submap, the reference); both give the same distances bit for bit
-    (tested)."""
+    installed and the layout holds at least ``COMPILED_MIN_POINTS`` points or the process
+    has already loaded the loop) or ``"numpy"`` (k-d trees per submap, the reference); both
+    give the same distances bit for bit (tested)."""
     k = len(lay)
     if k == 0:
         return np.full(0, np.inf)
     if backend is None:
-        backend = "compiled" if k >= COMPILED_MIN_POINTS and cbee_kernel.available() else "numpy"
+        # the threshold spares a small run loading numba; once loaded it is the faster one
+        compiled = cbee_kernel.available() and (k >= COMPILED_MIN_POINTS or cbee_kernel.loaded())
+        backend = "compiled" if compiled else "numpy"
     if backend == "compiled":
         flags = np.ones(k, dtype=bool) if needed is None else np.asarray(needed, dtype=bool)
         return cbee_kernel.search(lay.points, lay.keep, lay.sub, lay.row, lay.col, flags, lay.g_start,

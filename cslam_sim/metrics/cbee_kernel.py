@@ -90,6 +90,12 @@ def _search(pts, keep, sub, row, col, needed, cell_start, g_start, g_count, g_su
 _compiled = None
 
 
+def loaded() -> bool:
+    """True once this process has run a compiled search (numba imported, the loop
+    compiled or read from its cache): from then on a search of any size costs no load."""
+    return _compiled is not None
+
+
 def search(pts: np.ndarray, keep: np.ndarray, sub: np.ndarray, row: np.ndarray, col: np.ndarray,
            needed: np.ndarray, g_start: np.ndarray, g_count: np.ndarray,
            g_cell: np.ndarray, shape: tuple[int, int], x0: float, y0: float, dx: float,

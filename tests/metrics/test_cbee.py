@@ -220,3 +220,25 @@ def test_cbee_is_the_same_with_either_search(monkeypatch) -> None:
     for other in (ref, plain):
         assert fast.error_m == other.error_m > 0
         assert np.array_equal(fast.cell_values_m, other.cell_values_m, equal_nan=True)
+
+
+def test_small_layouts_use_the_compiled_search_once_it_is_loaded(monkeypatch) -> None:
+    """Below ``COMPILED_MIN_POINTS`` the numpy search is the default only while the process
+    has not loaded the compiled one; after that a small layout takes the compiled loop,
+    with the same distances."""
+    pytest.importorskip("numba")
+    rng = np.random.default_rng(5)
+    pts = np.concatenate([_swath(rng, 300, 0, 60), _swath(rng, 300, 40, 100)])
+    pts_, codes = cb._clean(pts, np.repeat([0, 1], 300))
+    lay = cb._layout(pts_, codes, 8, 20, np.random.default_rng(0))
+    assert len(lay) < cb.COMPILED_MIN_POINTS
+    ref = cb.nearest_other_submap(lay, backend="numpy")
+    cb.nearest_other_submap(lay, backend="compiled")  # loads the loop
+    calls = []
+    search = cb.cbee_kernel.search
+    monkeypatch.setattr(cb.cbee_kernel, "search", lambda *a: calls.append(1) or search(*a))
+    assert np.array_equal(cb.nearest_other_submap(lay), ref)
+    assert calls == [1]
+    monkeypatch.setattr(cb.cbee_kernel, "loaded", lambda: False)  # a process that has not loaded it
+    assert np.array_equal(cb.nearest_other_submap(lay), ref)
+    assert calls == [1]
