@@ -21,8 +21,10 @@ import numpy as np
 
 from cslam_sim.core.arrays import finite_rows
 
-BAND_POINTS = 1_000_000
-"""Points a band of rows aims to hold (its working memory: ~100 to ~300 bytes a point)."""
+BAND_POINTS = 500_000
+"""Points a band of rows aims to hold (its working memory: ~100 to ~300 bytes a point).
+With half a million the default mission's scoring peaks ~45 MB lower than with a
+million, for ~3 % more scoring CPU (more, smaller bands to gather and lay out)."""
 CACHE_POINTS = 24_000_000
 """Placed points a cloud keeps for reuse (~40 bytes each with their y order), the most
 recently used submaps first: bands are taken in order, so the submaps reaching the next
