@@ -100,6 +100,7 @@ def _save_progress(enabled: bool, steps: int) -> tuple[Callable[[str], None] | N
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    from cslam_sim.core.allocator import release_freed_memory
     from cslam_sim.experiments.run.mission import run_scenario
     from cslam_sim.experiments.run.outputs import (
         check_output_folder,
@@ -120,6 +121,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     try:
         with _signals_as_interrupt():
             result = run_scenario(scenario, progress=not args.quiet, store_path=tmp / "map.sqlite")
+            release_freed_memory()  # scoring's arrays are freed: the files need none of that heap
             replay = scenario.outputs.replay
             progress, close = _save_progress(not args.quiet, (7 if figures else 6) + int(replay))
             try:

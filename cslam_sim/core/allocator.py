@@ -7,6 +7,11 @@ a run's CPU time. ``keep_freed_memory`` raises the trim threshold and the heap p
 freed memory is reused; the process's resident size then stays near its peak. Results
 are unchanged (allocation never changes a computed value). Elsewhere than glibc it does
 nothing.
+
+``release_freed_memory`` hands the freed heap back to the system when the big arrays are
+done (after scoring, before the run folder is written): what comes after allocates
+mostly small objects outside the heap, which would otherwise add to the resident size
+that the kept heap already holds.
 """
 
 from __future__ import annotations
@@ -20,6 +25,7 @@ _M_TOP_PAD = -2
 _M_MMAP_THRESHOLD = -3
 
 _done = False
+_libc = None
 
 
 def keep_freed_memory(trim_threshold: int = 2**31 - 1, top_pad: int = 1 << 28,
@@ -32,13 +38,39 @@ def keep_freed_memory(trim_threshold: int = 2**31 - 1, top_pad: int = 1 << 28,
         return True
     if not sys.platform.startswith("linux"):
         return False
-    try:
-        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
-        mallopt = libc.mallopt
-    except (OSError, AttributeError):
+    libc = _glibc()
+    if libc is None:
         return False
+    mallopt = libc.mallopt
     mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
     ok = all(mallopt(param, int(value)) == 1 for param, value in (
         (_M_MMAP_THRESHOLD, mmap_threshold), (_M_TRIM_THRESHOLD, trim_threshold), (_M_TOP_PAD, top_pad)))
     _done = ok
     return ok
+
+
+def release_freed_memory() -> bool:
+    """Return the heap's free pages to the system (glibc ``malloc_trim(0)``); True if
+    done. The next allocations fault pages in afresh, so call it when no big arrays are
+    to come."""
+    libc = _glibc() if sys.platform.startswith("linux") else None
+    if libc is None:
+        return False
+    trim = libc.malloc_trim
+    trim.argtypes = [ctypes.c_size_t]
+    trim.restype = ctypes.c_int
+    trim(0)
+    return True
+
+
+def _glibc():  # noqa: ANN202 - a ctypes.CDLL with glibc's malloc tuning, or None
+    """The C library when it has glibc's ``mallopt`` and ``malloc_trim``, else None."""
+    global _libc
+    if _libc is None:
+        try:
+            libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
+            libc.mallopt, libc.malloc_trim  # noqa: B018 - glibc's, absent elsewhere
+        except (OSError, AttributeError):
+            return None
+        _libc = libc
+    return _libc

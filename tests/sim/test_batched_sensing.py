@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cslam_sim.core.allocator import keep_freed_memory
+from cslam_sim.core.allocator import keep_freed_memory, release_freed_memory
 from cslam_sim.core.grid import Grid
 from cslam_sim.mapping.bow import ShapeBowIndex, load_vocabulary_full, quantize
 from cslam_sim.sensors.config import MbesConfig
@@ -98,3 +98,23 @@ def test_keep_freed_memory_applies_once_under_glibc():
         pytest.skip("mallopt is glibc's")
     assert keep_freed_memory() is True
     assert keep_freed_memory() is True  # a second call is a no-op that still reports it applied
+
+
+def test_release_freed_memory_hands_the_kept_heap_back_under_glibc():
+    """Freed arrays the kept heap holds leave the resident set once released."""
+    import platform
+    import sys
+
+    if not (sys.platform.startswith("linux") and platform.libc_ver()[0] == "glibc"):
+        pytest.skip("malloc_trim is glibc's")
+
+    def resident_mb() -> float:
+        with open("/proc/self/status") as f:
+            return next(int(line.split()[1]) for line in f if line.startswith("VmRSS")) / 1024
+
+    assert keep_freed_memory() is True
+    blocks = [np.ones(1 << 20) for _ in range(8)]  # 8 x 8 MB, each served from the heap
+    del blocks  # kept by the heap: still resident
+    before = resident_mb()
+    assert release_freed_memory() is True
+    assert before - resident_mb() >= 48
