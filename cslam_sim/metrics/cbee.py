@@ -77,6 +77,10 @@ COMPILED_MIN_POINTS = 200_000
 """Kept points from which the compiled search is the default while the process has not
 loaded it: below, the numpy search takes well under a second and a process need not load
 numba (~0.15 GB, ~0.5 s). Once loaded (``cbee_kernel.loaded``), every layout uses it."""
+BAND_MIN_ROWS = 3
+"""Grid rows a band of the banded CBEE spans at least: it lays out one row of halo on each
+side too, so at a density where a row holds most of a band's points (the fleet's 24-hour
+mission: ~0.4 M a row) fewer rows would double the work or worse."""
 _CHUNK_POINTS = 1 << 18
 """Points per chunk of the layout's per-point arithmetic (its working memory only)."""
 
@@ -250,7 +254,7 @@ def consistency_cbee_banded(
     span_lo, span_hi = cloud.row_span(grid.y0, grid.dy, cells)
     offsets = cloud.offsets
     parts = []
-    for r0, r1 in split_rows(row_points, band_points):
+    for r0, r1 in split_rows(row_points, band_points, min_rows=BAND_MIN_ROWS):
         a, b = max(r0 - 1, 0), min(r1 + 1, cells)  # the band and one row of halo each side
         subs = np.flatnonzero((span_lo < b) & (span_hi >= a))
         lay = _band_layout(cloud, subs, offsets, codes, grid, a, b, int(row_points[a:b].sum()),

@@ -265,10 +265,11 @@ def row_bands(cloud: SubmapCloud, y0: float, dy: float, rows: int,
     return split_rows(np.cumsum(per_row[:rows]), band_points)
 
 
-def split_rows(per_row: np.ndarray, band_points: int | None = None) -> list[tuple[int, int]]:
+def split_rows(per_row: np.ndarray, band_points: int | None = None,
+               min_rows: int = 1) -> list[tuple[int, int]]:
     """Consecutive bands ``(r0, r1)`` of the rows ``0..len(per_row)-1``, each closed at the
     first row where its points (``per_row``: each row's points, counted or estimated)
-    reach ``band_points`` (default ``BAND_POINTS``)."""
+    reach ``band_points`` (default ``BAND_POINTS``) and it spans ``min_rows`` rows."""
     band_points = BAND_POINTS if band_points is None else int(band_points)
     rows = len(per_row)
     if rows <= 0:
@@ -276,7 +277,7 @@ def split_rows(per_row: np.ndarray, band_points: int | None = None) -> list[tupl
     bands, r0, acc = [], 0, 0.0
     for i in range(rows):
         acc += per_row[i]
-        if acc >= band_points and i + 1 < rows:
+        if acc >= band_points and i + 1 - r0 >= min_rows and i + 1 < rows:
             bands.append((r0, i + 1))
             r0, acc = i + 1, 0.0
     bands.append((r0, rows))

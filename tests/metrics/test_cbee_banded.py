@@ -56,14 +56,16 @@ def _count_bands(monkeypatch) -> list:
     return calls
 
 
+@pytest.mark.parametrize("min_rows", [1, cb.BAND_MIN_ROWS])
 @pytest.mark.parametrize("band_points", [300, 10**9])
 @pytest.mark.parametrize("search", ["compiled", "numpy"])
-def test_banded_equals_whole_array_bit_for_bit(monkeypatch, band_points, search) -> None:
-    """Many bands (a few rows each) and one band, either search: the same error, cell
-    grid and geometry, and the generator left in the same state. Ids 3, 7, 8, ...
-    (not contiguous), with empty submaps among them."""
+def test_banded_equals_whole_array_bit_for_bit(monkeypatch, band_points, search, min_rows) -> None:
+    """Many bands (a few rows each, down to one) and one band, either search: the same
+    error, cell grid and geometry, and the generator left in the same state. Ids 3, 7, 8,
+    ... (not contiguous), with empty submaps among them."""
     if search == "compiled":
         pytest.importorskip("numba")
+    monkeypatch.setattr(cb, "BAND_MIN_ROWS", min_rows)
     parts = _parts()
     parts.insert(2, np.zeros((0, 3)))
     parts.append(np.zeros((0, 3)))
@@ -79,7 +81,7 @@ def test_banded_equals_whole_array_bit_for_bit(monkeypatch, band_points, search)
         assert whole.error_m > 0 and whole.n_cells > 50
         _same(whole, banded)
         assert r_whole.bit_generator.state == r_band.bit_generator.state
-        assert (len(bands) > 10) if band_points < 1000 else (bands == [(0, cells)])
+        assert (len(bands) > 10 // min_rows) if band_points < 1000 else (bands == [(0, cells)])
         assert r_whole.random() == r_band.random()
 
 
@@ -216,6 +218,9 @@ def test_row_spans_bracket_every_point_and_bands_cover_the_rows() -> None:
     bands = split_rows(np.ones(rows), 5)
     assert bands[0] == (0, 5) and bands[-1][1] == rows
     assert all(a[1] == b[0] for a, b in itertools.pairwise(bands))
+    dense = split_rows(np.full(rows, 4.0), 5, min_rows=3)  # rows fuller than half a band
+    assert dense[0] == (0, 3) and dense[-1][1] == rows
+    assert all(b - a == 3 for a, b in dense[:-1]) and all(a[1] == b[0] for a, b in itertools.pairwise(dense))
 
 
 def test_a_cells_value_does_not_depend_on_the_other_cells() -> None:
