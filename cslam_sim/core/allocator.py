@@ -63,7 +63,7 @@ def release_freed_memory() -> bool:
     return True
 
 
-def _glibc():  # noqa: ANN202 - a ctypes.CDLL with glibc's malloc tuning, or None
+def _glibc() -> ctypes.CDLL | None:
     """The C library when it has glibc's ``mallopt`` and ``malloc_trim``, else None."""
     global _libc
     if _libc is None:
