@@ -185,8 +185,7 @@ def main() -> int:
                                                 "budget_gb": args.max_rss_gb})
                         continue
                     data["runs"].append(run_one(vehicles, hours, where / f"{vehicles}x{hours:g}h"))
-                    record.write_text(json.dumps(data, indent=1) + "\n")
-        record.write_text(json.dumps(data, indent=1) + "\n")
+                    record.write_text(json.dumps(data, indent=1) + "\n")  # after each run: a stop keeps it
     record.write_text(json.dumps(data, indent=1) + "\n")
     (OUT / "scale.md").write_text(report(data["runs"], data["skipped"]))
     if data["runs"]:

@@ -120,12 +120,12 @@ def main() -> None:
     sets = [a for kv in args.mixed_set for a in ("--set", kv)]
     jobs = []
     for s in args.seeds:
-        jobs += ([] if args.mixed_only else [("sidescan_targets", s, [])]) + [
-            ("mixed", s, sets), ("mixed", s, [*sets, "--set", "server.discard_products=[landmarks]"])]
+        # (scenario, seed, landmarks discarded, overrides)
+        jobs += ([] if args.mixed_only else [("sidescan_targets", s, False, [])]) + [
+            ("mixed", s, False, sets), ("mixed", s, True, [*sets, "--set", "server.discard_products=[landmarks]"])]
     with tempfile.TemporaryDirectory() as tmp, ThreadPoolExecutor(args.jobs) as pool:
         where = args.keep if args.keep is not None else Path(tmp)
-        futures = {(sc, s, "discard_products" in " ".join(x)): pool.submit(
-            run, sc, s, where / f"{sc}-{s}-{int('discard_products' in ' '.join(x))}", x) for sc, s, x in jobs}
+        futures = {(sc, s, d): pool.submit(run, sc, s, where / f"{sc}-{s}-{int(d)}", x) for sc, s, d, x in jobs}
         res = {k: f.result() for k, f in futures.items()}
     OUT.mkdir(parents=True, exist_ok=True)
     plain = {f"{k[0]}/{k[1]}/{'discard' if k[2] else 'landmarks'}": {**v, "metrics": {

@@ -545,7 +545,7 @@ class IdoCodec:
         else:
             index = cb.nearest(shapes)                                                 # eq. 6
         depth_q, d_min, d_step, wide = quantise_depths(depth, p.depth_step_m)
-        count = self._orientation_count(n, len(encode_mask(mask)), wide)
+        count = self._orientation_count(n, mask, wide)
         mode, essential = self._mode(n, count)
         enc = IdoEncoding(layout, mask, index, depth_q, d_min, d_step, wide, theta_q, mode, essential)
         if mode == MODE_ESSENTIAL:
@@ -553,14 +553,16 @@ class IdoCodec:
             enc = IdoEncoding(layout, mask, index, depth_q, d_min, d_step, wide, theta_q, mode, essential)
         return enc
 
-    def _orientation_count(self, n_active: int, mask_bytes: int, wide_depth: bool) -> int:
+    def _orientation_count(self, n_active: int, mask: np.ndarray, wide_depth: bool) -> int:
         """How many main orientations go into the payload: ``orientations`` (all = every
-        active block), cut to the largest count whose payload fits ``max_bytes``."""
+        active block), cut to the largest count whose payload fits ``max_bytes`` (the
+        coverage mask is coded for its length only then)."""
         o = self.params.orientations
         want = n_active if o == "all" else min(int(o), n_active)
         budget = self.params.max_bytes
         if budget is None:
             return want
+        mask_bytes = len(encode_mask(mask))
 
         def size(count: int) -> int:
             mode = MODE_IDO if count >= n_active else MODE_ID if count == 0 else MODE_ESSENTIAL

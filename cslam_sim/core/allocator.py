@@ -36,8 +36,6 @@ def keep_freed_memory(trim_threshold: int = 2**31 - 1, top_pad: int = 1 << 28,
     global _done
     if _done:
         return True
-    if not sys.platform.startswith("linux"):
-        return False
     libc = _glibc()
     if libc is None:
         return False
@@ -53,7 +51,7 @@ def release_freed_memory() -> bool:
     """Return the heap's free pages to the system (glibc ``malloc_trim(0)``); True if
     done. The next allocations fault pages in afresh, so call it when no big arrays are
     to come."""
-    libc = _glibc() if sys.platform.startswith("linux") else None
+    libc = _glibc()
     if libc is None:
         return False
     trim = libc.malloc_trim
@@ -64,8 +62,10 @@ def release_freed_memory() -> bool:
 
 
 def _glibc() -> ctypes.CDLL | None:
-    """The C library when it has glibc's ``mallopt`` and ``malloc_trim``, else None."""
+    """The C library when it has glibc's ``mallopt`` and ``malloc_trim`` (Linux), else None."""
     global _libc
+    if not sys.platform.startswith("linux"):
+        return None
     if _libc is None:
         try:
             libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
