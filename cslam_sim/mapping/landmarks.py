@@ -35,7 +35,9 @@ and a measurement from the geometry:
 5. **Covariance** in the body frame (along, across): along track the beam footprint
    ``s·θ_h`` and the ping spacing (uniform spreads: width²/12) plus ``floor_sigma_m``²;
    across track the slant measurement (``edge_sigma_bins`` bins through ``ds/dg = s/g``)
-   and the altitude reading (``altitude_sigma_m`` through ``a/g``) plus the floor.
+   and the altitude reading (``altitude_sigma_m`` through ``a/g``) plus the floor; on
+   uneven ground the seabed's unknown height at the landmark (``relief_sigma_m``, the
+   sensor's setting) enters as an altitude error there, also through ``a/g``.
    ``Landmark.cov_xy`` rotates it into the navigation frame (pose uncertainty is the
    back-end's to add).
 6. **Descriptor** (``size_m``, ``height_m``, ``intensity_db``): the footprint size
@@ -89,6 +91,9 @@ class DetectorConfig:
     """The sonar's horizontal beam width (its along-track footprint is removed)."""
     edge_sigma_bins: float = 1.0
     altitude_sigma_m: float = 0.05
+    relief_sigma_m: float = 0.0
+    """The seabed's height at the landmark relative to nadir (standard deviation, m): on
+    a flat-bed conversion it acts as an altitude error at the landmark (0: a flat bed)."""
     floor_sigma_m: float = 0.15
 
 
@@ -379,7 +384,8 @@ def _measure(wf: Waterfall, side: str, region: np.ndarray, origin: tuple[int, in
     var_along = (beam ** 2 + spacing ** 2) / 12.0 + cfg.floor_sigma_m ** 2
     dgs = s_c / max(ground, 1e-3)
     var_across = ((dgs * cfg.edge_sigma_bins * bm) ** 2
-                  + (a / max(ground, 1e-3) * cfg.altitude_sigma_m) ** 2 + cfg.floor_sigma_m ** 2)
+                  + (a / max(ground, 1e-3) * cfg.altitude_sigma_m) ** 2 + cfg.floor_sigma_m ** 2
+                  + (a / max(ground, 1e-3) * cfg.relief_sigma_m) ** 2)
     return Landmark(vehicle=vehicle, pass_id=pass_id, side=side, ping=ping,
                     t_s=wf.value_at(wf.t_s, ping), pose=wf.pose_at(ping),
                     body_xy=np.array([0.0, sign * ground]),

@@ -107,6 +107,11 @@ class SidescanConfig(PluginConfig):
     slant_correction: Literal["flat", "bathymetry"] = Field(
         "flat", description="Slant-to-ground conversion of the products: 'flat' (flat seabed "
         "at the measured altitude) or 'bathymetry' (along a depth model).")
+    relief_sigma_m: float = Field(
+        0.0, ge=0, le=100, description="Standard deviation (m) of the seabed's height at a "
+        "landmark relative to the seabed under the vehicle, which the flat-bed slant-to-ground "
+        "conversion cannot see: it widens each landmark's across-track uncertainty by "
+        "altitude / ground range times this (0: a flat bed).")
 
     @model_validator(mode="after")
     def _consistent(self) -> SidescanConfig:

@@ -13,7 +13,7 @@ import numpy as np
 
 from cslam_sim.core import se2
 from cslam_sim.mapping.landmark_association import AssociationConfig, associate, fuse
-from cslam_sim.mapping.landmarks import Landmark, block_median_codes, detect_landmarks
+from cslam_sim.mapping.landmarks import DetectorConfig, Landmark, block_median_codes, detect_landmarks
 from cslam_sim.mapping.waterfall import PassConfig, segment_passes, waterfall_from_pings
 from cslam_sim.metrics.landmarks import match_to_truth, precision_recall
 from cslam_sim.sensors.sidescan import Sidescan, SidescanConfig
@@ -61,6 +61,28 @@ def test_one_known_object_gives_one_landmark_within_a_metre():
     assert abs(lm.height_m - 1.2) < 0.2 and lm.shadow_m > 3.0
     assert np.all(np.linalg.eigvalsh(lm.cov_xy) > 0)
     assert match_to_truth(lms, world.scene.objects) == [0]
+
+
+def test_relief_sigma_covers_the_flat_bed_error_on_sloping_ground():
+    """On a bed sloping 6° across track the seabed under an object 35 m abeam is 3.7 m
+    deeper than under the vehicle: the flat-bed ground range is about a metre long, many
+    times the default across-track sigma. ``relief_sigma_m`` of that height difference
+    widens the across-track variance by exactly (a/g·σ)² and covers the error; the
+    position and the along-track variance do not change."""
+    bed = {**BED, "components": [{"kind": "plane", "slope_deg": 6.0, "direction_deg": 90.0}]}
+    world = build_terrain({**bed, "objects": [_box(150.0, 135.0, h=1.2)]}, np.random.default_rng(0))
+    wf = _render(world, _line(110.0, 190.0, 100.0))
+    dz = float(world.seabed_depth(np.array([150.0]), np.array([135.0]))[0]
+               - world.seabed_depth(np.array([150.0]), np.array([100.0]))[0])
+    (flat,) = detect_landmarks(wf)
+    (wide,) = detect_landmarks(wf, DetectorConfig(relief_sigma_m=dz))
+    err = abs(flat.xy[1] - 135.0)  # the pass runs along x: across track is y
+    assert err > 4.0 * np.sqrt(flat.body_cov[1, 1])
+    assert err < 2.0 * np.sqrt(wide.body_cov[1, 1])
+    np.testing.assert_array_equal(wide.xy, flat.xy)
+    assert wide.body_cov[0, 0] == flat.body_cov[0, 0]
+    a = wide.extra["altitude_m"]
+    assert np.isclose(wide.body_cov[1, 1] - flat.body_cov[1, 1], (a / wide.ground_range_m * dz) ** 2, rtol=1e-9)
 
 
 def test_block_medians_are_the_lower_median_of_the_codes_with_data():

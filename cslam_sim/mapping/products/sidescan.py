@@ -154,7 +154,8 @@ class LandmarksBuilder:
     def __init__(self, ctx: BuildContext, detector: DetectorConfig | None = None,
                  passes: PassConfig = PassConfig()) -> None:
         self.ctx = ctx
-        self.detector = detector or DetectorConfig(horizontal_beam_deg=ctx.sensor.horizontal_beam_deg)
+        self.detector = detector or DetectorConfig(horizontal_beam_deg=ctx.sensor.horizontal_beam_deg,
+                                                   relief_sigma_m=ctx.sensor.relief_sigma_m)
         self.passes = passes
         self.segmenter = PassSegmenter(passes)
         self.buf = _Pings()
