@@ -1,14 +1,16 @@
 # Mixed sonars, one graph: two MBES AUVs and a third AUV carrying an MBES and a side-scan
-# survey a 600 m x 600 m hilly seabed with objects; auv3 flies lines 60 m apart at 10 m
-# altitude, so its side-scan sees most objects from two or three lines. All three send
-# their bathymetric submaps (ID(O) over the 200 bps modem); the third also sends its
-# side-scan landmarks through the same modem. The server (auv1) closes MBES loops and adds
-# landmark nodes and vehicle-landmark factors to one GNC pose graph (docs/sidescan.md,
-# "Scenarios"). Its ablation: --set server.discard_products=[landmarks] (same traffic,
-# landmarks dropped on receipt).
+# survey a 600 m x 600 m hilly seabed with objects. The multibeams (30 m altitude) map a
+# patch in the south with crossing lawnmowers; auv3 (10 m altitude) surveys the whole area
+# from the north in lines 60 m apart, so its side-scan sees most objects from two or three
+# lines, and only its last two lines cross the multibeams' patch: its narrow MBES swath
+# makes no loop closures between its own lines. All three send their bathymetric submaps
+# (ID(O) over the 200 bps modem); auv3 also sends its side-scan landmarks through the same
+# modem. The server (auv1) closes MBES loops and adds landmark nodes and vehicle-landmark
+# factors to one GNC pose graph (docs/sidescan.md, "Scenarios"). Its ablation:
+# --set server.discard_products=[landmarks] (same traffic, landmarks dropped on receipt).
 name: mixed
 seed: 1
-duration_s: 2700
+duration_s: 3300  # auv3's eight lines take 3130 s
 terrain:
   # hills for the multibeams (two crossing sine swells and a meandering canyon), smooth at
   # the scale of the side-scan's objects (sand ripples under 0.1 m), so its landmarks are
@@ -24,22 +26,22 @@ terrain:
     - {kind: canyon, relief_m: 0, width_m: 150, depth_m: 15, direction_deg: 60, meander_amplitude_m: 80, meander_wavelength_m: 500}
     - {kind: ripples, relief_m: 0, wavelength_m: 3, amplitude_m: 0.03, direction_deg: 10}
   objects:
-    - {kind: random_field, count: 30, region_m: [20, 580, 20, 580]}            # targets
+    - {kind: random_field, count: 60, region_m: [20, 580, 20, 580]}            # targets
     - {kind: random_field, count: 20, length_m: [0.2, 0.6], height_m: [0.05, 0.2],
        min_separation_m: 5, region_m: [20, 580, 20, 580]}                     # clutter
 vehicles:
   - name: auv1
-    plan: {kind: lawnmower, origin: [60, 60], heading_deg: 0, leg_length_m: 480, spacing_m: 60, legs: 5, turn: left}
+    plan: {kind: lawnmower, origin: [60, 40], heading_deg: 0, leg_length_m: 480, spacing_m: 50, legs: 4, turn: left}
     speed_mps: 1.5
     altitude_m: 30
     dr: {noise_level: 0.01}
   - name: auv2
-    plan: {kind: lawnmower, origin: [540, 60], heading_deg: 90, leg_length_m: 480, spacing_m: 60, legs: 5, turn: left}
+    plan: {kind: lawnmower, origin: [540, 20], heading_deg: 90, leg_length_m: 200, spacing_m: 60, legs: 8, turn: left}
     speed_mps: 1.5
     altitude_m: 30
     dr: {noise_level: 0.01}
   - name: auv3
-    plan: {kind: lawnmower, origin: [30, 560], heading_deg: 0, leg_length_m: 540, spacing_m: 60, legs: 8, turn: right}
+    plan: {kind: lawnmower, origin: [30, 570], heading_deg: 0, leg_length_m: 540, spacing_m: 60, legs: 8, turn: right}
     speed_mps: 1.5
     altitude_m: 10
     sensors: [{kind: mbes}, {kind: sidescan}]
@@ -48,15 +50,15 @@ submaps:
   pings: 200
   resolution_m: 2
 comms:
-  mac: {kind: csma, initial_backoff_max_s: 60}
+  # a 20 s initial backoff (60 s in the other scenarios): auv3's stop-and-wait link then
+  # sends about a third more frames, at 4-20 collisions in ~110 frames instead of 2-10 in
+  # ~90 (results/sidescan/mixed_layout.md)
+  mac: {kind: csma, initial_backoff_max_s: 20}
   # a landmark message carries a whole piece's landmarks in one frame: resend what the
   # 200 bps channel loses; landmark messages also go ahead of queued submaps (their
-  # product's link priority). Without both the server received 13 of auv3's 29 landmarks
-  # on seed 2, and auv3, whose narrow 10 m-altitude swath makes few MBES closures, lost
-  # most of the revisits its landmark factors are for. But each ARQ message takes a minute
-  # or more on this lossy channel, so under strict priority auv3's landmarks held its
-  # submaps back (seed 2: one of 13 sent); a submap lets one landmark message pass, then
-  # goes (docs/comms.md, link priorities; results/sidescan/runs.md)
+  # product's link priority), but a submap lets at most one landmark message pass it, then
+  # goes, since each ARQ message takes a minute or more on this lossy channel and strict
+  # priority held auv3's submaps back (docs/comms.md, link priorities; docs/sidescan.md)
   link: {mode: arq, max_overtakes: 1}
 server:
   vehicle: auv1
