@@ -51,8 +51,8 @@ submaps:
   resolution_m: 2
 comms:
   # a 20 s initial backoff (60 s in the other scenarios): auv3's stop-and-wait link then
-  # sends about a third more frames, at 4-20 collisions in ~110 frames instead of 2-10 in
-  # ~90 (results/sidescan/mixed_layout.md)
+  # delivers 31-56 of its landmarks instead of 24-43, at 4-20 collisions in 101-126 data
+  # frames instead of 2-6 in 87-107 (results/sidescan/mixed_layout.md)
   mac: {kind: csma, initial_backoff_max_s: 20}
   # a landmark message carries a whole piece's landmarks in one frame: resend what the
   # 200 bps channel loses; landmark messages also go ahead of queued submaps (their
