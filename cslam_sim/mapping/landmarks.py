@@ -382,10 +382,9 @@ def _measure(wf: Waterfall, side: str, region: np.ndarray, origin: tuple[int, in
     intensity = float(np.nanpercentile(db, 90))
     sign = 1.0 if side == "port" else -1.0
     var_along = (beam ** 2 + spacing ** 2) / 12.0 + cfg.floor_sigma_m ** 2
-    dgs = s_c / max(ground, 1e-3)
-    var_across = ((dgs * cfg.edge_sigma_bins * bm) ** 2
-                  + (a / max(ground, 1e-3) * cfg.altitude_sigma_m) ** 2 + cfg.floor_sigma_m ** 2
-                  + (a / max(ground, 1e-3) * cfg.relief_sigma_m) ** 2)
+    dgs, dga = s_c / max(ground, 1e-3), a / max(ground, 1e-3)  # dg/ds, |dg/da|
+    var_across = ((dgs * cfg.edge_sigma_bins * bm) ** 2 + (dga * cfg.altitude_sigma_m) ** 2
+                  + cfg.floor_sigma_m ** 2 + (dga * cfg.relief_sigma_m) ** 2)
     return Landmark(vehicle=vehicle, pass_id=pass_id, side=side, ping=ping,
                     t_s=wf.value_at(wf.t_s, ping), pose=wf.pose_at(ping),
                     body_xy=np.array([0.0, sign * ground]),

@@ -65,7 +65,7 @@ def test_one_known_object_gives_one_landmark_within_a_metre():
 
 def test_relief_sigma_covers_the_flat_bed_error_on_sloping_ground():
     """On a bed sloping 6° across track the seabed under an object 35 m abeam is 3.7 m
-    deeper than under the vehicle: the flat-bed ground range is about a metre long, many
+    deeper than under the vehicle: the flat-bed ground range is about a metre too long, many
     times the default across-track sigma. ``relief_sigma_m`` of that height difference
     widens the across-track variance by exactly (a/g·σ)² and covers the error; the
     position and the along-track variance do not change."""
