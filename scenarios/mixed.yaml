@@ -44,7 +44,11 @@ vehicles:
     plan: {kind: lawnmower, origin: [30, 570], heading_deg: 0, leg_length_m: 540, spacing_m: 60, legs: 8, turn: right}
     speed_mps: 1.5
     altitude_m: 10
-    sensors: [{kind: mbes}, {kind: sidescan}]
+    # relief_sigma_m: the swells put the seabed under a target 3.4-3.9 m (RMS) above or
+    # below the seabed under auv3, which the flat-bed slant-to-ground conversion cannot
+    # see (its landmarks' across-track errors: 1.1-1.3 m RMS); 4 m makes their covariance
+    # cover that (docs/sidescan.md, Landmarks; results/sidescan/mixed_layout.md)
+    sensors: [{kind: mbes}, {kind: sidescan, relief_sigma_m: 4}]
     dr: {noise_level: 0.01}
 submaps:
   pings: 200
