@@ -44,7 +44,7 @@ vehicles:
     plan: {kind: lawnmower, origin: [30, 570], heading_deg: 0, leg_length_m: 540, spacing_m: 60, legs: 8, turn: right}
     speed_mps: 1.5
     altitude_m: 10
-    # relief_sigma_m: the swells put the seabed under a target 3.4-3.9 m (RMS) above or
+    # relief_sigma_m: the hills put the seabed under a target 3.4-3.9 m (RMS) above or
     # below the seabed under auv3, which the flat-bed slant-to-ground conversion cannot
     # see (its landmarks' across-track errors: 1.1-1.3 m RMS); 4 m makes their covariance
     # cover that (docs/sidescan.md, Landmarks; results/sidescan/mixed_layout.md)
@@ -54,7 +54,7 @@ submaps:
   pings: 200
   resolution_m: 2
 comms:
-  # a 20 s initial backoff (60 s in the other scenarios): auv3's stop-and-wait link then
+  # a 20 s initial backoff (60 s in the other CSMA scenarios): auv3's stop-and-wait link then
   # delivers 31-56 of its landmarks instead of 24-43, at 4-20 collisions in 101-126 data
   # frames instead of 2-6 in 87-107 (results/sidescan/mixed_layout.md)
   mac: {kind: csma, initial_backoff_max_s: 20}
