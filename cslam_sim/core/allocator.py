@@ -39,9 +39,7 @@ def keep_freed_memory(trim_threshold: int = 2**31 - 1, top_pad: int = 1 << 28,
     libc = _glibc()
     if libc is None:
         return False
-    mallopt = libc.mallopt
-    mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
-    ok = all(mallopt(param, int(value)) == 1 for param, value in (
+    ok = all(libc.mallopt(param, int(value)) == 1 for param, value in (
         (_M_MMAP_THRESHOLD, mmap_threshold), (_M_TRIM_THRESHOLD, trim_threshold), (_M_TOP_PAD, top_pad)))
     _done = ok
     return ok
@@ -54,10 +52,7 @@ def release_freed_memory() -> bool:
     libc = _glibc()
     if libc is None:
         return False
-    trim = libc.malloc_trim
-    trim.argtypes = [ctypes.c_size_t]
-    trim.restype = ctypes.c_int
-    trim(0)
+    libc.malloc_trim(0)
     return True
 
 
@@ -69,7 +64,9 @@ def _glibc() -> ctypes.CDLL | None:
     if _libc is None:
         try:
             libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
-            libc.mallopt, libc.malloc_trim  # noqa: B018 - glibc's, absent elsewhere
+            libc.mallopt.argtypes = [ctypes.c_int, ctypes.c_int]  # glibc's, absent elsewhere
+            libc.malloc_trim.argtypes = [ctypes.c_size_t]
+            libc.malloc_trim.restype = ctypes.c_int
         except (OSError, AttributeError):
             return None
         _libc = libc

@@ -148,14 +148,20 @@ class _Pings:
                                     np.array(self.t[start:stop]))
 
 
+def detector_config(sensor) -> DetectorConfig:  # noqa: ANN001 - a SidescanConfig
+    """The detector a side-scan vehicle runs: the shipped thresholds, with its sensor's
+    beam width and seabed relief (the on-board products and the scoring's re-detection
+    both take it from here)."""
+    return DetectorConfig(horizontal_beam_deg=sensor.horizontal_beam_deg, relief_sigma_m=sensor.relief_sigma_m)
+
+
 class LandmarksBuilder:
     """Straight passes → landmark products (see the module docstring)."""
 
     def __init__(self, ctx: BuildContext, detector: DetectorConfig | None = None,
                  passes: PassConfig = PassConfig()) -> None:
         self.ctx = ctx
-        self.detector = detector or DetectorConfig(horizontal_beam_deg=ctx.sensor.horizontal_beam_deg,
-                                                   relief_sigma_m=ctx.sensor.relief_sigma_m)
+        self.detector = detector or detector_config(ctx.sensor)
         self.passes = passes
         self.segmenter = PassSegmenter(passes)
         self.buf = _Pings()

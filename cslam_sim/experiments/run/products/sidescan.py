@@ -31,7 +31,7 @@ from cslam_sim.experiments.run.products.base import (
 )
 from cslam_sim.experiments.run.result import RunResult, VehicleTrajectory
 from cslam_sim.mapping.landmarks import DetectorConfig, detect_landmarks_at
-from cslam_sim.mapping.products.sidescan import MARGIN_PINGS, Link, PassWaterfall
+from cslam_sim.mapping.products.sidescan import MARGIN_PINGS, Link, PassWaterfall, detector_config
 from cslam_sim.mapping.waterfall import Waterfall
 from cslam_sim.metrics.landmarks import footprint_distance
 from cslam_sim.slam.trajectory import anchor_corrections
@@ -141,17 +141,19 @@ def _landmark_bytes(si: ScoringInput) -> tuple[int, int]:
 
 
 def _pr_curve(waterfalls: list[PassWaterfall], truth, objects: tuple, visible: set[tuple],  # noqa: ANN001
-              cfg: DetectorConfig) -> list[list[float]]:
-    """``[[canny_high, precision, recall], ...]`` over ``PR_SCALES`` of the thresholds, on
-    every straight pass's waterfall (navigation: DR; truth: the true poses)."""
-    pairs = [(cfg.canny_low * s, cfg.canny_high * s) for s in PR_SCALES]
+              cfgs: dict[str, DetectorConfig]) -> list[list[float]]:
+    """``[[canny_high, precision, recall], ...]`` over ``PR_SCALES`` of the shipped
+    thresholds, on every straight pass's waterfall (navigation: DR; truth: the true poses),
+    each with its vehicle's detector (``cfgs``)."""
+    shipped = DetectorConfig()
+    pairs = [(shipped.canny_low * s, shipped.canny_high * s) for s in PR_SCALES]
     rows: list[list[dict]] = [[] for _ in pairs]
     n = 0
     for p in waterfalls:
         if p.pass_id < 0:
             continue
         true_wf = replace(p.waterfall, poses=truth[(p.vehicle, "waterfall", p.index)].extra["poses_true"])
-        for k, found in enumerate(detect_landmarks_at(p.waterfall, pairs, cfg, vehicle=p.vehicle,
+        for k, found in enumerate(detect_landmarks_at(p.waterfall, pairs, cfgs[p.vehicle], vehicle=p.vehicle,
                                                       pass_id=p.pass_id)):
             xy_true = np.array([se2.transform_points(true_wf.pose_at(lm.ping), lm.body_xy[None, :])[0]
                                 for lm in found]).reshape(-1, 2)
@@ -234,7 +236,7 @@ def score_landmarks(si: ScoringInput) -> ProductScore:
     bytes_on_air, messages = _landmark_bytes(si)
     km = sum(_track_km(si.trajectories[v]) for v in _sidescan_vehicles(scenario))
     detections = len(rows)
-    cfg = DetectorConfig()
+    cfgs = {vc.name: detector_config(c) for vc in scenario.vehicles for c in vc.sensors if c.kind == "sidescan"}
     metrics = {
         "objects": len(targets),
         "clutter": len(objects) - len(targets),
@@ -255,7 +257,7 @@ def score_landmarks(si: ScoringInput) -> ProductScore:
         "bytes_per_km": bytes_on_air / km if km > 0 else None,
         "bytes_per_landmark": bytes_on_air / len(received) if received else None,
         "bytes_per_constraint": bytes_on_air / accepted if accepted else None,
-        "pr_curve": _pr_curve(waterfalls, mission.truth, objects, visible, cfg),
+        "pr_curve": _pr_curve(waterfalls, mission.truth, objects, visible, cfgs),
     }
     for r in rows:
         r.pop("_key")
