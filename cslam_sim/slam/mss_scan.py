@@ -65,6 +65,10 @@ TRANSLATION_GATE = 0.15
 """DR gate on its translation, as a fraction of the sonar's range (0.45 m at 3 m)."""
 MIN_PEAK = 0.12
 """Smallest normalised phase-correlation peak of an accepted registration."""
+LOCAL_SCANS = 1
+"""Local candidates: this many scans of the previous rotation, newest first (1: the scan one
+rotation earlier only; up to a rotation's scans share no line with the new one). The
+alternatives measured are in results/mss/variants.md."""
 GLOBAL_RADIUS = 0.5
 """Global candidates: reference estimates closer than this fraction of the range."""
 GLOBAL_PER_SCAN = 2
@@ -80,6 +84,9 @@ XY_SIGMA_MIN_CELLS = 1.0
 peak's shape does not see the smear (docs/mss.md, "Fourier registration")."""
 COV_SCALE = 1.0
 """Factor on the registration's peak covariance in the graph."""
+EXTRA_XY_VAR_M2 = 0.0
+"""Translation variance added to every registration factor (m²): 0 here; a variant of
+results/mss/variants.md adds the DR smear a scan is expected to hold."""
 REREGISTER_PER_BLOCK = 4
 """SSF: most pairs of re-rendered scans registered again per block (longest-standing first)."""
 ANCHOR_LINK_COV = np.diag([1e-6, 1e-6, 1e-8])
@@ -255,16 +262,15 @@ class Method:
         f = v.formation
         per_rotation = max(f.lines_per_scan // f.hop, 1)
         out = []
-        local = scan_id - per_rotation
-        if local in f.scans:
-            out.append((vehicle, local, "local"))
+        previous = [scan_id - per_rotation - j for j in range(min(LOCAL_SCANS, per_rotation))]
+        out += [(vehicle, sid, "local") for sid in previous if sid in f.scans]
         ref = v.poses[f.scans[scan_id].ref_index]
         radius = GLOBAL_RADIUS * f.grid.half_width_m
         near = []
         for other, ov in self.vehicles.items():
             ids = [sid for sid in ov.formation.scans
                    if not (other == vehicle and sid > scan_id - GLOBAL_MIN_GAP * per_rotation)
-                   and (other, sid) != (vehicle, local)]
+                   and not (other == vehicle and sid in previous)]
             if not ids:
                 continue
             refs = ov.poses[[ov.formation.scans[sid].ref_index for sid in ids]][:, :2] - ref[:2]
@@ -351,6 +357,8 @@ def factor_cov(reg: Registration, cell_m: float) -> np.ndarray:
     cov = COV_SCALE * np.array(reg.cov, dtype=float)
     cov[:2, :2] += np.eye(2) * max((XY_SIGMA_MIN_CELLS * cell_m) ** 2 - float(np.min(np.linalg.eigvalsh(cov[:2, :2]))), 0.0)
     cov[2, 2] = max(cov[2, 2], YAW_SIGMA_MIN_RAD**2)
+    if EXTRA_XY_VAR_M2:
+        cov[:2, :2] += np.eye(2) * EXTRA_XY_VAR_M2
     return cov
 
 

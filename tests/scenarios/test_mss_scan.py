@@ -20,6 +20,7 @@ from cslam_sim.mapping.products.navheader import NAV_HEADER_BYTES
 from cslam_sim.scenario import load_scenario, read_yaml
 from cslam_sim.sim.engine import Mission
 from cslam_sim.sim.pipeline import attach_pipeline
+from cslam_sim.slam import mss_scan
 from cslam_sim.slam.backend.factors import SCANLINE_SUFFIX
 from cslam_sim.slam.mss_scan import METHODS
 
@@ -111,6 +112,27 @@ def test_sota_scans_are_formed_from_navigation_alone(pool_mission) -> None:
     assert any(not np.allclose(s.rel_poses, se2.between(ssf.dr_array()[s.ref_index][None, :],
                                                          ssf.dr_array()[s.lines.start:s.lines.stop]), atol=1e-6)
                for s in moved)
+
+
+def test_local_candidates_are_scans_of_the_previous_rotation(pool_mission, monkeypatch) -> None:
+    """The newest scan's local candidates are the LOCAL_SCANS scans of the previous
+    rotation, newest first; no candidate shares a line with it, and global ones are at
+    least GLOBAL_MIN_GAP rotations older."""
+    _, pipeline = pool_mission
+    method = pipeline.server.state(KIND)["methods"]["sota"]
+    f = method.vehicles["rov"].formation
+    b = max(f.scans)
+    per_rotation = f.lines_per_scan // f.hop
+    assert per_rotation == 4 and b >= 2 * per_rotation - 1
+    for n in (1, per_rotation, per_rotation + 3):
+        monkeypatch.setattr(mss_scan, "LOCAL_SCANS", n)
+        candidates = method._candidates("rov", b)
+        local = [sid for _, sid, kind in candidates if kind == "local"]
+        assert local == [b - per_rotation - j for j in range(min(n, per_rotation))]
+        for _, sid, kind in candidates:
+            assert not set(f.scans[sid].lines) & set(f.scans[b].lines)
+            if kind == "global":
+                assert sid <= b - mss_scan.GLOBAL_MIN_GAP * per_rotation and sid not in local
 
 
 def test_a_run_folder_reports_the_three_methods(tmp_path) -> None:
