@@ -36,7 +36,12 @@ VARIANTS: dict[str, tuple[dict, str]] = {
                   ("0.006 m² added to each registration's translation variance: two scans' expected DR "
                   "smear at setting A, L·T/4 each (L = 6e-4 m²/s, T = 19.9 s)")),
     "min_peak_0.15": ({"MIN_PEAK": 0.15}, "a registration is accepted from a peak of 0.15 instead of 0.12"),
+    "gnc_backend": ({"scenario:server.backend.kind": "gnc"},
+                    "the batch GNC-TLS back-end (re-solved after every block) instead of iSAM2 with the Cauchy "
+                    "kernel; a replaced factor is simply absent from the next solve"),
 }
+"""Each variant: the constants it sets (``scenario:a.b`` keys set a scenario leaf instead), and
+what it changes."""
 METHODS = ("dr", "sota", "ssf")
 
 
@@ -48,12 +53,19 @@ def run_one(job: tuple[str, str, int]) -> dict:
     from cslam_sim.slam import mss_scan
 
     variant, name, seed = job
-    for key, value in VARIANTS[variant][0].items():
-        if not hasattr(mss_scan, key):
-            raise AttributeError(f"cslam_sim.slam.mss_scan has no {key}")
-        setattr(mss_scan, key, value)
     data = read_yaml(ROOT / SCENARIOS[name])
     data["seed"] = seed
+    for key, value in VARIANTS[variant][0].items():
+        if key.startswith("scenario:"):
+            *path, leaf = key.removeprefix("scenario:").split(".")
+            node = data
+            for part in path:
+                node = node[part]
+            node[leaf] = value
+        elif hasattr(mss_scan, key):
+            setattr(mss_scan, key, value)
+        else:
+            raise AttributeError(f"cslam_sim.slam.mss_scan has no {key}")
     m = run_scenario(load_scenario(data)).metrics
     return {"variant": variant, "name": name, "seed": seed,
             "error_m": {k: m["methods"][k]["mean_error_m"] for k in METHODS},
