@@ -50,6 +50,9 @@ FIT_POINTS = 300
 FIT_MAXITER = 30
 FIT_STARTS = (1.0, 3.0)
 """Initial length scales of the fit, in units of the inducing-point spacing."""
+NOISE_FLOOR = 1e-4
+"""Smallest noise variance of the fit, relative to the fitted cells' depth variance (σn at
+least 1 % of their standard deviation)."""
 LLOYD_STEPS = 5
 LAMBDA_MIN = 1e-6
 _PREDICT_BLOCK = 1 << 16
@@ -130,10 +133,15 @@ def fit_hyper(points: np.ndarray, y: np.ndarray, xu: np.ndarray) -> tuple[float,
     # ℓ below half the inducing spacing only lets the noise term explain the data (the
     # SoR mean decays between inducing points): the likelihood has a spurious optimum
     # there, so it is excluded, and the fit starts from several length scales.
+    # The noise is never below NOISE_FLOOR·var: on a smooth, noise-free surface the
+    # likelihood drives σn² down to its bound, and with 1e-8 the fit ended where R_uu was
+    # too ill-conditioned for the quantised u (MSE 8x worse at M = 100) and, since the
+    # objective's (yᵀy − |c|²)/σn² is then mostly rounding, where it did depended on the
+    # machine.
     lo = np.log(max(0.5, 0.5 * spacing))
     bounds = [(lo, max(np.log(2.0 * extent), lo + 1.0)),
               (np.log(1e-6 * var), np.log(10.0 * var)),
-              (np.log(1e-8 * var), np.log(var))]
+              (np.log(NOISE_FLOOR * var), np.log(var))]
     from scipy import optimize  # here: importing the codec registry skips it
 
     best = None

@@ -44,7 +44,7 @@ def smooth_surface(rows: int = 90, cols: int = 72, seed: int = 0) -> Grid:
 
 
 # (config, MSE bound m², max |error| bound m or None). Measured MSEs on this surface are
-# 2-7x below the bounds (PNG's is its exact step²/12 plus float32 rounding); a transposition, sign or offset bug gives MSE of order 50 m².
+# 2-7x below the bounds (SGP at M = 100: 3.7e-4, 1.4x; PNG's is its exact step²/12 plus float32 rounding); a transposition, sign or offset bug gives MSE of order 50 m².
 CASES: list[tuple[dict, float, float | None]] = [
     ({"kind": "png", "step_m": 0.1}, 0.0009, 0.05 + 1e-3),
     ({"kind": "png", "step_m": 0.5}, 0.025, 0.25 + 1e-3),
