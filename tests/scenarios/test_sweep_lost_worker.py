@@ -200,9 +200,15 @@ def test_a_worker_of_a_running_cluster_killed_mid_run_has_its_run_redone_once(tm
         journal = out / "runs.jsonl"
         while thread.is_alive() and not (journal.exists() and journal.read_text().count("\n") >= 2):
             time.sleep(0.02)
-        time.sleep(0.3)  # the release reaches the scheduler
         recorded = {f"cslam-run-{json.loads(x)['run_id']}" for x in journal.read_text().splitlines()}
-        held = {str(k) for keys in client.has_what().values() for k in keys}
+        # the release travels to the scheduler asynchronously: wait for it (a fixed 0.3 s
+        # was not always enough on a loaded machine) while the sweep still runs
+        release_by = time.monotonic() + 10
+        while True:
+            held = {str(k) for keys in client.has_what().values() for k in keys}
+            if not recorded & held or time.monotonic() > release_by or not thread.is_alive():
+                break
+            time.sleep(0.05)
         assert thread.is_alive(), "the sweep finished before its records could be checked"
         assert not recorded & held
         thread.join(180)
