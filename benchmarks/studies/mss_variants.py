@@ -36,12 +36,12 @@ VARIANTS: dict[str, tuple[dict, str]] = {
                   ("0.006 m² added to each registration's translation variance: two scans' expected DR "
                   "smear at setting A, L·T/4 each (L = 6e-4 m²/s, T = 19.9 s)")),
     "min_peak_0.15": ({"MIN_PEAK": 0.15}, "a registration is accepted from a peak of 0.15 instead of 0.12"),
-    "gnc_backend": ({"scenario:server.backend.kind": "gnc"},
-                    "the batch GNC-TLS back-end (re-solved after every block) instead of iSAM2 with the Cauchy "
-                    "kernel; a replaced factor is simply absent from the next solve"),
+    "gnc_backend": ({"server.backend.kind=gnc": None},
+                    ("the batch GNC-TLS back-end (re-solved after every block) instead of iSAM2 with the Cauchy "
+                    "kernel; a replaced factor is simply absent from the next solve")),
 }
-"""Each variant: the constants it sets (``scenario:a.b`` keys set a scenario leaf instead), and
-what it changes."""
+"""Each variant: the constants it sets (a ``a.b=value`` key is a scenario override instead,
+as ``--set`` takes it), and what it changes."""
 METHODS = ("dr", "sota", "ssf")
 
 
@@ -49,24 +49,19 @@ def run_one(job: tuple[str, str, int]) -> dict:
     """One run of ``scenario`` with ``variant``'s constants: each method's mean line error,
     wall RMS and CPU seconds per scan."""
     from cslam_sim.experiments.run.mission import run_scenario
-    from cslam_sim.scenario import load_scenario, read_yaml
+    from cslam_sim.scenario import load_scenario
     from cslam_sim.slam import mss_scan
 
     variant, name, seed = job
-    data = read_yaml(ROOT / SCENARIOS[name])
-    data["seed"] = seed
-    for key, value in VARIANTS[variant][0].items():
-        if key.startswith("scenario:"):
-            *path, leaf = key.removeprefix("scenario:").split(".")
-            node = data
-            for part in path:
-                node = node[part]
-            node[leaf] = value
-        elif hasattr(mss_scan, key):
-            setattr(mss_scan, key, value)
-        else:
+    settings = VARIANTS[variant][0]
+    for key, value in settings.items():
+        if "=" in key:
+            continue
+        if not hasattr(mss_scan, key):
             raise AttributeError(f"cslam_sim.slam.mss_scan has no {key}")
-    m = run_scenario(load_scenario(data)).metrics
+        setattr(mss_scan, key, value)
+    overrides = [key for key in settings if "=" in key]
+    m = run_scenario(load_scenario(ROOT / SCENARIOS[name], overrides, seed=seed)).metrics
     return {"variant": variant, "name": name, "seed": seed,
             "error_m": {k: m["methods"][k]["mean_error_m"] for k in METHODS},
             "wall_rms_m": {k: m["methods"][k].get("wall_rms_m") for k in METHODS},
@@ -93,7 +88,8 @@ def report(runs: list[dict], command: str) -> str:
         mine = [r for r in runs if r["variant"] == variant]
         if not mine:
             continue
-        lines += [f"## {variant}", "", f"{what}" + (f" (`{sets}`)" if sets else "") + ".", "",
+        shown = ", ".join(f"`{k}`" if "=" in k else f"`{k} = {v}`" for k, v in sets.items())
+        lines += [f"## {variant}", "", f"{what}" + (f" ({shown})" if shown else "") + ".", "",
                   "| run | seeds | dr | sota | ssf | sota/dr | ssf/sota (ssf wins) | ssf CPU s per scan, worst |",
                   "|---|---|---|---|---|---|---|---|"]
         for name in SCENARIOS:
