@@ -64,6 +64,7 @@ from cslam_sim.slam.backend.factors import (
     to_pose2,
     xy_to_bearing_range,
 )
+from cslam_sim.slam.backend.marginals import all_marginal_covariances
 from cslam_sim.slam.backend.records import (
     BetweenEdge,
     LandmarkObservation,
@@ -111,7 +112,11 @@ class PoseGraph:
         self._weights: dict[int, float] = {}
         self._obs_weights: dict[int, float] = {}
         self._last: OptimizeResult | None = None
-        self._marginals: gtsam.Marginals | None = None
+        self._marginals: dict[int, np.ndarray] | None = None
+        """Every node's marginal covariance at the last optimum (computed at the first
+        :meth:`covariance` after it)."""
+        self._marginals_error: str | None = None
+        """The message of the error computing ``_marginals`` raised, if it did."""
         self._priors: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         self._prior_records: list[PriorRecord] = []
         self._odometry: list[OdometryEdge] = []
@@ -482,7 +487,8 @@ class PoseGraph:
         """Marginal covariance of a pose node (3×3, Pose2 tangent, local frame) or a
         landmark index (2×2, world frame) at the last optimum. Batch solvers: from the
         graph with robust factors scaled by their weights (weight-0 factors dropped),
-        computed once per optimize and cached; iSAM2: its Bayes tree (robust factors at
+        every node's in one pass over its Bayes tree at the first call after an optimize
+        (:mod:`cslam_sim.slam.backend.marginals`), then cached; iSAM2: its Bayes tree (robust factors at
         their M-estimator weights)."""
         if self._last is None:
             raise RuntimeError("marginal covariance needs optimize() first")
@@ -490,9 +496,18 @@ class PoseGraph:
         if self._isam is not None:
             return self._isam.marginal_covariance(key)
         if self._marginals is None:
-            graph = self._weighted_graph()
-            self._marginals = gtsam.Marginals(graph, self._values(self._estimate))
-        return np.asarray(self._marginals.marginalCovariance(key))
+            dims = {k: 2 if n.kind == "landmark" else 3 for k, n in self._nodes.items()}
+            try:
+                self._marginals = all_marginal_covariances(self._weighted_graph(),
+                                                           self._values(self._estimate), dims)
+            except RuntimeError as exc:  # an indeterminant system: every key's call says so
+                self._marginals = {}
+                self._marginals_error = str(exc)
+        if self._marginals_error is not None:
+            raise RuntimeError(self._marginals_error)
+        if key not in self._marginals:
+            raise RuntimeError(f"node {node} is in no factor of the weighted graph: it has no marginal")
+        return self._marginals[key].copy()
 
     def landmark_covariance(self, index: int) -> np.ndarray:
         """2×2 world-frame marginal covariance of landmark ``index``."""
@@ -562,6 +577,7 @@ class PoseGraph:
             o.obs_id: weights[o.factor_index] for o in self._observations if o.robust
         }
         self._marginals = None
+        self._marginals_error = None
         if frozen is not None:
             # the frozen graph holds each robust factor at its weight: the same sum, in one call
             error = self._frozen.error(solved)  # type: ignore[union-attr]
@@ -786,6 +802,7 @@ class PoseGraph:
             self._closures[old] = replace(lc, node_a=a, node_b=b, delta=value, cov=cov)
             self._weights.pop(old, None)  # not judged yet: GNC starts it at weight 1
         self._marginals = None
+        self._marginals_error = None
         self._frozen = None
         self._step_isam = None
         self._full_size = None  # a bounded schedule re-judges every factor next time
