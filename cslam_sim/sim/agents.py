@@ -163,11 +163,21 @@ class CslamPipeline:
 
     # -- Pipeline interface --------------------------------------------------------------
     def finalize(self) -> None:
+        """The end of the mission's solves and the server's final store update; their wall
+        time counts in the server's back-end stage."""
         for srv in self.servers.values():
             last = srv.graph.last_result
             if srv.graph.loop_closures() or (last is not None and last.cheap):
+                w0 = time.perf_counter()
                 srv.optimize(final=True)  # a bounded schedule's final full GNC
+                self._count_backend(srv, time.perf_counter() - w0)
+        w0 = time.perf_counter()
         self.server.finish()
+        self._count_backend(self.server, time.perf_counter() - w0)
+
+    def _count_backend(self, srv: Server, wall_s: float) -> None:
+        srv.wall["backend"] += wall_s
+        self.stage["server"] += wall_s
 
     def anchor_estimates(self) -> dict[tuple[str, int], np.ndarray]:
         return self.server.anchor_estimates()
