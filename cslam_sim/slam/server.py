@@ -43,6 +43,7 @@ from cslam_sim.mapping.products.navheader import NavHeader, product_type_of
 from cslam_sim.mapping.store import Constraint, MemoryStore, StoredSubmap, SubmapStore
 from cslam_sim.slam.backend import PoseGraph
 from cslam_sim.slam.config import ServerConfig
+from cslam_sim.slam.estimate_log import EstimateLog
 from cslam_sim.slam.loop_closure import Attempt, FrontendView, MapEntry, make_frontend
 from cslam_sim.slam.prior_map import PRIOR_KEY_CHARS, PriorMap, prior_map_paths, read_prior_maps
 from cslam_sim.slam.trajectory import interpolate_trajectory
@@ -136,7 +137,7 @@ class Server:
         """Products dropped on receipt per kind (``server.discard_products``)."""
         """Messages of an unknown product type, by type."""
         self.optimizations = 0
-        self.estimate_rows: list[dict] = []
+        self.estimate_rows = EstimateLog()
         """``estimates.csv``: after each optimisation, this mission's anchors that moved
         (``ESTIMATE_MOVED_M``, ``ESTIMATE_MOVED_RAD``) or are new, as the server knew them."""
         self._logged: dict[ProductKey, np.ndarray] = {}
@@ -543,8 +544,7 @@ class Server:
                     and abs(float(se2.wrap_angle(pose[2] - last[2]))) < ESTIMATE_MOVED_RAD:
                 continue
             self._logged[key] = pose
-            self.estimate_rows.append({"t_s": self.t_s, "vehicle": key[0], "product": key[1], "index": key[2],
-                                       "x_m": float(pose[0]), "y_m": float(pose[1]), "yaw_rad": float(pose[2])})
+            self.estimate_rows.append(self.t_s, key, float(pose[0]), float(pose[1]), float(pose[2]))
 
     def _after_optimize(self) -> None:
         """Each ingested kind's after-optimisation hook (a hook may optimise again; hooks

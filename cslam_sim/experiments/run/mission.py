@@ -223,7 +223,7 @@ def _result(scenario: Scenario, mission: Mission, pipeline, trajs: dict[str, Veh
         packet_rows=pipeline.packet_rows(),
         loop_closure_rows=scored.closure_rows,
         loop_closure_segments=loop_closure_segments(scored.closure_rows, server, mission.truth),
-        estimate_rows=list(server.estimate_rows) if server is not None else [],
+        estimate_rows=server.estimate_rows if server is not None else [],
         products={kind: score.data for kind, score in scored.products.items()},
         extras={"graph_g2o": scored.graph_g2o},
     )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -35,8 +36,9 @@ class RunResult:
     packet_rows: list[dict] = field(default_factory=list)
     loop_closure_rows: list[dict] = field(default_factory=list)
     loop_closure_segments: list[dict] = field(default_factory=list)
-    estimate_rows: list[dict] = field(default_factory=list)
-    """``estimates.csv``: the server's anchor estimates after each optimisation."""
+    estimate_rows: Sequence[dict] = field(default_factory=list)
+    """``estimates.csv``: the server's anchor estimates after each optimisation (a
+    ``cslam_sim.slam.estimate_log.EstimateLog``: its rows read as dicts)."""
     products: dict[str, dict[str, Any]] = field(default_factory=dict)
     """Per product kind, the plain data its scoring made for its files (the bathymetric
     submaps': ``dems``, ``consistency_maps``, ``consistency_bins``, ``error_grids``, ...)."""
