@@ -11,20 +11,7 @@ from pydantic import ValidationError
 from cslam_sim.core import se2
 from cslam_sim.errors import ConfigError
 from cslam_sim.slam.backend import BackendConfig, LoopClosureFactor, PoseGraph
-from tests.slam.backend.conftest import LC_COV, ODO_COV, TIGHT, square_loop  # noqa: E402
-
-
-def chain_graph(cfg: BackendConfig, truth: np.ndarray, rng: np.random.Generator) -> PoseGraph:
-    """One vehicle, prior at truth[0], noisy odometry along ``truth``."""
-    pg = PoseGraph(cfg)
-    pg.add_vehicle("a", "a", truth[0], TIGHT)
-    dr = truth[0]
-    for k in range(1, len(truth)):
-        delta = se2.between(truth[k - 1], truth[k]) + rng.multivariate_normal(np.zeros(3), ODO_COV)
-        dr = se2.compose(dr, delta)
-        pg.add_node("a", k, dr)
-        pg.add_odometry("a", k - 1, k, delta, ODO_COV)
-    return pg
+from tests.slam.backend.conftest import LC_COV, ODO_COV, TIGHT, chain_graph, square_loop  # noqa: E402
 
 
 def rmse_xy(poses: dict, truth: np.ndarray, vehicle: str = "a") -> float:

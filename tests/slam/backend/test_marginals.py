@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from cslam_sim.core import se2
-from cslam_sim.slam.backend import BackendConfig, PoseGraph
+from cslam_sim.slam.backend import BackendConfig
 from cslam_sim.slam.backend.marginals import all_marginal_covariances
-from tests.slam.backend.conftest import LC_COV, ODO_COV, TIGHT
+from tests.slam.backend.conftest import LC_COV, chain_graph
 
 
 def loopy_graph(n: int, loops: int, landmarks: int, rng: np.random.Generator):
@@ -78,14 +78,7 @@ def test_pose_graph_covariances_are_the_weighted_graphs_marginals() -> None:
     rng = np.random.default_rng(3)
     truth = np.array([[10.0 * np.cos(a), 10.0 * np.sin(a), a + np.pi / 2]
                       for a in np.linspace(0, 2 * np.pi, 24, endpoint=False)])
-    pg = PoseGraph(BackendConfig())
-    pg.add_vehicle("a", "a", truth[0], TIGHT)
-    dr = truth[0]
-    for k in range(1, len(truth)):
-        delta = se2.between(truth[k - 1], truth[k]) + rng.multivariate_normal(np.zeros(3), ODO_COV)
-        dr = se2.compose(dr, delta)
-        pg.add_node("a", k, dr)
-        pg.add_odometry("a", k - 1, k, delta, ODO_COV)
+    pg = chain_graph(BackendConfig(), truth, rng)
     for i, j in [(0, 20), (2, 22), (5, 17)]:
         pg.add_loop_closure("a", i, "a", j, se2.between(truth[i], truth[j]), LC_COV)
     bad = pg.add_loop_closure("a", 3, "a", 12, np.array([30.0, -4.0, 2.0]), LC_COV)
