@@ -488,8 +488,8 @@ class PoseGraph:
         landmark index (2×2, world frame) at the last optimum. Batch solvers: from the
         graph with robust factors scaled by their weights (weight-0 factors dropped),
         every node's in one pass over its Bayes tree at the first call after an optimize
-        (:mod:`cslam_sim.slam.backend.marginals`), then cached; iSAM2: its Bayes tree (robust factors at
-        their M-estimator weights)."""
+        (:mod:`cslam_sim.slam.backend.marginals`), then cached; iSAM2: its Bayes tree
+        (robust factors at their M-estimator weights)."""
         if self._last is None:
             raise RuntimeError("marginal covariance needs optimize() first")
         key = self._key(node)

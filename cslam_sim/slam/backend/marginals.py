@@ -104,9 +104,9 @@ def all_marginal_covariances(graph: gtsam.NonlinearFactorGraph, values: gtsam.Va
     return {k: out[k] for k in dims}
 
 
-def _depth(first: int, cliques: dict, depth: dict[int, int]) -> int:
-    """Number of ancestors of the clique whose first frontal key is ``first`` (0 for a
-    root), memoised in ``depth``."""
+def _depth(first: int, cliques: dict, depth: dict[int, int]) -> None:
+    """Record in ``depth`` the number of ancestors of the clique whose first frontal key is
+    ``first`` (0 for a root), and of the cliques on its way up not recorded yet."""
     path = []
     while first not in depth:
         clique = cliques[first]
@@ -119,4 +119,3 @@ def _depth(first: int, cliques: dict, depth: dict[int, int]) -> int:
     for k in reversed(path):
         d += 1
         depth[k] = d
-    return depth[path[0]] if path else d
