@@ -40,6 +40,7 @@ import dataclasses
 import hashlib
 import json
 import time
+from array import array
 from collections import OrderedDict
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
@@ -78,12 +79,14 @@ class ProductEvents:
 
 @dataclass
 class PingLog:
-    """Per-measurement record of one vehicle's sensors (for the real-time ratio)."""
+    """Per-measurement record of one vehicle's sensors (for the real-time ratio), as
+    float64 arrays (8 bytes a value; a list of floats takes 32: the fleet's 24-hour mission
+    logs 864 k measurements)."""
 
-    t_s: list[float] = field(default_factory=list)
-    wall_s: list[float] = field(default_factory=list)
+    t_s: array = field(default_factory=lambda: array("d"))
+    wall_s: array = field(default_factory=lambda: array("d"))
     """Wall-clock processing time of each measurement (sensing + product building)."""
-    interval_s: list[float] = field(default_factory=list)
+    interval_s: array = field(default_factory=lambda: array("d"))
     """The sensor's measurement interval: the time the processing had."""
 
 
