@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import json
 from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -25,23 +26,33 @@ SCENARIOS = {
     "rectangles": "scenarios/mss_pool_rectangles.yaml",
     "basin": "scenarios/mss_basin.yaml",
 }
-VARIANTS: dict[str, tuple[dict, str]] = {
-    "shipped": ({}, "the shipped rules"),
-    "previous_rotation": ({"LOCAL_SCANS": 4},
-                          "local candidates: all four scans of the previous rotation instead of the one a rotation earlier"),
-    "reregister_8": ({"REREGISTER_PER_BLOCK": 8}, "SSF registers up to 8 re-rendered pairs again per block instead of 4"),
-    "rotation_gate_1deg": ({"ROTATION_GATE_RAD": float(np.deg2rad(1.0))},
-                           "rotation searched within 1° of the current estimate instead of 10°"),
-    "smear_cov": ({"EXTRA_XY_VAR_M2": 0.006},
-                  ("0.006 m² added to each registration's translation variance: two scans' expected DR "
-                  "smear at setting A, L·T/4 each (L = 6e-4 m²/s, T = 19.9 s)")),
-    "min_peak_0.15": ({"MIN_PEAK": 0.15}, "a registration is accepted from a peak of 0.15 instead of 0.12"),
-    "gnc_backend": ({"server.backend.kind=gnc": None},
-                    ("the batch GNC-TLS back-end (re-solved after every block) instead of iSAM2 with the Cauchy "
-                    "kernel; a replaced factor is simply absent from the next solve")),
+@dataclass(frozen=True)
+class Variant:
+    """What a variant changes: module constants of ``cslam_sim.slam.mss_scan``, scenario
+    overrides (``a.b=value``, as ``--set`` takes them), and the change in words."""
+
+    what: str
+    constants: dict = field(default_factory=dict)
+    overrides: tuple[str, ...] = ()
+
+
+VARIANTS: dict[str, Variant] = {
+    "shipped": Variant("the shipped rules"),
+    "previous_rotation": Variant(
+        "local candidates: all four scans of the previous rotation instead of the one a rotation earlier",
+        {"LOCAL_SCANS": 4}),
+    "reregister_8": Variant("SSF registers up to 8 re-rendered pairs again per block instead of 4",
+                            {"REREGISTER_PER_BLOCK": 8}),
+    "rotation_gate_1deg": Variant("rotation searched within 1° of the current estimate instead of 10°",
+                                  {"ROTATION_GATE_RAD": float(np.deg2rad(1.0))}),
+    "smear_cov": Variant(("0.006 m² added to each registration's translation variance: two scans' expected DR "
+                          "smear at setting A, L·T/4 each (L = 6e-4 m²/s, T = 19.9 s)"),
+                         {"EXTRA_XY_VAR_M2": 0.006}),
+    "min_peak_0.15": Variant("a registration is accepted from a peak of 0.15 instead of 0.12", {"MIN_PEAK": 0.15}),
+    "gnc_backend": Variant(("the batch GNC-TLS back-end (re-solved after every block) instead of iSAM2 with the Cauchy "
+                            "kernel; a replaced factor is simply absent from the next solve"),
+                           overrides=("server.backend.kind=gnc",)),
 }
-"""Each variant: the constants it sets (a ``a.b=value`` key is a scenario override instead,
-as ``--set`` takes it), and what it changes."""
 METHODS = ("dr", "sota", "ssf")
 
 
@@ -53,15 +64,12 @@ def run_one(job: tuple[str, str, int]) -> dict:
     from cslam_sim.slam import mss_scan
 
     variant, name, seed = job
-    settings = VARIANTS[variant][0]
-    for key, value in settings.items():
-        if "=" in key:
-            continue
+    v = VARIANTS[variant]
+    for key, value in v.constants.items():
         if not hasattr(mss_scan, key):
             raise AttributeError(f"cslam_sim.slam.mss_scan has no {key}")
         setattr(mss_scan, key, value)
-    overrides = [key for key in settings if "=" in key]
-    m = run_scenario(load_scenario(ROOT / SCENARIOS[name], overrides, seed=seed)).metrics
+    m = run_scenario(load_scenario(ROOT / SCENARIOS[name], v.overrides, seed=seed)).metrics
     return {"variant": variant, "name": name, "seed": seed,
             "error_m": {k: m["methods"][k]["mean_error_m"] for k in METHODS},
             "wall_rms_m": {k: m["methods"][k].get("wall_rms_m") for k in METHODS},
@@ -84,12 +92,12 @@ def report(runs: list[dict], command: str) -> str:
              "seeds; ssf/sota is the ratio of those means, with the seeds where ssf's error is below "
              "sota's; CPU = ssf's worst seed, process CPU seconds per scan. Seeds 1–5 are the seeds "
              "of results/mss/methods.md; 6–10 were not looked at before the shipped rules were fixed."), ""]
-    for variant, (sets, what) in VARIANTS.items():
+    for variant, v in VARIANTS.items():
         mine = [r for r in runs if r["variant"] == variant]
         if not mine:
             continue
-        shown = ", ".join(f"`{k}`" if "=" in k else f"`{k} = {v}`" for k, v in sets.items())
-        lines += [f"## {variant}", "", f"{what}" + (f" ({shown})" if shown else "") + ".", "",
+        shown = ", ".join([f"`{k} = {x}`" for k, x in v.constants.items()] + [f"`{o}`" for o in v.overrides])
+        lines += [f"## {variant}", "", f"{v.what}" + (f" ({shown})" if shown else "") + ".", "",
                   "| run | seeds | dr | sota | ssf | sota/dr | ssf/sota (ssf wins) | ssf CPU s per scan, worst |",
                   "|---|---|---|---|---|---|---|---|"]
         for name in SCENARIOS:
