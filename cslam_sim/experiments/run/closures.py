@@ -87,5 +87,7 @@ def loop_closure_metrics(rows: list[dict], server: Server | None, injected_false
         "optimizations": server.optimizations,
         "full_solves": server.graph.full_solves,
         "escalations": server.graph.escalations,
+        **({"local_fallbacks": server.graph.local_fallbacks}
+           if server.graph.cfg.schedule == "bounded" and server.graph.cfg.bounded.step == "local" else {}),
         **({"own_solution_ate_m": own_solution_ate_m} if own_solution_ate_m is not None else {}),
     }

@@ -70,13 +70,34 @@ class BoundedScheduleConfig(BaseModel):
         "robust landmark observations) were added since the last full solve; unset: "
         "growth alone decides",
     )
-    step: Literal["lm", "isam2"] = Field(
+    step: Literal["lm", "isam2", "local"] = Field(
         default="lm",
         description="the cheap solve between full ones, on the graph with the last GNC "
         "weights frozen (new robust factors at weight 1): lm: one Levenberg-Marquardt solve "
         "of the whole graph from the current estimate; isam2: one incremental iSAM2 update "
         "with the new factors (isam2.relinearize_threshold, relinearize_skip, extra_updates "
-        "apply; no M-estimator), restarted at every full solve",
+        "apply; no M-estimator), restarted at every full solve; local: one LM solve of the "
+        "region around the new factors, the nodes beyond it held at their estimate, grown "
+        "while a boundary factor strains (local_hops, local_tolerance, local_max_fraction)",
+    )
+    local_hops: int = Field(
+        default=2,
+        ge=0,
+        description="step local: the region starts with the nodes of the new factors and "
+        "their neighbours up to this many factors away",
+    )
+    local_tolerance: float = Field(
+        default=1.0,
+        gt=0,
+        description="step local: a factor between the region and a held node whose d² grew "
+        "by more than this frees that node and the region is solved again",
+    )
+    local_max_fraction: float = Field(
+        default=0.25,
+        gt=0,
+        le=1,
+        description="step local: a region larger than this fraction of the graph's nodes "
+        "gives up and the whole graph is solved (one LM, as step lm)",
     )
     escalate: bool = Field(
         default=True,

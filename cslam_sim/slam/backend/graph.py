@@ -64,6 +64,7 @@ from cslam_sim.slam.backend.factors import (
     to_pose2,
     xy_to_bearing_range,
 )
+from cslam_sim.slam.backend.local_step import LocalStep, point_keys
 from cslam_sim.slam.backend.marginals import all_marginal_covariances
 from cslam_sim.slam.backend.records import (
     BetweenEdge,
@@ -143,6 +144,14 @@ class PoseGraph:
         """Factors of the graph already in ``_frozen`` (a prefix)."""
         self._step_isam: Isam2Solver | None = None
         """``bounded.step: isam2``: the iSAM2 holding ``_frozen`` since the last full solve."""
+        self._local: LocalStep | None = None
+        """``bounded.step: local``: ``_frozen``'s adjacency and the current estimate of every
+        node, since the last full (or whole-graph) solve."""
+        self.local_fallbacks = 0
+        """``bounded.step: local``: cheap solves whose region outgrew
+        ``bounded.local_max_fraction`` of the graph (the whole graph was solved)."""
+        self._solved_upto = 0
+        """Factors of the graph at the last :meth:`optimize` (those after it are new)."""
 
     # ------------------------------------------------------------------ building
     def add_vehicle(
@@ -566,6 +575,8 @@ class PoseGraph:
                     self._full_robust = len(robust_idx)
                     self._frozen = None
                     self._step_isam = None
+                    self._local = None
+        self._solved_upto = int(self._graph.size())
         pose_rows = self._pose_estimates = self._read_poses(solved)
         rows = iter(pose_rows)
         self._estimate = {
@@ -627,6 +638,7 @@ class PoseGraph:
         if self._frozen is None:
             self._frozen = self._weighted_graph()
             self._step_isam = None
+            self._local = None
         else:
             for idx in range(self._frozen_upto, size):
                 self._frozen.add(self._graph.at(idx))
@@ -642,6 +654,14 @@ class PoseGraph:
                 self._step_isam = None
                 self._frozen = None
                 return None
+        elif self.cfg.bounded.step == "local":
+            local = self._solve_local(lm_params)
+            if local is None:
+                self.local_fallbacks += 1
+                self._local = None
+                solved, iters, _ = solve_lm(self._frozen, self._warm_start(), lm_params)
+            else:
+                solved, iters = local
         else:
             solved, iters, _ = solve_lm(self._frozen, self._warm_start(), lm_params)
         weights = self._initial_weights()
@@ -653,6 +673,24 @@ class PoseGraph:
                 if d2 > self.cfg.gate(self._builders[idx][0]):
                     return None
         return solved, iters, weights
+
+    def _solve_local(self, lm_params: gtsam.LevenbergMarquardtParams) -> tuple[gtsam.Values, int] | None:
+        """``bounded.step: local``: solve the region around the factors and nodes added
+        since the last solve (:mod:`cslam_sim.slam.backend.local_step`); the estimate of
+        every node, or ``None`` when the region outgrew ``bounded.local_max_fraction``."""
+        if self._local is None:
+            kinds = {k: n.kind for k, n in self._nodes.items()}
+            self._local = LocalStep(self._frozen, self._warm_start(), point_keys(kinds))  # type: ignore[arg-type]
+        else:
+            new = self._warm_start(skip=self._local.keys)
+            if new.size():
+                self._local.insert(new)
+        seeds = {k for k in self._nodes if k not in self._estimate}
+        for idx in range(self._solved_upto, int(self._graph.size())):
+            seeds.update(int(k) for k in self._graph.at(idx).keys())
+        b = self.cfg.bounded
+        return self._local.solve(seeds, lm_params, b.local_hops, b.local_tolerance,
+                                 int(b.local_max_fraction * len(self._nodes)))
 
     def _initial_weights(self) -> np.ndarray:
         """Weights for GNC's first (non-robust) solve: the previous call's weights, 1 for

@@ -80,7 +80,7 @@ def test_bounded_schedule_runs_logarithmically_many_full_solves(survey: tuple) -
     assert pg_k.frozen_solves > 0
 
 
-@pytest.mark.parametrize("step", ["lm", "isam2"])
+@pytest.mark.parametrize("step", ["lm", "isam2", "local"])
 def test_bounded_final_estimate_close_to_every_schedule(survey: tuple, step: str) -> None:
     spec, truth = survey
     pg_e, ids_e, _ = replay_incrementally(spec, BackendConfig())
@@ -94,7 +94,7 @@ def test_bounded_final_estimate_close_to_every_schedule(survey: tuple, step: str
     assert abs(ate_b - ate_e) < 0.01 * ate_e + 1e-3, (ate_e, ate_b)
 
 
-@pytest.mark.parametrize("step", ["lm", "isam2"])
+@pytest.mark.parametrize("step", ["lm", "isam2", "local"])
 def test_bounded_schedule_rejects_an_injected_outlier(survey: tuple, step: str) -> None:
     spec, truth = survey
     bad, k = with_outlier(*survey)
@@ -122,7 +122,10 @@ def test_bounded_schedule_rejects_an_injected_outlier(survey: tuple, step: str) 
                 for a, b in zip(path, every_path, strict=True)
                 if c.node_a in a and c.node_b in a
             ]
-            assert gaps and max(gaps) < 0.5, gaps
+            # (the local step leaves the nodes beyond its region where earlier solves put
+            # them, which here keeps one end node up to 0.7 m from the every-closure path;
+            # the false closure's pull is about 3 m, below)
+            assert gaps and max(gaps) < (1.0 if step == "local" else 0.5), gaps
     # the check can fail: plain LM keeps the false closure, whose end nodes it pulls
     # about 3 m further from the truth than the robust solves leave them
 

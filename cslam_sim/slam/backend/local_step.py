@@ -1,0 +1,164 @@
+"""The bounded schedule's local cheap step (``server.backend.bounded.step: local``).
+
+Between two full GNC solves the graph's robust factors are frozen at their weights
+(:meth:`PoseGraph._solve_frozen`). A whole-graph LM solve of that graph costs what its
+elimination costs: on a survey whose submaps overlap across many lines the Bayes tree's
+root clique holds hundreds of poses, and every solve pays for it however small the change.
+A new submap and its closures move the estimate near them, so this step solves only a
+*region*: the nodes of the factors added since the last solve, their neighbours up to
+``hops`` factors away, and every node the factors of the region reach held fixed at its
+current estimate (a prior of σ = 1e-6 m / rad on each). After a solve, a held node whose
+factors into the region have squared Mahalanobis residuals d² above their baselines by
+more than ``tolerance`` in all is strained: it joins the region and the region is solved
+again, until no held node is. The baseline is the factor's d² at the last full solve
+(or, for a factor added since, at the end of its first solve), not at the previous step, so
+small strains cannot add up over many steps unseen. A correction that has to travel far (a vehicle back from a long stretch without
+closures) therefore spreads as far as it must, and a region larger than ``max_nodes`` gives
+up: the caller then solves the whole graph.
+
+The values of the nodes outside the region are left as they are, so the estimate the step
+returns is not the whole graph's LM optimum: it is that optimum's restriction to where it
+moves by more than the tolerance allows. The next full GNC solve re-judges everything.
+"""
+
+from __future__ import annotations
+
+import gtsam
+
+FIXED_SIGMA = 1e-6
+"""σ of the prior holding a boundary node at its estimate (m and rad; m for landmarks)."""
+
+
+class LocalStep:
+    """The frozen graph's adjacency and the current estimate of every node in it.
+
+    ``frozen`` is the caller's frozen graph, extended in place by the caller (only
+    appended to); ``values`` the estimate of every node at the start; ``points`` the keys
+    that are ``Point2`` (landmarks), the others ``Pose2``."""
+
+    def __init__(self, frozen: gtsam.NonlinearFactorGraph, values: gtsam.Values, points: set[int]) -> None:
+        self._frozen = frozen
+        self.values = values
+        """The current estimate of every node (updated in place by :meth:`solve`)."""
+        self._points = points
+        self._factor_keys: list[tuple[int, ...]] = []
+        self._adjacent: dict[int, list[int]] = {}
+        """Node key -> positions of the frozen graph's factors on it."""
+        self._baseline: dict[int, float] = {}
+        """Position -> the factor's d² at the start (the factors there then) or at the end
+        of the first region solve that held it (factors added later)."""
+        self.solves = 0
+        self.rounds = 0
+        """Region solves in all (a step is one or more rounds)."""
+        self.region_nodes = 0
+        """Nodes solved in the last round of every step, summed."""
+
+    @property
+    def keys(self) -> set[int]:
+        return set(self.values.keys())
+
+    def insert(self, values: gtsam.Values) -> None:
+        """Add new nodes' initial values."""
+        self.values.insert(values)
+
+    def _index(self) -> None:
+        first = not self._factor_keys
+        for pos in range(len(self._factor_keys), int(self._frozen.size())):
+            factor = self._frozen.at(pos)
+            keys = tuple(int(k) for k in factor.keys())
+            self._factor_keys.append(keys)
+            for k in keys:
+                self._adjacent.setdefault(k, []).append(pos)
+            if first:
+                self._baseline[pos] = 2.0 * factor.error(self.values)
+
+    def solve(
+        self,
+        seeds: set[int],
+        lm_params: gtsam.LevenbergMarquardtParams,
+        hops: int,
+        tolerance: float,
+        max_nodes: int,
+    ) -> tuple[gtsam.Values, int] | None:
+        """Solve the region grown from ``seeds``; ``(values, LM iterations)`` with
+        :attr:`values` updated in place, or ``None`` when the region outgrew ``max_nodes``
+        (nothing is changed then)."""
+        self._index()
+        region = set(seeds)
+        frontier = set(seeds)
+        for _ in range(hops):
+            reached = {k for node in frontier for pos in self._adjacent.get(node, ()) for k in self._factor_keys[pos]}
+            frontier = reached - region
+            region |= frontier
+        start = self.values
+        iterations = 0
+        while True:
+            if len(region) > max_nodes:
+                return None
+            factors = sorted({pos for node in region for pos in self._adjacent.get(node, ())})
+            boundary = {k for pos in factors for k in self._factor_keys[pos]} - region
+            graph = gtsam.NonlinearFactorGraph()
+            for pos in factors:
+                graph.add(self._frozen.at(pos))
+            values = gtsam.Values()
+            for k in sorted(region | boundary):
+                if k in self._points:
+                    values.insert(k, start.atPoint2(k) if k in region else self.values.atPoint2(k))
+                else:
+                    values.insert(k, start.atPose2(k) if k in region else self.values.atPose2(k))
+            for k in sorted(boundary):
+                if k in self._points:
+                    graph.add(gtsam.PriorFactorPoint2(k, self.values.atPoint2(k),
+                                                      gtsam.noiseModel.Isotropic.Sigma(2, FIXED_SIGMA)))
+                else:
+                    graph.add(gtsam.PriorFactorPose2(k, self.values.atPose2(k),
+                                                     gtsam.noiseModel.Isotropic.Sigma(3, FIXED_SIGMA)))
+            opt = gtsam.LevenbergMarquardtOptimizer(graph, values, lm_params)
+            solved = opt.optimize()
+            iterations += int(opt.iterations())
+            self.rounds += 1
+            for pos in factors:  # factors added since the start: d² after their first solve
+                if pos not in self._baseline:
+                    self._baseline[pos] = 2.0 * self._frozen.at(pos).error(solved)
+            strained = self._strained(factors, boundary, solved, tolerance)
+            if not strained:
+                break
+            region |= strained
+            start = _merged(self.values, solved)
+        for k in region:
+            if k in self._points:
+                self.values.update(k, solved.atPoint2(k))
+            else:
+                self.values.update(k, solved.atPose2(k))
+        self.solves += 1
+        self.region_nodes += len(region)
+        return self.values, iterations
+
+    def _strained(self, factors: list[int], boundary: set[int], values: gtsam.Values,
+                  tolerance: float) -> set[int]:
+        """The boundary nodes whose factors in ``factors`` have, at ``values``, d² above
+        their baselines by more than ``tolerance`` in all (each factor's excess counted
+        only when positive)."""
+        strain: dict[int, float] = {}
+        for pos in factors:
+            outside = [k for k in self._factor_keys[pos] if k in boundary]
+            if outside:
+                excess = max(0.0, 2.0 * self._frozen.at(pos).error(values) - self._baseline[pos])
+                for k in outside:
+                    strain[k] = strain.get(k, 0.0) + excess
+        return {k for k, excess in strain.items() if excess > tolerance}
+
+
+def _merged(base: gtsam.Values, over: gtsam.Values) -> gtsam.Values:
+    """``base`` with the values of ``over`` where it has them (a copy)."""
+    out = gtsam.Values(base)
+    out.update(over)
+    return out
+
+
+def point_keys(kinds: dict[int, str]) -> set[int]:
+    """The landmark keys of a ``key -> node kind`` map."""
+    return {k for k, kind in kinds.items() if kind == "landmark"}
+
+
+__all__ = ["FIXED_SIGMA", "LocalStep", "point_keys"]

@@ -1,0 +1,105 @@
+"""``bounded.step: local``: the cheap solve of the region around the new factors
+(cslam_sim/slam/backend/local_step.py; docs/backend.md, "Solve schedule")."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cslam_sim.core import se2
+from cslam_sim.slam.backend import BackendConfig
+from cslam_sim.testing.outliers import position_rmse, replay_incrementally, synthetic_multi_vehicle
+
+from .conftest import LC_COV, chain_graph, square_loop
+
+
+def bounded(step: str, **extra) -> BackendConfig:  # noqa: ANN003 - bounded.* keys
+    return BackendConfig(schedule="bounded", bounded={"step": step, "growth": 100.0, **extra})
+
+
+@pytest.fixture(scope="module")
+def survey() -> tuple:
+    return synthetic_multi_vehicle(
+        np.random.default_rng(5), n_vehicles=4, legs=8, lc_radius_m=40.0, max_closures=150
+    )
+
+
+def test_local_step_estimates_as_well_as_the_whole_graph_solve(survey: tuple) -> None:
+    """Between full solves (growth 100: only the first, the escalations and the last) the
+    local step's estimate is, call by call, as close to the truth as the whole-graph LM
+    step's, while most calls solve a region, not the graph; the final full solve ends where
+    the lm step's does, with the same closure decisions."""
+    spec, truth = survey
+    path_lm: list[dict] = []
+    path_local: list[dict] = []
+    pg_lm, ids_lm, methods_lm = replay_incrementally(spec, bounded("lm"), path_lm)
+    pg_loc, ids_loc, methods_loc = replay_incrementally(spec, bounded("local"), path_local)
+    assert methods_lm == methods_loc
+    cheap = [i for i, m in enumerate(methods_loc) if m.endswith("-frozen")]
+    assert len(cheap) > 20
+    assert pg_loc.local_fallbacks < len(cheap) / 2, (pg_loc.local_fallbacks, len(cheap))
+    ratio = [position_rmse(path_local[i], truth) / position_rmse(path_lm[i], truth) for i in cheap]
+    # 49 cheap solves in a row here: 0.99 on the mean, 1.15 at worst; a region that never
+    # grows past its two hops (local_tolerance 1e9) gives 1.22 and 1.45
+    assert np.mean(ratio) < 1.05 and max(ratio) < 1.25, (np.mean(ratio), max(ratio))
+    # and not by chance: the two estimates differ, the region's borders held still
+    assert any(not np.array_equal(path_lm[i][n], path_local[i][n]) for i in cheap for n in path_lm[i])
+    pa, pb = pg_lm.poses(), pg_loc.poses()
+    assert max(np.hypot(*(pa[k][:2] - pb[k][:2])) for k in pa) < 0.05
+    assert [round(pg_lm.lc_weight(i)) for i in ids_lm] == [round(pg_loc.lc_weight(i)) for i in ids_loc]
+
+
+def test_a_correction_travels_back_along_a_stretch_without_closures() -> None:
+    """A square loop of 40 drifting poses closed at the end by one closure: the region
+    starts two factors around the new closure but grows back along the whole stretch the
+    correction must bend (every node strains its neighbour), ending at the whole-graph
+    solve's estimate; far tighter tolerance than the drift is needed for that."""
+    truth = square_loop(10, 10.0)
+    rng = np.random.default_rng(2)
+    graphs = {}
+    for step in ("lm", "local"):
+        pg = chain_graph(bounded(step, local_tolerance=0.01, local_max_fraction=1.0), truth, rng=np.random.default_rng(2))
+        # a first closure and full solve (the schedule's first robust solve is always full)
+        pg.add_loop_closure("a", 0, "a", 1, se2.between(truth[0], truth[1]), LC_COV)
+        pg.optimize()
+        n = len(truth)
+        pg.add_loop_closure("a", n - 1, "a", 0, se2.between(truth[n - 1], truth[0]), LC_COV)
+        res = pg.optimize()
+        assert res.method == "gnc-tls-frozen"
+        graphs[step] = pg
+    del rng
+    a, b = graphs["lm"].poses(), graphs["local"].poses()
+    drift = max(np.hypot(*(graphs["lm"].initial(k)[:2] - a[k][:2])) for k in a)
+    assert drift > 1.0  # the closure moves the chain by metres
+    assert max(np.hypot(*(a[k][:2] - b[k][:2])) for k in a) < 0.02
+    assert graphs["local"].local_fallbacks == 0
+    assert graphs["local"]._local.region_nodes > 20  # grew far beyond its two hops
+
+
+def test_a_region_larger_than_allowed_solves_the_whole_graph(survey: tuple) -> None:
+    """``local_max_fraction`` tiny: every cheap solve gives up and solves the whole graph,
+    which is exactly the lm step."""
+    spec, _ = survey
+    pg_lm, ids_lm, _ = replay_incrementally(spec, bounded("lm"))
+    pg_loc, ids_loc, methods = replay_incrementally(spec, bounded("local", local_max_fraction=1e-6))
+    cheap = sum(m.endswith("-frozen") for m in methods)
+    assert pg_loc.local_fallbacks == cheap > 0
+    pa, pb = pg_lm.poses(), pg_loc.poses()
+    assert all(np.array_equal(pa[k], pb[k]) for k in pa)
+    assert [pg_lm.lc_weight(i) for i in ids_lm] == [pg_loc.lc_weight(i) for i in ids_loc]
+
+
+def test_nodes_outside_the_region_keep_their_estimate() -> None:
+    """A new node at the end of a long chain: the local step moves only the nodes near it
+    (none strains), every other estimate stays bit for bit."""
+    truth = square_loop(10, 10.0)
+    pg = chain_graph(bounded("local"), truth, np.random.default_rng(4))
+    pg.add_loop_closure("a", 0, "a", 1, se2.between(truth[0], truth[1]), LC_COV)
+    pg.optimize()
+    before = pg.poses()
+    n = len(truth)
+    pg.add_loop_closure("a", n - 1, "a", n - 3, se2.between(truth[n - 1], truth[n - 3]) + np.array([0.3, -0.2, 0.0]), LC_COV)
+    assert pg.optimize().method == "gnc-tls-frozen"
+    after = pg.poses()
+    moved = [k for k in after if not np.array_equal(after[k], before[k])]
+    assert moved and all(k[1] >= n - 8 for k in moved), moved
