@@ -8,11 +8,13 @@
 # largest client-to-hub distance the plans allow.
 # CI-sized check: the first two hours, `cslam-sim run scenarios/fleet.yaml --set duration_s=7200`.
 # The server's back-end runs the bounded solve schedule (docs/backend.md, "Solve schedule"):
-# a full GNC when the graph has grown by 20 % and at the end, a warm-started LM with the GNC
-# weights frozen in between. Measured on the 2-hour version, seeds 1 and 2, against a full
-# GNC after every closure (results/backend/bounded_schedule.md): the same closures accepted,
-# 16 and 18 full solves instead of 133 and 150, back-end 4.9 -> 1.6 s and 5.8 -> 2.4 s,
-# ATE 14.33 -> 14.41 m and 9.66 -> 9.67 m, CBEE within 0.015 m.
+# a full GNC when the graph has grown by 20 % and at the end, in between a warm-started LM
+# with the GNC weights frozen over the region the new factors move ("The local step").
+# Measured on the 2-hour version, seeds 1 and 2 (results/backend/bounded_schedule.md): the
+# same closures accepted as with a full GNC after every closure, 16 and 19 full solves
+# instead of 137 and 153, ATE 13.74 -> 13.79 m and 7.96 -> 8.24 m, CBEE within 0.01 m. On
+# the 24-hour mission the local step accepts and rejects the same closures as a
+# whole-graph LM step (ATE 11.31 m both), with the back-end at 245 s instead of 614 s.
 name: fleet
 seed: 1
 duration_s: 86400
@@ -92,4 +94,4 @@ comms:
   mac: {kind: tdma, slots: auto, max_range_m: auto}
 server:
   vehicle: hub
-  backend: {schedule: bounded}
+  backend: {schedule: bounded, bounded: {step: local}}

@@ -16,8 +16,8 @@ and the child's CPU s. From the two ``loop_closures.csv``: the accepted closures
 found whose final decision (GNC weight ≥ 0.5) differs ("flipped"), and those only one run
 accepted (its estimates steer the front-end's candidates, so the closure sets can differ).
 
-Each case runs three times: ``every``, ``bounded`` (cheap step LM) and ``bounded`` with
-``bounded.step=isam2``.
+Each case runs four times: ``every``, ``bounded`` (cheap step LM), and ``bounded`` with
+``bounded.step=isam2`` and with ``bounded.step=local``.
 
 Scaling: the circle mission (:func:`circle_mission`, no simulator: a pose graph fed the way
 the server feeds it, with a closure rate that stays constant as the mission grows) at each
@@ -43,7 +43,8 @@ ROOT = Path(__file__).resolve().parents[2]
 ONE_THREAD = {k: "1" for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
 SCHEDULES = {"every": ["server.backend.schedule=every"],
              "bounded": ["server.backend.schedule=bounded"],
-             "bounded isam2": ["server.backend.schedule=bounded", "server.backend.bounded.step=isam2"]}
+             "bounded isam2": ["server.backend.schedule=bounded", "server.backend.bounded.step=isam2"],
+             "bounded local": ["server.backend.schedule=bounded", "server.backend.bounded.step=local"]}
 """The runs of each case: the schedule's overrides."""
 
 
@@ -150,7 +151,8 @@ def circle_mission(steps: int, cfg_kwargs: dict) -> dict:
 
 STEPS = {"every": {"schedule": "every"}, "bounded lm": {"schedule": "bounded"},
          "bounded isam2": {"schedule": "bounded", "bounded": {"step": "isam2"}},
-         "bounded isam2, no escalation": {"schedule": "bounded", "bounded": {"step": "isam2", "escalate": False}}}
+         "bounded isam2, no escalation": {"schedule": "bounded", "bounded": {"step": "isam2", "escalate": False}},
+         "bounded local": {"schedule": "bounded", "bounded": {"step": "local"}}}
 
 
 def synthetic_child(steps: int, variant: str) -> None:
