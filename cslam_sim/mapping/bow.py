@@ -407,10 +407,14 @@ class ShapeBowIndex:
             touched.append(docs)
         if not touched:
             return []
-        # candidates in the order they were first touched (the tie-break), as a dict would keep them
+        # candidates in the order they were first touched (the tie-break), as a dict would keep
+        # them: each document's first position in the postings (distinct), in one pass instead
+        # of the sort np.unique needs
         all_docs = np.concatenate(touched)
-        uniq, first = np.unique(all_docs, return_index=True)
-        candidates = uniq[np.argsort(first, kind="stable")]
+        first = np.full(len(self._id_list), len(all_docs), dtype=np.int64)
+        np.minimum.at(first, all_docs, np.arange(len(all_docs)))
+        candidates = np.flatnonzero(first < len(all_docs))
+        candidates = candidates[np.argsort(first[candidates], kind="stable")]
         if exclude is not None:
             skip = exclude if callable(exclude) else exclude.__contains__
             candidates = np.array([d for d in candidates if not skip(self._id_list[d])], dtype=np.int64)
