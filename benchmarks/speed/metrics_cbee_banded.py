@@ -167,11 +167,11 @@ def main() -> int:
         sorts.append((name, n, *sort_cost(pts, cb._clean(pts, ids)[1])))
         del pts, ids
         for band_points in (BAND_POINTS, BAND_POINTS // 8):
-            placing = _TimedPlace(cloud.place)
+            placing = _TimedPlace(cloud.placer)
             seen = {}
             with _BandCount() as bands:
                 res, state, cpu, peak = measured(
-                    partial(cb.consistency_cbee_banded, replace(cloud, place=placing), band_points=band_points),
+                    partial(cb.consistency_cbee_banded, replace(cloud, placer=placing), band_points=band_points),
                     lambda p=placing, b=bands, d=seen: d.update(places=p.calls, cpu=p.cpu, bands=b.n))
             same = (np.array_equal(np.float64(ref.error_m), np.float64(res.error_m), equal_nan=True)
                     and np.array_equal(ref.cell_values_m, res.cell_values_m, equal_nan=True)
