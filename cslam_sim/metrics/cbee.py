@@ -324,12 +324,7 @@ def _subsampled(pts: np.ndarray, tie: np.ndarray, group: np.ndarray | None, grid
     sorts as the whole cloud does), the first ``per_cell`` of each group kept."""
     n = len(pts)
     if group is None:
-        # numpy's stable sort of 64-bit keys is a merge sort; the compiled radix sort gives
-        # the same permutation (a stable sort's is unique) several times faster
-        if cbee_kernel.available() and (n >= COMPILED_MIN_POINTS or cbee_kernel.loaded()):
-            order = cbee_kernel.argsort_stable(tie)
-        else:
-            order = np.argsort(tie, kind="stable")
+        order = np.argsort(tie, kind="stable")
 
         def groups_at(idx: np.ndarray) -> np.ndarray:  # the points' groups: their keys' high bits
             return tie[idx] >> 32

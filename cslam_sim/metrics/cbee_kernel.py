@@ -87,62 +87,13 @@ def _search(pts, keep, sub, row, col, needed, cell_start, g_start, g_count, g_su
         out[i] = math.sqrt(best)
 
 
-def _radix_argsort(keys, order, spare_keys, spare_order, counts):
-    """Stable LSD radix sort of the uint64 ``keys`` by 8-bit digits, carrying ``order``
-    (the positions 0..n-1 on entry): ``order`` (or ``spare_order``, as returned) ends as
-    the stable sorting permutation. A digit that every key shares is skipped."""
-    n = keys.shape[0]
-    src_k, src_o, dst_k, dst_o = keys, order, spare_keys, spare_order
-    for shift in range(0, 64, 8):
-        counts[:] = 0
-        for i in range(n):
-            counts[((src_k[i] >> shift) & 0xFF) + 1] += 1
-        if counts.max() == n:  # one digit value for all: this pass would not move anything
-            continue
-        for d in range(1, counts.shape[0]):
-            counts[d] += counts[d - 1]
-        for i in range(n):
-            d = (src_k[i] >> shift) & 0xFF
-            at = counts[d]
-            counts[d] = at + 1
-            dst_k[at] = src_k[i]
-            dst_o[at] = src_o[i]
-        src_k, src_o, dst_k, dst_o = dst_k, dst_o, src_k, src_o
-    return src_o
-
-
 _compiled = None
-_compiled_sort = None
 
 
 def loaded() -> bool:
     """True once this process has run a compiled search (numba imported, the loop
     compiled or read from its cache): from then on a search of any size costs no load."""
     return _compiled is not None
-
-
-def argsort_stable(keys: np.ndarray) -> np.ndarray:
-    """``np.argsort(keys, kind="stable")`` of 64-bit integer keys as a compiled radix sort
-    (eight passes of 8 bits, a pass skipped when every key has the same digit there). A
-    stable sort's permutation is unique, so this is numpy's result exactly (tested);
-    numpy's stable sort of 64-bit keys is a merge sort, several times slower on the
-    layout's millions of random keys."""
-    global _compiled_sort
-    if _compiled_sort is None:
-        import numba
-
-        _compiled_sort = numba.njit(cache=True, nogil=True)(_radix_argsort)
-    keys = np.asarray(keys)
-    if keys.dtype == np.int64:  # order signed keys as unsigned ones: flip the sign bit
-        ukeys = keys.view(np.uint64) ^ np.uint64(1 << 63)
-    elif keys.dtype == np.uint64:
-        ukeys = keys.copy()
-    else:
-        raise TypeError(f"argsort_stable takes int64 or uint64 keys, got {keys.dtype}")
-    n = len(ukeys)
-    order = _compiled_sort(ukeys, np.arange(n, dtype=np.int64), np.empty(n, dtype=np.uint64),
-                           np.empty(n, dtype=np.int64), np.zeros(257, dtype=np.int64))
-    return order
 
 
 def search(pts: np.ndarray, keep: np.ndarray, sub: np.ndarray, row: np.ndarray, col: np.ndarray,

@@ -242,25 +242,3 @@ def test_small_layouts_use_the_compiled_search_once_it_is_loaded(monkeypatch) ->
     monkeypatch.setattr(cb.cbee_kernel, "loaded", lambda: False)  # a process that has not loaded it
     assert np.array_equal(cb.nearest_other_submap(lay), ref)
     assert calls == [1]
-
-
-@pytest.mark.parametrize("n", [0, 1, 2, 7, 50_000])
-def test_compiled_stable_argsort_is_numpys(n) -> None:
-    """The layout's compiled radix sort gives numpy's stable permutation exactly: keys
-    with the group in the high bits and many ties, signed keys across zero, and keys
-    that share every digit but one (the passes it skips)."""
-    pytest.importorskip("numba")
-    rng = np.random.default_rng(n)
-    cases = [
-        (rng.integers(0, 40, n, dtype=np.int64) << 32) | rng.integers(0, 16, n, dtype=np.int64),
-        rng.integers(-(1 << 62), 1 << 62, n, dtype=np.int64),
-        np.full(n, 7, dtype=np.int64) << 40 | rng.integers(0, 3, n, dtype=np.int64),
-        np.zeros(n, dtype=np.int64),
-    ]
-    for keys in cases:
-        order = cb.cbee_kernel.argsort_stable(keys)
-        assert np.array_equal(order, np.argsort(keys, kind="stable")), keys[:10]
-        assert np.array_equal(cb.cbee_kernel.argsort_stable(keys.view(np.uint64)),
-                              np.argsort(keys.view(np.uint64), kind="stable"))
-    with pytest.raises(TypeError, match="int64 or uint64"):
-        cb.cbee_kernel.argsort_stable(np.zeros(3, dtype=np.int32))
