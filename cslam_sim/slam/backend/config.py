@@ -78,7 +78,7 @@ class BoundedScheduleConfig(BaseModel):
         "with the new factors (isam2.relinearize_threshold, relinearize_skip, extra_updates "
         "apply; no M-estimator), restarted at every full solve; local: one LM solve of the "
         "region around the new factors, the nodes beyond it held at their estimate, grown "
-        "while a boundary factor strains (local_hops, local_tolerance, local_max_fraction)",
+        "while a held node strains (local_hops, local_tolerance, local_max_fraction)",
     )
     local_hops: int = Field(
         default=2,
@@ -89,8 +89,9 @@ class BoundedScheduleConfig(BaseModel):
     local_tolerance: float = Field(
         default=1.0,
         gt=0,
-        description="step local: a factor between the region and a held node whose d² grew "
-        "by more than this frees that node and the region is solved again",
+        description="step local: a held node whose factors into the region have d² above "
+        "their baselines (their d² at the last full solve, or after their first solve) by "
+        "more than this in all joins the region, which is solved again",
     )
     local_max_fraction: float = Field(
         default=0.25,

@@ -684,7 +684,7 @@ class PoseGraph:
         else:
             new = self._warm_start(skip=self._local.keys)
             if new.size():
-                self._local.insert(new)
+                self._local.insert(new, {k for k in new.keys() if self._nodes[k].kind == "landmark"})
         seeds = {k for k in self._nodes if k not in self._estimate}
         for idx in range(self._solved_upto, int(self._graph.size())):
             seeds.update(int(k) for k in self._graph.at(idx).keys())

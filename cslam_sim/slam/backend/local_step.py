@@ -12,13 +12,13 @@ factors into the region have squared Mahalanobis residuals d² above their basel
 more than ``tolerance`` in all is strained: it joins the region and the region is solved
 again, until no held node is. The baseline is the factor's d² at the last full solve
 (or, for a factor added since, at the end of its first solve), not at the previous step, so
-small strains cannot add up over many steps unseen. A correction that has to travel far (a vehicle back from a long stretch without
-closures) therefore spreads as far as it must, and a region larger than ``max_nodes`` gives
-up: the caller then solves the whole graph.
+small strains cannot add up over many steps unseen. A correction that has to travel far
+(a vehicle back from a long stretch without closures) therefore spreads as far as it must,
+and a region larger than ``max_nodes`` gives up: the caller then solves the whole graph.
 
 The values of the nodes outside the region are left as they are, so the estimate the step
-returns is not the whole graph's LM optimum: it is that optimum's restriction to where it
-moves by more than the tolerance allows. The next full GNC solve re-judges everything.
+returns is not the whole graph's LM optimum but the region's, with everything beyond it
+held. The next full GNC solve re-judges everything.
 """
 
 from __future__ import annotations
@@ -57,9 +57,10 @@ class LocalStep:
     def keys(self) -> set[int]:
         return set(self.values.keys())
 
-    def insert(self, values: gtsam.Values) -> None:
-        """Add new nodes' initial values."""
+    def insert(self, values: gtsam.Values, points: set[int]) -> None:
+        """Add new nodes' initial values; ``points``: those of them that are ``Point2``."""
         self.values.insert(values)
+        self._points |= points
 
     def _index(self) -> None:
         first = not self._factor_keys

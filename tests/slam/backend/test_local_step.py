@@ -103,3 +103,28 @@ def test_nodes_outside_the_region_keep_their_estimate() -> None:
     after = pg.poses()
     moved = [k for k in after if not np.array_equal(after[k], before[k])]
     assert moved and all(k[1] >= n - 8 for k in moved), moved
+
+
+def test_landmarks_added_between_full_solves_are_solved_as_points() -> None:
+    """A landmark first seen after the local step's state was built (between two full
+    solves) joins the region as a ``Point2``; its estimate lands where the whole-graph
+    step puts it."""
+    truth = square_loop(10, 10.0)
+    n = len(truth)
+    graphs = {}
+    for step in ("lm", "local"):
+        pg = chain_graph(bounded(step), truth, np.random.default_rng(6))
+        pg.add_loop_closure("a", 0, "a", 1, se2.between(truth[0], truth[1]), LC_COV)
+        pg.optimize()  # the full solve
+        pg.add_loop_closure("a", n - 1, "a", n - 2, se2.between(truth[n - 1], truth[n - 2]), LC_COV)
+        assert pg.optimize().method == "gnc-tls-frozen"  # builds the local step's state
+        mark = np.array([[5.0, -3.0]])
+        for k in (n - 3, n - 1):
+            seen = se2.transform_points(se2.inverse(truth[k]), mark)[0]  # in the pose's frame
+            if k == n - 3:
+                pg.add_landmark(0, se2.transform_points(pg.poses()[("a", k)], seen[None])[0])
+            pg.add_landmark_observation(("a", k), 0, seen, np.eye(2) * 0.05)
+        assert pg.optimize().method == "gnc-tls-frozen"
+        graphs[step] = pg
+    a, b = graphs["lm"].landmarks()[0], graphs["local"].landmarks()[0]
+    assert np.hypot(*(a - b)) < 0.05, (a, b)
