@@ -53,12 +53,13 @@ def test_a_correction_travels_back_along_a_stretch_without_closures() -> None:
     """A square loop of 40 drifting poses closed at the end by one closure: the region
     starts two factors around the new closure but grows back along the whole stretch the
     correction must bend (every node strains its neighbour), ending at the whole-graph
-    solve's estimate; far tighter tolerance than the drift is needed for that."""
+    solve's estimate. That takes a tolerance of 0.01: the default 1.0 stops at 23 of the 40
+    poses, 1.7 m from it (docs/backend.md)."""
     truth = square_loop(10, 10.0)
-    rng = np.random.default_rng(2)
     graphs = {}
     for step in ("lm", "local"):
-        pg = chain_graph(bounded(step, local_tolerance=0.01, local_max_fraction=1.0), truth, rng=np.random.default_rng(2))
+        pg = chain_graph(bounded(step, local_tolerance=0.01, local_max_fraction=1.0), truth,
+                         np.random.default_rng(2))
         # a first closure and full solve (the schedule's first robust solve is always full)
         pg.add_loop_closure("a", 0, "a", 1, se2.between(truth[0], truth[1]), LC_COV)
         pg.optimize()
@@ -67,7 +68,6 @@ def test_a_correction_travels_back_along_a_stretch_without_closures() -> None:
         res = pg.optimize()
         assert res.method == "gnc-tls-frozen"
         graphs[step] = pg
-    del rng
     a, b = graphs["lm"].poses(), graphs["local"].poses()
     drift = max(np.hypot(*(graphs["lm"].initial(k)[:2] - a[k][:2])) for k in a)
     assert drift > 1.0  # the closure moves the chain by metres
