@@ -209,7 +209,7 @@ def main() -> None:
         f"`python benchmarks/speed/backend_schedule.py --seeds {' '.join(map(str, args.seeds))} "
         f"--fleet-seeds {' '.join(map(str, args.fleet_seeds))} "
         f"--circle-steps {' '.join(map(str, args.circle_steps))}"
-        + "".join(f" --set {kv}" for kv in args.sets) + "` (one thread per run, the two schedules back to back).",
+        + "".join(f" --set {kv}" for kv in args.sets) + "` (one thread per run, the schedules back to back).",
         "",
         "Per run: ATE and consistency CBEE (m), accepted closures / true inliers / rejected by the final "
         "GNC, optimisations / full GNC solves (escalations), back-end wall s "
