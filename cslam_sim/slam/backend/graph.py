@@ -40,6 +40,7 @@ from __future__ import annotations
 import bisect
 import time
 from collections.abc import Sequence
+from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, replace
 from typing import Literal
 
@@ -64,7 +65,7 @@ from cslam_sim.slam.backend.factors import (
     to_pose2,
     xy_to_bearing_range,
 )
-from cslam_sim.slam.backend.local_step import LocalStep, point_keys
+from cslam_sim.slam.backend.local_step import LocalStep
 from cslam_sim.slam.backend.marginals import all_marginal_covariances
 from cslam_sim.slam.backend.records import (
     BetweenEdge,
@@ -678,19 +679,22 @@ class PoseGraph:
         """``bounded.step: local``: solve the region around the factors and nodes added
         since the last solve (:mod:`cslam_sim.slam.backend.local_step`); the estimate of
         every node, or ``None`` when the region outgrew ``bounded.local_max_fraction``."""
+        # the step's values hold every node that has an estimate (and only those): the
+        # others are the new nodes, which seed the region
+        new = [k for k in self._nodes if k not in self._estimate]
         if self._local is None:
-            kinds = {k: n.kind for k, n in self._nodes.items()}
-            self._local = LocalStep(self._frozen, self._warm_start(), point_keys(kinds))  # type: ignore[arg-type]
-        else:
-            new = self._warm_start(skip=self._local.keys)
-            if new.size():
-                self._local.insert(new, {k for k in new.keys() if self._nodes[k].kind == "landmark"})
-        seeds = {k for k in self._nodes if k not in self._estimate}
+            self._local = LocalStep(self._frozen, self._warm_start(), self._landmark_keys(self._nodes))  # type: ignore[arg-type]
+        elif new:
+            self._local.insert(self._warm_start(skip=self._estimate.keys()), self._landmark_keys(new))
+        seeds = set(new)
         for idx in range(self._solved_upto, int(self._graph.size())):
             seeds.update(int(k) for k in self._graph.at(idx).keys())
         b = self.cfg.bounded
         return self._local.solve(seeds, lm_params, b.local_hops, b.local_tolerance,
                                  int(b.local_max_fraction * len(self._nodes)))
+
+    def _landmark_keys(self, keys) -> set[int]:  # noqa: ANN001 - an iterable of node keys
+        return {k for k in keys if self._nodes[k].kind == "landmark"}
 
     def _initial_weights(self) -> np.ndarray:
         """Weights for GNC's first (non-robust) solve: the previous call's weights, 1 for
@@ -718,11 +722,11 @@ class PoseGraph:
         out.setflags(write=False)
         return out
 
-    def _warm_start(self, skip: set[int] | None = None) -> gtsam.Values:
+    def _warm_start(self, skip: AbstractSet[int] | None = None) -> gtsam.Values:
         """Initial values: estimate where optimised, else DR moved by the latest
         correction ``est ⊕ dr⁻¹`` of the same vehicle and node kind (identity if none
         yet); landmarks at their estimate or added position. Keys in ``skip`` are left
-        out (iSAM2 already holds them)."""
+        out (iSAM2, or the local step, already holds them)."""
         start: dict[int, np.ndarray] = {}
         skip = skip or set()
         corrections: dict[int, np.ndarray] = {}

@@ -47,15 +47,18 @@ class LocalStep:
         self._baseline: dict[int, float] = {}
         """Position -> the factor's d² at the start (the factors there then) or at the end
         of the first region solve that held it (factors added later)."""
-        self.solves = 0
-        self.rounds = 0
-        """Region solves in all (a step is one or more rounds)."""
         self.region_nodes = 0
         """Nodes solved in the last round of every step, summed."""
 
-    @property
-    def keys(self) -> set[int]:
-        return set(self.values.keys())
+    def _at(self, values: gtsam.Values, key: int):  # noqa: ANN202 - a Pose2 or a Point2
+        return values.atPoint2(key) if key in self._points else values.atPose2(key)
+
+    def _held(self, key: int) -> gtsam.NonlinearFactor:
+        """The prior holding ``key`` at its current estimate."""
+        if key in self._points:
+            return gtsam.PriorFactorPoint2(key, self.values.atPoint2(key),
+                                           gtsam.noiseModel.Isotropic.Sigma(2, FIXED_SIGMA))
+        return gtsam.PriorFactorPose2(key, self.values.atPose2(key), gtsam.noiseModel.Isotropic.Sigma(3, FIXED_SIGMA))
 
     def insert(self, values: gtsam.Values, points: set[int]) -> None:
         """Add new nodes' initial values; ``points``: those of them that are ``Point2``."""
@@ -91,7 +94,7 @@ class LocalStep:
             reached = {k for node in frontier for pos in self._adjacent.get(node, ()) for k in self._factor_keys[pos]}
             frontier = reached - region
             region |= frontier
-        start = self.values
+        start = self.values  # the region's starting values (then the last round's solution)
         iterations = 0
         while True:
             if len(region) > max_nodes:
@@ -103,35 +106,22 @@ class LocalStep:
                 graph.add(self._frozen.at(pos))
             values = gtsam.Values()
             for k in sorted(region | boundary):
-                if k in self._points:
-                    values.insert(k, start.atPoint2(k) if k in region else self.values.atPoint2(k))
-                else:
-                    values.insert(k, start.atPose2(k) if k in region else self.values.atPose2(k))
+                values.insert(k, self._at(start if k in region else self.values, k))
             for k in sorted(boundary):
-                if k in self._points:
-                    graph.add(gtsam.PriorFactorPoint2(k, self.values.atPoint2(k),
-                                                      gtsam.noiseModel.Isotropic.Sigma(2, FIXED_SIGMA)))
-                else:
-                    graph.add(gtsam.PriorFactorPose2(k, self.values.atPose2(k),
-                                                     gtsam.noiseModel.Isotropic.Sigma(3, FIXED_SIGMA)))
+                graph.add(self._held(k))
             opt = gtsam.LevenbergMarquardtOptimizer(graph, values, lm_params)
             solved = opt.optimize()
             iterations += int(opt.iterations())
-            self.rounds += 1
             for pos in factors:  # factors added since the start: d² after their first solve
                 if pos not in self._baseline:
                     self._baseline[pos] = 2.0 * self._frozen.at(pos).error(solved)
             strained = self._strained(factors, boundary, solved, tolerance)
             if not strained:
                 break
-            region |= strained
-            start = _merged(self.values, solved)
+            region |= strained  # each strained node was held in ``solved``: it has a value there
+            start = solved
         for k in region:
-            if k in self._points:
-                self.values.update(k, solved.atPoint2(k))
-            else:
-                self.values.update(k, solved.atPose2(k))
-        self.solves += 1
+            self.values.update(k, self._at(solved, k))
         self.region_nodes += len(region)
         return self.values, iterations
 
@@ -150,16 +140,4 @@ class LocalStep:
         return {k for k, excess in strain.items() if excess > tolerance}
 
 
-def _merged(base: gtsam.Values, over: gtsam.Values) -> gtsam.Values:
-    """``base`` with the values of ``over`` where it has them (a copy)."""
-    out = gtsam.Values(base)
-    out.update(over)
-    return out
-
-
-def point_keys(kinds: dict[int, str]) -> set[int]:
-    """The landmark keys of a ``key -> node kind`` map."""
-    return {k for k, kind in kinds.items() if kind == "landmark"}
-
-
-__all__ = ["FIXED_SIGMA", "LocalStep", "point_keys"]
+__all__ = ["FIXED_SIGMA", "LocalStep"]
