@@ -89,5 +89,7 @@ def loop_closure_metrics(rows: list[dict], server: Server | None, injected_false
         "escalations": server.graph.escalations,
         **({"local_fallbacks": server.graph.local_fallbacks}
            if server.graph.cfg.schedule == "bounded" and server.graph.cfg.bounded.step == "local" else {}),
+        **({"local_escalations": server.graph.local_escalations}
+           if server.graph.cfg.schedule == "bounded" and server.graph.cfg.bounded.escalation == "local" else {}),
         **({"own_solution_ate_m": own_solution_ate_m} if own_solution_ate_m is not None else {}),
     }

@@ -103,8 +103,21 @@ class BoundedScheduleConfig(BaseModel):
     escalate: bool = Field(
         default=True,
         description="a cheap solve whose new robust factor ends outside its chi-square "
-        "gate (d² > gate) is replaced by a full GNC at once",
+        "gate (d² > gate) is replaced by a full GNC at once (see escalation)",
     )
+    escalation: Literal["full", "local"] = Field(
+        default="full",
+        description="what an escalation runs: full: a GNC over the whole graph; local "
+        "(step local only): first a GNC over the local step's region, its boundary held, "
+        "robust over the factors added since the last full solve; a full GNC only when one "
+        "of them still ends outside its gate at weight >= 0.5",
+    )
+
+    @model_validator(mode="after")
+    def _escalation_needs_local_step(self) -> BoundedScheduleConfig:
+        if self.escalation == "local" and self.step != "local":
+            raise ValueError(f"escalation: local needs step: local (step is {self.step!r})")
+        return self
 
 
 class BackendConfig(BaseModel):

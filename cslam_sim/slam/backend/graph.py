@@ -131,8 +131,9 @@ class PoseGraph:
         self.frozen_solves = 0
         """``schedule: bounded``: cheap solves with the GNC weights frozen."""
         self.escalations = 0
-        """``schedule: bounded``: cheap solves replaced by a full GNC (a new robust factor
-        outside its gate)."""
+        """``schedule: bounded``: cheap solves that ended with a new robust factor outside
+        its gate: each replaced by a full GNC, or, with ``bounded.escalation: local``, first
+        judged by a GNC over the region (``local_escalations`` of them settled there)."""
         self._full_size: int | None = None
         """Graph factors at the last full GNC solve (None: none yet)."""
         self._full_robust = 0
@@ -143,6 +144,14 @@ class PoseGraph:
         at the first cheap solve after a full one, then extended."""
         self._frozen_upto = 0
         """Factors of the graph already in ``_frozen`` (a prefix)."""
+        self._frozen_index: list[int] = []
+        """Graph factor index of each factor of ``_frozen``, by position."""
+        self._refreeze = False
+        """``bounded.escalation: local`` judged new robust factors in a region: the next
+        cheap solve rebuilds ``_frozen`` with their weights."""
+        self.local_escalations = 0
+        """``bounded.escalation: local``: escalations settled by a GNC over the cheap
+        step's region (the others, counted in ``escalations`` too, ran a full GNC)."""
         self._step_isam: Isam2Solver | None = None
         """``bounded.step: isam2``: the iSAM2 holding ``_frozen`` since the last full solve."""
         self._local: LocalStep | None = None
@@ -575,6 +584,7 @@ class PoseGraph:
                     self._full_size = int(self._graph.size())
                     self._full_robust = len(robust_idx)
                     self._frozen = None
+                    self._refreeze = False
                     self._step_isam = None
                     self._local = None
         self._solved_upto = int(self._graph.size())
@@ -590,7 +600,7 @@ class PoseGraph:
         }
         self._marginals = None
         self._marginals_error = None
-        if frozen is not None:
+        if frozen is not None and not self._refreeze:
             # the frozen graph holds each robust factor at its weight: the same sum, in one call
             error = self._frozen.error(solved)  # type: ignore[union-attr]
         else:
@@ -636,14 +646,18 @@ class PoseGraph:
         robust factor added since the last full solve, still at weight ≥ 0.5, ends with d²
         above its gate, or when iSAM2 fails."""
         size = int(self._graph.size())
-        if self._frozen is None:
-            self._frozen = self._weighted_graph()
+        if self._frozen is None or self._refreeze:
+            self._frozen_index = []
+            self._frozen = self._weighted_graph(self._frozen_index)
+            self._refreeze = False
             self._step_isam = None
             self._local = None
         else:
             for idx in range(self._frozen_upto, size):
                 self._frozen.add(self._graph.at(idx))
+                self._frozen_index.append(idx)
         self._frozen_upto = size
+        local = None
         if self.cfg.bounded.step == "isam2":
             if self._step_isam is None:
                 isam2 = self.cfg.isam2.model_copy(update={"robust_loss": "none"})
@@ -666,14 +680,54 @@ class PoseGraph:
         else:
             solved, iters, _ = solve_lm(self._frozen, self._warm_start(), lm_params)
         weights = self._initial_weights()
-        if self.cfg.bounded.escalate:
-            for idx in robust_idx:
-                if idx < self._full_size or weights[idx] < 0.5:  # type: ignore[operator]
-                    continue
-                d2 = 2.0 * float(self._graph.at(idx).error(solved))
-                if d2 > self.cfg.gate(self._builders[idx][0]):
-                    return None
+        if self.cfg.bounded.escalate and self._outside_gate(solved, robust_idx, weights):
+            if self.cfg.bounded.escalation != "local" or local is None:
+                return None
+            try:
+                solved, more = self._judge_region(lm_params, weights)
+            except RuntimeError:  # e.g. an indeterminant region: the full GNC solves it
+                return None
+            iters += more
+            if self._outside_gate(solved, robust_idx, weights):
+                return None
+            self.local_escalations += 1
+            self.escalations += 1
         return solved, iters, weights
+
+    def _outside_gate(self, solved: gtsam.Values, robust_idx: list[int], weights: np.ndarray) -> bool:
+        """Whether a robust factor added since the last full solve, at weight ≥ 0.5, ends
+        with d² above its gate at ``solved``."""
+        for idx in robust_idx:
+            if idx < self._full_size or weights[idx] < 0.5:  # type: ignore[operator]
+                continue
+            if 2.0 * float(self._graph.at(idx).error(solved)) > self.cfg.gate(self._builders[idx][0]):
+                return True
+        return False
+
+    def _judge_region(self, lm_params: gtsam.LevenbergMarquardtParams,
+                      weights: np.ndarray) -> tuple[gtsam.Values, int]:
+        """``bounded.escalation: local``: a GNC over the local step's last region, its
+        boundary held, robust over the factors added since the last full solve that are
+        still at weight ≥ 0.5 (each as added, not as frozen), every other factor a known
+        inlier. Their weights are written into ``weights``; the region's estimate into the
+        step's; ``(every node's values, GNC iterations)``. A factor the region's GNC
+        weighs below 1 makes the next cheap solve rebuild the frozen graph."""
+        step = self._local
+        assert step is not None and step.last is not None
+        factors = step.last[0]
+        new = {pos: self._frozen_index[pos] for pos in factors
+               if self._frozen_index[pos] >= self._full_size  # type: ignore[operator]
+               and self._frozen_index[pos] in self._builders and weights[self._frozen_index[pos]] >= 0.5}
+        graph, values, slot = step.last_problem({pos: self._graph.at(idx) for pos, idx in new.items()})
+        dims = {slot[pos]: self._builders[idx][0] for pos, idx in new.items()}
+        known = [i for i in range(int(graph.size())) if i not in dims]
+        solved, iters, w = solve_gnc(self.cfg, graph, values, lm_params, known, dims, np.ones(graph.size()))
+        step.update(solved, step.last[2])
+        for pos, idx in new.items():
+            weights[idx] = w[slot[pos]]
+            if weights[idx] < 1.0:
+                self._refreeze = True
+        return step.values, iters
 
     def _solve_local(self, lm_params: gtsam.LevenbergMarquardtParams) -> tuple[gtsam.Values, int] | None:
         """``bounded.step: local``: solve the region around the factors and nodes added
@@ -767,8 +821,9 @@ class PoseGraph:
                 values.insert(key, to_pose2(value))
         return values
 
-    def _weighted_graph(self) -> gtsam.NonlinearFactorGraph:
-        """The graph with each robust factor's information scaled by its weight."""
+    def _weighted_graph(self, index: list[int] | None = None) -> gtsam.NonlinearFactorGraph:
+        """The graph with each robust factor's information scaled by its weight (weight 0
+        dropped); ``index``, when given, gets each kept factor's graph index."""
         weights = {
             lc.factor_index: self._weights.get(lc.lc_id, 1.0) for lc in self._closures.values()
         }
@@ -785,11 +840,13 @@ class PoseGraph:
         for idx in range(self._graph.size()):
             if idx not in self._builders:
                 graph.add(self._graph.at(idx))
-                continue
-            w = weights[idx]
-            if w > 1e-9:
+            elif weights[idx] > 1e-9:
                 dim, build = self._builders[idx]
-                graph.add(build(gaussian(covs[idx] / w, "robust factor.cov", dim=dim)))
+                graph.add(build(gaussian(covs[idx] / weights[idx], "robust factor.cov", dim=dim)))
+            else:
+                continue
+            if index is not None:
+                index.append(idx)
         return graph
 
     def _add_robust(

@@ -49,11 +49,14 @@ class LocalStep:
         of the first region solve that held it (factors added later)."""
         self.region_nodes = 0
         """Nodes solved in the last round of every step, summed."""
+        self.last: tuple[list[int], set[int], set[int]] | None = None
+        """The last step's final round: its factors' positions (ascending), its held
+        boundary nodes and its region's nodes (``None`` before the first step)."""
 
     def _at(self, values: gtsam.Values, key: int):  # noqa: ANN202 - a Pose2 or a Point2
         return values.atPoint2(key) if key in self._points else values.atPose2(key)
 
-    def _held(self, key: int) -> gtsam.NonlinearFactor:
+    def held(self, key: int) -> gtsam.NonlinearFactor:
         """The prior holding ``key`` at its current estimate."""
         if key in self._points:
             return gtsam.PriorFactorPoint2(key, self.values.atPoint2(key),
@@ -101,14 +104,7 @@ class LocalStep:
                 return None
             factors = sorted({pos for node in region for pos in self._adjacent.get(node, ())})
             boundary = {k for pos in factors for k in self._factor_keys[pos]} - region
-            graph = gtsam.NonlinearFactorGraph()
-            for pos in factors:
-                graph.add(self._frozen.at(pos))
-            values = gtsam.Values()
-            for k in sorted(region | boundary):
-                values.insert(k, self._at(start if k in region else self.values, k))
-            for k in sorted(boundary):
-                graph.add(self._held(k))
+            graph, values, _ = self._problem(factors, boundary, region, start, {})
             opt = gtsam.LevenbergMarquardtOptimizer(graph, values, lm_params)
             solved = opt.optimize()
             iterations += int(opt.iterations())
@@ -120,10 +116,45 @@ class LocalStep:
                 break
             region |= strained  # each strained node was held in ``solved``: it has a value there
             start = solved
-        for k in region:
-            self.values.update(k, self._at(solved, k))
+        self.update(solved, region)
         self.region_nodes += len(region)
+        self.last = (factors, boundary, region)
         return self.values, iterations
+
+    def _problem(self, factors: list[int], boundary: set[int], region: set[int], start: gtsam.Values,
+                 replace: dict[int, gtsam.NonlinearFactor],
+                 ) -> tuple[gtsam.NonlinearFactorGraph, gtsam.Values, dict[int, int]]:
+        """The region's graph (the factors at ``factors``, those in ``replace`` swapped for
+        the given ones, then a prior holding each boundary node), its values (the region's
+        from ``start``, the boundary's from :attr:`values`) and each position's slot."""
+        graph = gtsam.NonlinearFactorGraph()
+        slot = {}
+        for pos in factors:
+            slot[pos] = int(graph.size())
+            graph.add(replace[pos] if pos in replace else self._frozen.at(pos))
+        values = gtsam.Values()
+        for k in sorted(region | boundary):
+            values.insert(k, self._at(start if k in region else self.values, k))
+        for k in sorted(boundary):
+            graph.add(self.held(k))
+        return graph, values, slot
+
+    def last_problem(self, replace: dict[int, gtsam.NonlinearFactor],
+                     ) -> tuple[gtsam.NonlinearFactorGraph, gtsam.Values, dict[int, int]]:
+        """The last step's final round as a problem at the current estimate: its graph with
+        the factors at the positions in ``replace`` swapped for the given ones, its values,
+        and each factor position's slot in the graph."""
+        if self.last is None:
+            raise RuntimeError("no local step has run yet")
+        factors, boundary, region = self.last
+        return self._problem(factors, boundary, region, self.values, replace)
+
+    def update(self, solved: gtsam.Values, keys: set[int]) -> None:
+        """Take the estimate of ``keys`` from ``solved``."""
+        for k in keys:
+            self.values.update(k, self._at(solved, k))
+
+
 
     def _strained(self, factors: list[int], boundary: set[int], values: gtsam.Values,
                   tolerance: float) -> set[int]:

@@ -3,12 +3,14 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from cslam_sim.core import se2
 from cslam_sim.slam.backend import BackendConfig
-from cslam_sim.testing.outliers import position_rmse, replay_incrementally, synthetic_multi_vehicle
+from cslam_sim.testing.outliers import ClosureSpec, position_rmse, replay_incrementally, synthetic_multi_vehicle
 
 from .conftest import LC_COV, chain_graph, square_loop
 
@@ -128,3 +130,38 @@ def test_landmarks_added_between_full_solves_are_solved_as_points() -> None:
         graphs[step] = pg
     a, b = graphs["lm"].landmarks()[0], graphs["local"].landmarks()[0]
     assert np.hypot(*(a - b)) < 0.05, (a, b)
+
+
+def test_a_local_escalation_rejects_a_false_closure_without_a_full_solve(survey: tuple) -> None:
+    """``bounded.escalation: local``: three closures replaced by false ones 3 m and 3° off
+    their true relative poses. One of them ends a cheap solve outside its gate; the GNC
+    over the local step's region rejects it, so that escalation needs no full GNC, and the
+    mission ends with the closure decisions, and the estimate, of a full GNC after every
+    closure. Without it (``escalation: full``) the same escalation costs a full solve."""
+    spec, truth = survey
+    closures = list(spec.closures)
+    for k in (40, 80, 120):
+        c = closures[k]
+        wrong = se2.compose(se2.between(truth[c.node_a], truth[c.node_b]), np.array([3.0, -1.5, 0.05]))
+        closures[k] = ClosureSpec(c.node_a, c.node_b, wrong, c.cov, is_false=True)
+    bad = replace(spec, closures=closures)
+    pg_e, ids_e, _ = replay_incrementally(bad, BackendConfig())
+    rejected = [n for n, i in enumerate(ids_e) if pg_e.lc_weight(i) < 0.5]
+    assert {80, 120} <= set(rejected)
+    runs = {}
+    for escalation in ("full", "local"):
+        pg, ids, methods = replay_incrementally(bad, bounded("local", growth=0.2, escalation=escalation))
+        assert [n for n, i in enumerate(ids) if pg.lc_weight(i) < 0.5] == rejected, escalation
+        assert methods[-1] == "gnc-tls"
+        ate, ate_e = position_rmse(pg.poses(), truth), position_rmse(pg_e.poses(), truth)
+        assert abs(ate - ate_e) < 0.01 * ate_e, (escalation, ate, ate_e)
+        runs[escalation] = pg
+    full, local = runs["full"], runs["local"]
+    assert full.escalations == local.escalations >= 1
+    assert full.local_escalations == 0 and local.local_escalations >= 1
+    assert local.full_solves == full.full_solves - local.local_escalations
+
+
+def test_a_local_escalation_needs_the_local_step() -> None:
+    with pytest.raises(ValueError, match="escalation: local needs step: local"):
+        BackendConfig(schedule="bounded", bounded={"step": "lm", "escalation": "local"})
