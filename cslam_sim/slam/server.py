@@ -68,6 +68,7 @@ ESTIMATE_MOVED_M = 0.01
 """An anchor whose optimised position moved less than this (and its yaw less than
 ``ESTIMATE_MOVED_RAD``) since its last ``estimate_rows`` entry gets no new row."""
 ESTIMATE_MOVED_RAD = 1e-4
+_NEVER_LOGGED = np.full(3, np.nan)
 
 
 @dataclass
@@ -534,15 +535,23 @@ class Server:
         self._after_optimize()
 
     def _log_estimates(self) -> None:
-        """Append the anchors this optimisation moved (or first estimated) to ``estimate_rows``."""
+        """Append the anchors this optimisation moved (or first estimated) to ``estimate_rows``
+        (the test for each anchor in one array operation: this runs after every solve)."""
+        keys, poses = [], []
         for key in self.anchors:
             pose = self._optimised(key)
-            if pose is None:
-                continue
-            last = self._logged.get(key)
-            if last is not None and np.hypot(*(pose[:2] - last[:2])) < ESTIMATE_MOVED_M \
-                    and abs(float(se2.wrap_angle(pose[2] - last[2]))) < ESTIMATE_MOVED_RAD:
-                continue
+            if pose is not None:
+                keys.append(key)
+                poses.append(pose)
+        if not keys:
+            return
+        now = np.array(poses)
+        last = np.array([self._logged.get(key, _NEVER_LOGGED) for key in keys])
+        # NaN (never logged) fails both comparisons: a first estimate is always logged
+        still = (np.hypot(now[:, 0] - last[:, 0], now[:, 1] - last[:, 1]) < ESTIMATE_MOVED_M) \
+            & (np.abs(se2.wrap_angle(now[:, 2] - last[:, 2])) < ESTIMATE_MOVED_RAD)
+        for i in np.flatnonzero(~still).tolist():
+            key, pose = keys[i], poses[i]
             self._logged[key] = pose
             self.estimate_rows.append(self.t_s, key, float(pose[0]), float(pose[1]), float(pose[2]))
 
