@@ -9,12 +9,16 @@
 # CI-sized check: the first two hours, `cslam-sim run scenarios/fleet.yaml --set duration_s=7200`.
 # The server's back-end runs the bounded solve schedule (docs/backend.md, "Solve schedule"):
 # a full GNC when the graph has grown by 20 % and at the end, in between a warm-started LM
-# with the GNC weights frozen over the region the new factors move ("The local step").
+# with the GNC weights frozen over the region the new factors move ("The local step"); a
+# new closure that ends that step outside its gate is judged by a GNC over the same region
+# before any full GNC ("Local escalations").
 # Measured on the 2-hour version, seeds 1 and 2 (results/backend/bounded_schedule.md): the
 # same closures accepted as with a full GNC after every closure, 16 and 19 full solves
-# instead of 137 and 153, ATE 13.74 -> 13.79 m and 7.96 -> 8.24 m, CBEE within 0.01 m. On
-# the 24-hour mission the local step accepts and rejects the same closures as a
-# whole-graph LM step (ATE 11.31 m both), with the back-end at 245 s instead of 614 s.
+# instead of 137 and 153, ATE 13.74 -> 13.79 m and 7.96 -> 8.24 m, CBEE within 0.01 m
+# (with the local escalations: 16 and 18 full solves, ATE 14.04 and 8.23 m). On the
+# 24-hour mission the local step accepts and rejects the same closures as a whole-graph LM
+# step (ATE 11.31 m both), and the back-end takes 131 s instead of 614 s
+# (results/scale/fleet24_local_escalation.md).
 name: fleet
 seed: 1
 duration_s: 86400
@@ -94,4 +98,4 @@ comms:
   mac: {kind: tdma, slots: auto, max_range_m: auto}
 server:
   vehicle: hub
-  backend: {schedule: bounded, bounded: {step: local}}
+  backend: {schedule: bounded, bounded: {step: local, escalation: local}}
