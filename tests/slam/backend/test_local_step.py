@@ -145,12 +145,15 @@ def test_a_local_escalation_rejects_a_false_closure_without_a_full_solve(survey:
         wrong = se2.compose(se2.between(truth[c.node_a], truth[c.node_b]), np.array([3.0, -1.5, 0.05]))
         closures[k] = ClosureSpec(c.node_a, c.node_b, wrong, c.cov, is_false=True)
     bad = replace(spec, closures=closures)
-    pg_e, ids_e, _ = replay_incrementally(bad, BackendConfig())
+    every_path: list[dict] = []
+    pg_e, ids_e, _ = replay_incrementally(bad, BackendConfig(), every_path)
     rejected = [n for n, i in enumerate(ids_e) if pg_e.lc_weight(i) < 0.5]
     assert {80, 120} <= set(rejected)
-    runs = {}
+    runs, paths = {}, {}
     for escalation in ("full", "local"):
-        pg, ids, methods = replay_incrementally(bad, bounded("local", growth=0.2, escalation=escalation))
+        paths[escalation] = []
+        pg, ids, methods = replay_incrementally(bad, bounded("local", growth=0.2, escalation=escalation),
+                                                paths[escalation])
         assert [n for n, i in enumerate(ids) if pg.lc_weight(i) < 0.5] == rejected, escalation
         assert methods[-1] == "gnc-tls"
         ate, ate_e = position_rmse(pg.poses(), truth), position_rmse(pg_e.poses(), truth)
@@ -160,6 +163,17 @@ def test_a_local_escalation_rejects_a_false_closure_without_a_full_solve(survey:
     assert full.escalations == local.escalations >= 1
     assert full.local_escalations == 0 and local.local_escalations >= 1
     assert local.full_solves == full.full_solves - local.local_escalations
+    # a closure the region's GNC rejected stays out of the cheap steps after it: along the
+    # way, the false closures' end nodes stay as near the every-closure path as with full
+    # escalations
+    ends = [n for k in (40, 80, 120) for n in (closures[k].node_a, closures[k].node_b)]
+
+    def worst_gap(path: list[dict]) -> float:
+        return max(float(np.hypot(*(a[n][:2] - b[n][:2])))
+                   for a, b in zip(path, every_path, strict=True) for n in ends if n in a)
+    # (0.82 m both here; with the rejected closure left at weight 1 in the frozen graph,
+    # 0.94 m)
+    assert worst_gap(paths["local"]) < worst_gap(paths["full"]) + 0.05, (worst_gap(paths["local"]), worst_gap(paths["full"]))
 
 
 def test_a_local_escalation_needs_the_local_step() -> None:
