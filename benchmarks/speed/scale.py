@@ -28,22 +28,11 @@ from pathlib import Path
 
 import yaml
 
+from cslam_sim.testing.fleet_missions import scenario_for
+
 ROOT = Path(__file__).resolve().parents[2]
-SCENARIO = ROOT / "scenarios" / "fleet.yaml"
 OUT = ROOT / "results" / "scale"
-ORDER = ("auv01", "auv06", "auv02", "auv07", "auv03", "auv08", "auv04", "auv09", "auv05", "auv10")
-"""The fleet's AUVs in the order they join: east-west and north-south lines alternate."""
 ONE_THREAD = {k: "1" for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
-
-
-def scenario_for(vehicles: int, hours: float) -> dict:
-    """The fleet scenario with its hub and the first ``vehicles`` AUVs of ``ORDER``."""
-    data = yaml.safe_load(SCENARIO.read_text())
-    keep = set(ORDER[:vehicles])
-    data["vehicles"] = [v for v in data["vehicles"] if v["name"] == "hub" or v["name"] in keep]
-    data["duration_s"] = float(hours) * 3600.0
-    data["name"] = f"fleet_{vehicles}x{hours:g}h"
-    return data
 
 
 def run_one(vehicles: int, hours: float, folder: Path) -> dict:

@@ -154,8 +154,6 @@ class LocalStep:
         for k in keys:
             self.values.update(k, self._at(solved, k))
 
-
-
     def _strained(self, factors: list[int], boundary: set[int], values: gtsam.Values,
                   tolerance: float) -> set[int]:
         """The boundary nodes whose factors in ``factors`` have, at ``values``, d² above
