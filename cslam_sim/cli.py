@@ -33,14 +33,31 @@ def _add_scenario_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=None, help="override the scenario seed")
 
 
+class _Interrupts:
+    """The signals :func:`_signals_as_interrupt` received."""
+
+    def __init__(self) -> None:
+        self.received: list[int] = []
+
+    def check(self) -> None:
+        """Raise ``KeyboardInterrupt`` if a signal arrived whose interrupt went missing: one
+        raised inside a Python callback that C code called (numba's compiler calls back
+        through ctypes, which prints such an exception and carries on) never reaches the
+        run."""
+        if self.received:
+            raise KeyboardInterrupt
+
+
 @contextlib.contextmanager
-def _signals_as_interrupt() -> Iterator[None]:
+def _signals_as_interrupt() -> Iterator[_Interrupts]:
     """Turn SIGINT and SIGTERM into ``KeyboardInterrupt`` while a run is in progress, so
     ``kill`` cleans up the temporary folder as Ctrl-C does. An interrupt that lands inside a
     library's C code can come out as another exception (matplotlib turns it into a
     ``ValueError`` while drawing): once a signal has arrived, whatever escapes is an
-    interrupt."""
-    received: list[int] = []
+    interrupt. One that lands in a callback from C can be swallowed: the caller checks the
+    yielded :class:`_Interrupts` before it keeps anything."""
+    interrupts = _Interrupts()
+    received = interrupts.received
 
     def handler(signum: int, frame: object) -> None:
         received.append(signum)
@@ -49,10 +66,10 @@ def _signals_as_interrupt() -> Iterator[None]:
     try:
         previous = {sig: signal.signal(sig, handler) for sig in (signal.SIGINT, signal.SIGTERM)}
     except ValueError:  # not the main thread
-        yield
+        yield interrupts
         return
     try:
-        yield
+        yield interrupts
     except BaseException as exc:
         if received and not isinstance(exc, KeyboardInterrupt):
             raise KeyboardInterrupt from exc
@@ -119,8 +136,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     figures = scenario.outputs.figures and not args.no_figures
     finished = False
     try:
-        with _signals_as_interrupt():
+        with _signals_as_interrupt() as interrupts:
             result = run_scenario(scenario, progress=not args.quiet, store_path=tmp / "map.sqlite")
+            interrupts.check()
             release_freed_memory()  # scoring's arrays are freed: the files need none of that heap
             replay = scenario.outputs.replay
             progress, close = _save_progress(not args.quiet, (7 if figures else 6) + int(replay))
@@ -129,6 +147,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             finally:
                 close()
             with _signals_blocked():
+                interrupts.check()
                 finished = True
                 out = commit_run_folder(tmp, out, overwrite=args.overwrite, replaces=replaces)
     except BaseException as exc:

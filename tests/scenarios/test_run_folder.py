@@ -4,6 +4,7 @@ existing run unless ``--overwrite``, which replaces the old run as a whole."""
 
 from __future__ import annotations
 
+import ctypes
 import json
 import os
 import random
@@ -240,3 +241,41 @@ def test_fifty_racing_pairs_lose_no_finished_run(tmp_path):
         assert outcome.leftovers == [], outcome
         kinds[outcome.kind] += 1
     assert kinds["LOST"] == 0, kinds
+
+
+def _interrupt_swallowed_in_a_callback() -> None:
+    """SIGINT to this process while a Python callback called from C runs: the callback
+    gets the KeyboardInterrupt, and ctypes prints it and carries on (as with numba's
+    compiler, which calls back through ctypes)."""
+
+    def callback() -> None:
+        os.kill(os.getpid(), signal.SIGINT)
+        for _ in range(1000):  # the handler runs at the next bytecode boundaries
+            time.sleep(0.001)
+
+    ctypes.CFUNCTYPE(None)(callback)()
+
+
+def test_an_interrupt_swallowed_in_a_callback_still_stops_the_run(tmp_path, short_file, monkeypatch,
+                                                                  capsys):
+    """A signal whose KeyboardInterrupt a callback from C swallowed while the run was
+    scoring: the run still ends as interrupted (exit 130), and nothing is kept."""
+    import cslam_sim.experiments.run.mission as mission_module
+    from cslam_sim import cli
+
+    real = mission_module.run_scenario
+
+    def run_then_swallow(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+        result = real(*args, **kwargs)
+        _interrupt_swallowed_in_a_callback()
+        return result
+
+    monkeypatch.setattr(mission_module, "run_scenario", run_then_swallow)
+    swallowed: list[type] = []
+    monkeypatch.setattr(sys, "unraisablehook", lambda u: swallowed.append(u.exc_type))
+    out = tmp_path / "run"
+    code = cli.main(["run", str(short_file), "--out", str(out), "--quiet", "--no-figures"])
+    err = capsys.readouterr().err
+    assert swallowed == [KeyboardInterrupt]  # the interrupt really was swallowed on the way
+    assert code == 130 and "interrupted" in err.splitlines()
+    assert not out.exists() and siblings(out) == []
