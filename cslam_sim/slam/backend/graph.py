@@ -694,15 +694,17 @@ class PoseGraph:
             self.escalations += 1
         return solved, iters, weights
 
+    def _unjudged(self, idx: int, weights: np.ndarray) -> bool:
+        """Whether graph factor ``idx`` is a robust factor added since the last full solve
+        and still at weight ≥ 0.5: one the escalation test (and a region's GNC) judges."""
+        return idx >= self._full_size and idx in self._builders and weights[idx] >= 0.5  # type: ignore[operator]
+
     def _outside_gate(self, solved: gtsam.Values, robust_idx: list[int], weights: np.ndarray) -> bool:
         """Whether a robust factor added since the last full solve, at weight ≥ 0.5, ends
         with d² above its gate at ``solved``."""
-        for idx in robust_idx:
-            if idx < self._full_size or weights[idx] < 0.5:  # type: ignore[operator]
-                continue
-            if 2.0 * float(self._graph.at(idx).error(solved)) > self.cfg.gate(self._builders[idx][0]):
-                return True
-        return False
+        return any(self._unjudged(idx, weights)
+                   and 2.0 * float(self._graph.at(idx).error(solved)) > self.cfg.gate(self._builders[idx][0])
+                   for idx in robust_idx)
 
     def _judge_region(self, lm_params: gtsam.LevenbergMarquardtParams,
                       weights: np.ndarray) -> tuple[gtsam.Values, int]:
@@ -714,17 +716,16 @@ class PoseGraph:
         weighs below 1 makes the next cheap solve rebuild the frozen graph."""
         step = self._local
         assert step is not None and step.last is not None
-        factors = step.last[0]
-        new = {pos: self._frozen_index[pos] for pos in factors
-               if self._frozen_index[pos] >= self._full_size  # type: ignore[operator]
-               and self._frozen_index[pos] in self._builders and weights[self._frozen_index[pos]] >= 0.5}
-        graph, values, slot = step.last_problem({pos: self._graph.at(idx) for pos, idx in new.items()})
-        dims = {slot[pos]: self._builders[idx][0] for pos, idx in new.items()}
+        # slot in the region's graph -> (frozen position, graph index) of each judged factor
+        judged = {slot: (pos, self._frozen_index[pos]) for slot, pos in enumerate(step.last[0])
+                  if self._unjudged(self._frozen_index[pos], weights)}
+        graph, values = step.last_problem({pos: self._graph.at(idx) for pos, idx in judged.values()})
+        dims = {slot: self._builders[idx][0] for slot, (_, idx) in judged.items()}
         known = [i for i in range(int(graph.size())) if i not in dims]
         solved, iters, w = solve_gnc(self.cfg, graph, values, lm_params, known, dims, np.ones(graph.size()))
         step.update(solved, step.last[2])
-        for pos, idx in new.items():
-            weights[idx] = w[slot[pos]]
+        for slot, (_, idx) in judged.items():
+            weights[idx] = w[slot]
             if weights[idx] < 1.0:
                 self._refreeze = True
         return step.values, iters

@@ -104,7 +104,7 @@ class LocalStep:
                 return None
             factors = sorted({pos for node in region for pos in self._adjacent.get(node, ())})
             boundary = {k for pos in factors for k in self._factor_keys[pos]} - region
-            graph, values, _ = self._problem(factors, boundary, region, start, {})
+            graph, values = self._problem(factors, boundary, region, start, {})
             opt = gtsam.LevenbergMarquardtOptimizer(graph, values, lm_params)
             solved = opt.optimize()
             iterations += int(opt.iterations())
@@ -123,27 +123,26 @@ class LocalStep:
 
     def _problem(self, factors: list[int], boundary: set[int], region: set[int], start: gtsam.Values,
                  replace: dict[int, gtsam.NonlinearFactor],
-                 ) -> tuple[gtsam.NonlinearFactorGraph, gtsam.Values, dict[int, int]]:
-        """The region's graph (the factors at ``factors``, those in ``replace`` swapped for
-        the given ones, then a prior holding each boundary node), its values (the region's
-        from ``start``, the boundary's from :attr:`values`) and each position's slot."""
+                 ) -> tuple[gtsam.NonlinearFactorGraph, gtsam.Values]:
+        """The region's graph (the factors at ``factors`` in that order, so the i-th is at
+        slot i, those in ``replace`` swapped for the given ones; then a prior holding each
+        boundary node) and its values (the region's from ``start``, the boundary's from
+        :attr:`values`)."""
         graph = gtsam.NonlinearFactorGraph()
-        slot = {}
         for pos in factors:
-            slot[pos] = int(graph.size())
             graph.add(replace[pos] if pos in replace else self._frozen.at(pos))
         values = gtsam.Values()
         for k in sorted(region | boundary):
             values.insert(k, self._at(start if k in region else self.values, k))
         for k in sorted(boundary):
             graph.add(self.held(k))
-        return graph, values, slot
+        return graph, values
 
     def last_problem(self, replace: dict[int, gtsam.NonlinearFactor],
-                     ) -> tuple[gtsam.NonlinearFactorGraph, gtsam.Values, dict[int, int]]:
-        """The last step's final round as a problem at the current estimate: its graph with
-        the factors at the positions in ``replace`` swapped for the given ones, its values,
-        and each factor position's slot in the graph."""
+                     ) -> tuple[gtsam.NonlinearFactorGraph, gtsam.Values]:
+        """The last step's final round as a problem at the current estimate: its graph, the
+        i-th of :attr:`last`'s factor positions at slot i (those in ``replace`` swapped for
+        the given ones), and its values."""
         if self.last is None:
             raise RuntimeError("no local step has run yet")
         factors, boundary, region = self.last
