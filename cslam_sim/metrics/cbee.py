@@ -83,6 +83,9 @@ side too, so at a density where a row holds most of a band's points (the fleet's
 mission: ~0.4 M a row) fewer rows would double the work or worse."""
 _CHUNK_POINTS = 1 << 18
 """Points per chunk of the layout's per-point arithmetic (its working memory only)."""
+_MAX_TIE_RUNS = 10_000
+"""Runs of equal keys :func:`stable_argsort` puts in order one by one; beyond, it sorts
+stably instead."""
 
 
 @dataclass(frozen=True)
@@ -324,7 +327,7 @@ def _subsampled(pts: np.ndarray, tie: np.ndarray, group: np.ndarray | None, grid
     sorts as the whole cloud does), the first ``per_cell`` of each group kept."""
     n = len(pts)
     if group is None:
-        order = np.argsort(tie, kind="stable")
+        order = stable_argsort(tie)
 
         def groups_at(idx: np.ndarray) -> np.ndarray:  # the points' groups: their keys' high bits
             return tie[idx] >> 32
@@ -369,6 +372,31 @@ def _subsampled(pts: np.ndarray, tie: np.ndarray, group: np.ndarray | None, grid
     row_k, col_k = np.divmod(cell_k, small(grid.cells))
     return _Layout(points=pts, keep=keep, sub=sub_k, cell=cell_k, row=row_k, col=col_k,
                    g_start=g_start, g_count=g_count, g_cell=cell_k[g_start], grid=grid)
+
+
+def stable_argsort(key: np.ndarray) -> np.ndarray:
+    """``np.argsort(key, kind="stable")`` of a 1-D integer array, by the faster unstable
+    sort: equal keys lie side by side after it, and each run of them is then put in
+    ascending position, which is what a stable sort leaves. (The layout's keys are
+    ``(group << 32) | random tie``: equal keys are rare, ~n·m/2³³ for groups of m points,
+    and numpy's default sort of 64-bit integers is several times faster than its stable
+    one.)"""
+    order = np.argsort(key)
+    if len(order) < 2:
+        return order
+    dup = np.empty(len(order) - 1, dtype=bool)  # dup[i]: sorted keys i and i + 1 equal
+    for start in range(0, len(dup), _CHUNK_POINTS):
+        k = key[order[start:min(start + _CHUNK_POINTS + 1, len(order))]]
+        np.equal(k[1:], k[:-1], out=dup[start:start + len(k) - 1])
+    if dup.any():
+        at = np.flatnonzero(dup)
+        run_start = at[np.r_[True, at[1:] != at[:-1] + 1]]
+        run_end = at[np.r_[at[1:] != at[:-1] + 1, True]] + 2  # one past the run's last key
+        if len(run_start) > _MAX_TIE_RUNS:  # many equal keys (not random ties): sort stably
+            return np.argsort(key, kind="stable")
+        for a, b in zip(run_start.tolist(), run_end.tolist()):
+            order[a:b] = np.sort(order[a:b])
+    return order
 
 
 def _census(cloud: SubmapCloud, grid: _Grid, codes: np.ndarray,

@@ -242,3 +242,17 @@ def test_small_layouts_use_the_compiled_search_once_it_is_loaded(monkeypatch) ->
     monkeypatch.setattr(cb.cbee_kernel, "loaded", lambda: False)  # a process that has not loaded it
     assert np.array_equal(cb.nearest_other_submap(lay), ref)
     assert calls == [1]
+
+
+@pytest.mark.parametrize("high", [2, 40, 1 << 20, 1 << 62])
+def test_the_layouts_sort_is_a_stable_argsort(high: int) -> None:
+    """The layout orders equal (group, tie) keys by position, as a stable sort does: its
+    faster sort must give the same permutation, also with many equal keys (few distinct
+    values) and with a handful of runs among distinct ones."""
+    rng = np.random.default_rng(high)
+    for n in (0, 1, 2, 7, 5000, 300_000):
+        key = rng.integers(0, high, n, dtype=np.int64)
+        np.testing.assert_array_equal(cb.stable_argsort(key), np.argsort(key, kind="stable"))
+    key = (rng.integers(0, 1 << 20, 100_000) << 32) | rng.integers(0, 1 << 32, 100_000)
+    key[rng.choice(100_000, 50)] = key[rng.choice(100_000, 50)]  # a few repeated keys
+    np.testing.assert_array_equal(cb.stable_argsort(key), np.argsort(key, kind="stable"))
