@@ -160,8 +160,8 @@ def consistency_bins_banded(
     for i0, i1 in row_bands(cloud, row0 * r, r, rows, band_points):
         y_lo, y_hi = (row0 + i0 - 1) * r, (row0 + i1 + 1) * r  # generous; rows are exact below
 
-        def in_band(p: np.ndarray, i0: int = i0, i1: int = i1) -> np.ndarray:
-            frow = np.floor(np.divide(p[:, 1], r)) - row0
+        def in_band(y: np.ndarray, i0: int = i0, i1: int = i1) -> np.ndarray:
+            frow = np.floor(np.divide(y, r)) - row0
             return (frow >= i0) & (frow < i1)
 
         parts, part_codes, part_index = [], [], []

@@ -104,7 +104,7 @@ def fuse_cloud(cloud: SubmapCloud, like: Grid, *, radius_cells: float = 1.0,
         # generous: a point reaches rows round((y - y0)/r - 0.5) ± reach only
         y_lo, y_hi = like.y0 + (i0 - reach - 1) * r, like.y0 + (i1 + reach + 1) * r
         parts = [pts[keep] for _, pts, keep in
-                 cloud.gather(y_lo, y_hi, lambda p: (p[:, 1] >= y_lo) & (p[:, 1] <= y_hi))]
+                 cloud.gather(y_lo, y_hi, lambda y: (y >= y_lo) & (y <= y_hi))]
         pts = np.concatenate(parts) if parts else np.zeros((0, 3))
         del parts
         z[i0:i1] = idw_rows(pts, like.x0, like.y0, r, (i0, i1), cols, radius_cells=radius_cells)

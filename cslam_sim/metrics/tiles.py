@@ -227,13 +227,13 @@ class SubmapCloud:
                select: Callable[[np.ndarray], np.ndarray]) -> Iterator[tuple[int, np.ndarray, np.ndarray]]:
         """For each submap reaching [y_lo, y_hi], in order: ``(s, points, rows)`` with
         ``rows`` the ascending indices (within the submap) of the points near [y_lo, y_hi]
-        (:meth:`between`: a superset of those inside) that ``select(points[those])``
+        (:meth:`between`: a superset of those inside) that ``select(y of those)``
         flags, and ``points`` the submap's placed points (all of them). Kept submaps wholly
         below ``y_lo`` are dropped first (:meth:`drop_below`)."""
         self.drop_below(y_lo)
         for s in self.reaching(y_lo, y_hi):
             pts, idx = self.between(int(s), y_lo, y_hi)
-            keep = idx[select(pts[idx])]
+            keep = idx[select(pts[idx, 1])]
             if keep.size:
                 yield int(s), pts, keep
 
