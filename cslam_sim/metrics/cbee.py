@@ -193,8 +193,9 @@ class _Layout:
 
     @cached_property
     def xyz(self) -> np.ndarray:
-        """(K, 3) the kept points in layout order (a copy, made when first asked for: the
-        compiled search reads ``points`` through ``keep`` instead)."""
+        """(K, 3) the kept points in layout order (a copy, made when the numpy search first
+        asks for it and kept with the layout; the compiled search makes its own and drops
+        it on return)."""
         return self.points.take(self.keep, axis=0)
 
     def __len__(self) -> int:

@@ -39,16 +39,15 @@ def available() -> bool:
     return importlib.util.find_spec("numba") is not None
 
 
-def _search(pts, keep, sub, row, col, needed, cell_start, g_start, g_count, g_sub,
+def _search(xyz, sub, row, col, needed, cell_start, g_start, g_count, g_sub,
             nrows, ncols, x0, y0, dx, dy, margin, out):
-    """Fill ``out[i]`` for every needed kept point ``i`` (row ``keep[i]`` of ``pts``; ``inf``
-    where no other submap has a point in its neighbourhood). ``cell_start[c]:cell_start[c + 1]``
-    are cell ``c``'s groups."""
-    for i in range(keep.shape[0]):
+    """Fill ``out[i]`` for every needed kept point ``i`` (``xyz[i]``, the kept points in
+    layout order; ``inf`` where no other submap has a point in its neighbourhood).
+    ``cell_start[c]:cell_start[c + 1]`` are cell ``c``'s groups."""
+    for i in range(xyz.shape[0]):
         if not needed[i]:
             continue
-        p = keep[i]
-        px, py, pz = pts[p, 0], pts[p, 1], pts[p, 2]
+        px, py, pz = xyz[i, 0], xyz[i, 1], xyz[i, 2]
         s, r, c = sub[i], row[i], col[i]
         best = math.inf
         for k in range(9):  # own cell first: it bounds the others
@@ -77,10 +76,9 @@ def _search(pts, keep, sub, row, col, needed, cell_start, g_start, g_count, g_su
                     continue
                 j0 = g_start[g]
                 for j in range(j0, j0 + g_count[g]):
-                    o = keep[j]
-                    ex = pts[o, 0] - px
-                    ey = pts[o, 1] - py
-                    ez = pts[o, 2] - pz
+                    ex = xyz[j, 0] - px
+                    ey = xyz[j, 1] - py
+                    ez = xyz[j, 2] - pz
                     d2 = ex * ex + ey * ey
                     d2 = d2 + ez * ez
                     best = min(best, d2)
@@ -112,7 +110,10 @@ def search(pts: np.ndarray, keep: np.ndarray, sub: np.ndarray, row: np.ndarray, 
     cell_start = np.searchsorted(g_cell, np.arange(nrows * ncols + 1)).astype(np.int64)
     g_sub = sub[g_start]
     out = np.full(len(keep), np.inf)
-    _compiled(np.ascontiguousarray(pts, dtype=np.float64), keep, sub, row, col, needed, cell_start,
+    # the kept points copied in layout order: a group's points are then contiguous, which
+    # the loop reads ~1.5x faster than through ``keep`` (the copy is dropped on return)
+    xyz = np.asarray(pts, dtype=np.float64).take(keep, axis=0)
+    _compiled(xyz, sub, row, col, needed, cell_start,
               g_start, g_count, g_sub, nrows, ncols, float(x0), float(y0), float(dx), float(dy),
               _MARGIN_M, out)
     return out
