@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cslam_sim.core.grid import Grid
+from cslam_sim.metrics import moments_kernel
 from cslam_sim.metrics.tiles import SubmapCloud, row_bands
 
 _CHUNK_POINTS = 2_000_000
@@ -283,7 +284,8 @@ def _flat_bins(x: np.ndarray, y: np.ndarray, r: float, col0: int, row0: int, col
 
 
 def _bin_moments(
-    xyz: list[np.ndarray], codes: np.ndarray, bins: np.ndarray, n_bins: int, slices: list[slice]
+    xyz: list[np.ndarray], codes: np.ndarray, bins: np.ndarray, n_bins: int, slices: list[slice],
+    compiled: bool | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """One streaming pass: per-bin point count, the "holds ≥ 2 submaps" flag, and the
     (K, 3, 3) centred scatter matrices Σ (p - p̄)(p - p̄)ᵀ.
@@ -292,7 +294,9 @@ def _bin_moments(
     the values summed are bin-sized, not kilometres of depth: the cancellation in
     ``S2 - S1²/n`` then costs ~eps·(bin spread)², far below any residual of interest.
     The same reference point's submap decides "≥ 2 submaps": a bin is mixed when any of
-    its points has a different submap."""
+    its points has a different submap. ``compiled``: sum with the compiled loop
+    (``moments_kernel``, the same numbers) or numpy's ``bincount``; by default as
+    ``moments_kernel.use`` decides."""
     ref = np.empty(n_bins, dtype=np.int64)
     for sl in slices:  # one point index per occupied bin: the last of it
         ref[bins[sl]] = np.arange(sl.start, sl.stop)
@@ -303,7 +307,15 @@ def _bin_moments(
     s1 = np.zeros((3, n_bins))
     pairs = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)]
     s2 = np.zeros((len(pairs), n_bins))
+    compiled = moments_kernel.use(len(bins)) if compiled is None else compiled
     for sl in slices:  # each slice's partial sums, added in order
+        if compiled:  # the same sums in one compiled pass (moments_kernel)
+            part = moments_kernel.slice_moments(xyz, codes, bins, ref_xyz, ref_code, sl, n_bins)
+            count += part[0]
+            mixed |= part[1]
+            s1 += part[2]
+            s2 += part[3]
+            continue
         b = bins[sl]
         count += np.bincount(b, minlength=n_bins)
         mixed[b[codes[sl] != ref_code[b]]] = True

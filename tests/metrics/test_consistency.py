@@ -8,6 +8,8 @@ from collections import defaultdict
 import numpy as np
 import pytest
 
+from cslam_sim.metrics import cbee_kernel
+from cslam_sim.metrics import consistency as cons
 from cslam_sim.metrics.consistency import consistency_bins, consistency_error
 
 
@@ -152,3 +154,23 @@ def test_map_spans_kept_bins_only() -> None:
     assert np.isfinite(grid.z).all() and err == pytest.approx(float(grid.z.mean()), rel=1e-6)
     _, empty = consistency_error(solo, np.zeros(2000, int), 5.0, return_map=True)
     assert empty.shape == (1, 1) and np.isnan(empty.z).all()
+
+
+@pytest.mark.skipif(not cbee_kernel.available(), reason="numba is not installed")
+@pytest.mark.parametrize("chunk", [1 << 20, 997])
+def test_compiled_moments_equal_the_numpy_pass_bit_for_bit(chunk: int) -> None:
+    """The compiled per-bin sums add the same terms in the same order as ``np.bincount``,
+    slice by slice: count, mixed flag and scatter matrices identical, at kilometre depths
+    and with the points' chunks cut mid-bin."""
+    rng = np.random.default_rng(11)
+    n = 20_000
+    pts = np.c_[rng.uniform(0, 60, n), rng.uniform(0, 40, n), 3000 + rng.normal(0, 0.3, n)]
+    codes = np.where(pts[:, 0] < 30, 0, rng.integers(1, 4, n))  # the west half one submap's
+    occupied, bins, _, _ = cons._bin_points(pts[:, 0], pts[:, 1], 2.0)
+    xyz = [pts[:, k] for k in range(3)]
+    slices = cons._chunks(n, chunk)
+    ref = cons._bin_moments(xyz, codes, bins, len(occupied), slices, compiled=False)
+    got = cons._bin_moments(xyz, codes, bins, len(occupied), slices, compiled=True)
+    for a, b in zip(ref, got):
+        np.testing.assert_array_equal(a, b)
+    assert ref[1].any() and not ref[1].all()  # some bins mixed, some of one submap
