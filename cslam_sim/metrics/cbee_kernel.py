@@ -17,10 +17,11 @@ on disk (numba's ``cache=True``), so only a process that finds no cache pays the
 
 from __future__ import annotations
 
-import importlib.util
 import math
 
 import numpy as np
+
+from cslam_sim.core import compiled
 
 _MARGIN_M = 1e-6
 """Slack on the cell-rectangle bound (metres): a point is never skipped because of rounding
@@ -36,7 +37,7 @@ def available() -> bool:
     """True when numba is installed (the compiled search is used). numba itself is
     imported at the first search: it costs a run ~0.15 GB of memory and ~0.5 s that a
     run without bathymetric scoring need not pay."""
-    return importlib.util.find_spec("numba") is not None
+    return compiled.available()
 
 
 def _search(xyz, sub, row, col, needed, cell_start, g_start, g_count, g_sub,
@@ -85,13 +86,13 @@ def _search(xyz, sub, row, col, needed, cell_start, g_start, g_count, g_sub,
         out[i] = math.sqrt(best)
 
 
-_compiled = None
+_kernel = compiled.Kernel(_search)
 
 
 def loaded() -> bool:
-    """True once this process has run a compiled search (numba imported, the loop
-    compiled or read from its cache): from then on a search of any size costs no load."""
-    return _compiled is not None
+    """True once this process has imported numba (this search or another compiled loop,
+    ``cslam_sim.core.compiled``): from then on a search of any size costs no load."""
+    return compiled.loaded()
 
 
 def search(pts: np.ndarray, keep: np.ndarray, sub: np.ndarray, row: np.ndarray, col: np.ndarray,
@@ -101,11 +102,6 @@ def search(pts: np.ndarray, keep: np.ndarray, sub: np.ndarray, row: np.ndarray, 
     """``d`` of the kept points flagged in ``needed`` (``inf`` elsewhere); the arguments are
     ``cbee``'s layout (the cloud, its kept rows sorted by (cell, submap), their groups) and
     its grid geometry."""
-    global _compiled
-    if _compiled is None:
-        import numba
-
-        _compiled = numba.njit(cache=True, nogil=True)(_search)
     nrows, ncols = shape
     cell_start = np.searchsorted(g_cell, np.arange(nrows * ncols + 1)).astype(np.int64)
     g_sub = sub[g_start]
@@ -113,7 +109,7 @@ def search(pts: np.ndarray, keep: np.ndarray, sub: np.ndarray, row: np.ndarray, 
     # the kept points copied in layout order: a group's points are then contiguous, which
     # the loop reads ~1.5x faster than through ``keep`` (the copy is dropped on return)
     xyz = np.asarray(pts, dtype=np.float64).take(keep, axis=0)
-    _compiled(xyz, sub, row, col, needed, cell_start,
+    _kernel(xyz, sub, row, col, needed, cell_start,
               g_start, g_count, g_sub, nrows, ncols, float(x0), float(y0), float(dx), float(dy),
               _MARGIN_M, out)
     return out

@@ -6,16 +6,14 @@ slice of points, each bin's point count and the sums of the shifted coordinates
 order from zero, as ``np.bincount(bins, weights=...)`` adds them; the caller adds the
 slices' partial sums in slice order, as the numpy pass does. One pass over the points
 instead of ten, with no temporary per-point arrays: the same numbers bit for bit
-(tested). numba is a declared dependency; without it the numpy pass runs.
+(tested). Without numba the numpy pass runs (``cslam_sim.core.compiled``).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from cslam_sim.metrics import cbee_kernel
-
-_compiled = None
+from cslam_sim.core import compiled
 
 
 def _slice_moments(x, y, z, codes, bins, ref_x, ref_y, ref_z, ref_code, start, stop,
@@ -43,27 +41,20 @@ def _slice_moments(x, y, z, codes, bins, ref_x, ref_y, ref_z, ref_code, start, s
         s2[5, b] += dz * dz
 
 
-def use(n_points: int) -> bool:
-    """Whether to take the compiled pass over ``n_points`` points: numba installed, and
-    either already loaded by this process (by this pass or the CBEE's search) or the
-    points many enough (``cbee.COMPILED_MIN_POINTS``) to be worth its import."""
-    from cslam_sim.metrics.cbee import COMPILED_MIN_POINTS
+_kernel = compiled.Kernel(_slice_moments)
 
-    return cbee_kernel.available() and (_compiled is not None or cbee_kernel.loaded()
-                                        or n_points >= COMPILED_MIN_POINTS)
+
+def use(n_points: int) -> bool:
+    """Whether to take the compiled pass over ``n_points`` points (``core.compiled.wanted``)."""
+    return compiled.wanted(n_points)
 
 
 def slice_moments(xyz: list[np.ndarray], codes: np.ndarray, bins: np.ndarray, ref_xyz: list[np.ndarray],
                   ref_code: np.ndarray, sl: slice, n_bins: int) -> tuple[np.ndarray, ...]:
     """``(count, mixed, s1, s2)`` of the points in ``sl``: partial sums as above."""
-    global _compiled
-    if _compiled is None:
-        import numba
-
-        _compiled = numba.njit(cache=True, nogil=True)(_slice_moments)
     count = np.zeros(n_bins)
     mixed = np.zeros(n_bins, dtype=bool)
     s1 = np.zeros((3, n_bins))
     s2 = np.zeros((6, n_bins))
-    _compiled(*xyz, codes, bins, *ref_xyz, ref_code, sl.start, sl.stop, count, mixed, s1, s2)
+    _kernel(*xyz, codes, bins, *ref_xyz, ref_code, sl.start, sl.stop, count, mixed, s1, s2)
     return count, mixed, s1, s2
