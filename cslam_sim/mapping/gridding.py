@@ -4,13 +4,16 @@
 Each point contributes to the cells whose centres lie within ``radius_cells`` cells of
 it, with weight ``1 / (d + eps)^power``. Cells with no contribution are NaN. The
 implementation is vectorised (``np.bincount`` over a small stencil), so a 300-ping
-submap (~75k points) grids in a few milliseconds.
+submap (~75k points) grids in a few milliseconds; with numba loaded (or for large
+inputs, ``cslam_sim.core.compiled``) a compiled loop adds the same terms in the same
+order (inverse-square weights), bit for bit the same grid.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from cslam_sim.core import compiled
 from cslam_sim.core.arrays import finite_rows
 from cslam_sim.core.grid import Grid
 
@@ -50,6 +53,29 @@ def _idw_offset(pts: np.ndarray, x0: float, y0: float, r: float, rows: tuple[int
     wt = 1.0 / (t * t) if power == 2.0 else t ** -power
     wt[~ok] = 0.0
     return (np.clip(ii, i0, i1 - 1) - i0) * cols + np.clip(jj, 0, cols - 1), wt, wt * pts[:, 2]
+
+
+def _idw_offset_loop(pts, x0, y0, r, i0, i1, cols, di, dj, radius_cells, part_num, part_den):
+    """:func:`_idw_offset` for ``power`` 2 as one loop, each point's terms added into
+    ``part_num`` / ``part_den`` in point order (what ``np.add.at`` adds; a point beyond the
+    radius or off the rows adds nothing, where numpy adds a zero weight: the same sums)."""
+    for k in range(pts.shape[0]):
+        fj = (pts[k, 0] - x0) / r - 0.5
+        fi = (pts[k, 1] - y0) / r - 0.5
+        ii = np.int64(np.rint(fi)) + di
+        jj = np.int64(np.rint(fj)) + dj
+        di_f = fi - ii
+        dj_f = fj - jj
+        d = np.sqrt(di_f * di_f + dj_f * dj_f)
+        if d <= radius_cells and ii >= i0 and ii < i1 and jj >= 0 and jj < cols:
+            t = d + 0.05
+            wt = 1.0 / (t * t)
+            flat = (ii - i0) * cols + jj
+            part_num[flat] += wt * pts[k, 2]
+            part_den[flat] += wt
+
+
+_idw_kernel = compiled.Kernel(_idw_offset_loop)
 
 
 def idw_grid(
@@ -98,10 +124,17 @@ def idw_rows(pts: np.ndarray, x0: float, y0: float, r: float, rows: tuple[int, i
         # point by point in point order (np.add.at: the sums a bincount over all points
         # gives), then the offset's sums added to the totals
         part_num, part_den = np.empty(n_cells), np.empty(n_cells)
+        fast = power == 2.0 and compiled.wanted(n)  # a compiled loop, the same sums
         for di in range(-reach, reach + 1):
             for dj in range(-reach, reach + 1):
                 part_num.fill(0.0)
                 part_den.fill(0.0)
+                if fast:
+                    _idw_kernel(pts, float(x0), float(y0), r, i0, i1, cols, di, dj,
+                                float(radius_cells), part_num, part_den)
+                    num += part_num
+                    den += part_den
+                    continue
                 for start in range(0, n, IDW_CHUNK_POINTS):
                     flat, w, wz = _idw_offset(pts[start:start + IDW_CHUNK_POINTS], x0, y0, r, rows, cols, di,
                                               dj, radius_cells, power)

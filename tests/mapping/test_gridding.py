@@ -1,8 +1,10 @@
 """IDW gridding."""
 
 import numpy as np
+import pytest
 
-from cslam_sim.mapping.gridding import idw_grid
+from cslam_sim.core import compiled
+from cslam_sim.mapping.gridding import idw_grid, idw_rows
 
 
 def test_idw_recovers_a_plane():
@@ -28,3 +30,24 @@ def test_idw_leaves_empty_cells_nan_and_snaps_origin():
     assert np.isnan(g.z).sum() > 0.8 * g.z.size
     i, j = g.xy_to_ij(np.array([61.0]), np.array([44.0]))
     assert g.z[int(round(i[0])), int(round(j[0]))] == 5.0
+
+
+@pytest.mark.skipif(not compiled.available(), reason="numba is not installed")
+@pytest.mark.parametrize("radius", [0.49, 1.0, 1.5])
+def test_compiled_idw_equals_the_numpy_pass_bit_for_bit(monkeypatch, radius: float) -> None:
+    """The compiled loop adds each offset's terms in point order, as ``np.add.at`` does:
+    the same grid bit for bit, for a band of rows too, with -0.0 depths and points on the
+    rows' edges."""
+    rng = np.random.default_rng(3)
+    n = 30_000
+    pts = np.c_[rng.uniform(-3, 203, n), rng.uniform(-3, 63, n), -40 + rng.normal(0, 1, n)]
+    pts[:50, 2] = -0.0
+    pts[50:100, 1] = 20.0  # on a row edge (2 m cells)
+    monkeypatch.setattr(compiled, "wanted", lambda n_points: False)
+    ref = idw_rows(pts, 0.0, 0.0, 2.0, (0, 30), 100, radius_cells=radius)
+    ref_band = idw_rows(pts, 0.0, 0.0, 2.0, (10, 20), 100, radius_cells=radius)
+    monkeypatch.setattr(compiled, "wanted", lambda n_points: True)
+    np.testing.assert_array_equal(idw_rows(pts, 0.0, 0.0, 2.0, (0, 30), 100, radius_cells=radius), ref)
+    np.testing.assert_array_equal(idw_rows(pts, 0.0, 0.0, 2.0, (10, 20), 100, radius_cells=radius), ref_band)
+    np.testing.assert_array_equal(ref_band, ref[10:20])
+    assert np.isnan(ref).any() == (radius < 0.5) and np.isfinite(ref).sum() > 1000
