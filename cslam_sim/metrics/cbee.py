@@ -443,9 +443,11 @@ def _band_layout(cloud: SubmapCloud, subs: np.ndarray, offsets: np.ndarray, code
     for s in subs:
         s = int(s)
         placed, cand = cloud.between(s, y_lo, y_hi)
-        rows = grid.rows(placed[cand, 1])
+        whole = len(cand) == len(placed)  # every point a candidate: no gathered copy
+        rows = grid.rows(placed[:, 1] if whole else placed[cand, 1])
         inside = (rows >= a) & (rows < b)
-        sel, rows = cand[inside], rows[inside]
+        sel = np.flatnonzero(inside) if whole else cand[inside]
+        rows = rows[inside]
         if sel.size == 0:
             continue
         end = at + sel.size

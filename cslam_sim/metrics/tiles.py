@@ -233,7 +233,10 @@ class SubmapCloud:
         self.drop_below(y_lo)
         for s in self.reaching(y_lo, y_hi):
             pts, idx = self.between(int(s), y_lo, y_hi)
-            keep = idx[select(pts[idx, 1])]
+            if len(idx) == len(pts):  # the whole submap: its y column as it is, no copy
+                keep = np.flatnonzero(select(pts[:, 1]))
+            else:
+                keep = idx[select(pts[idx, 1])]
             if keep.size:
                 yield int(s), pts, keep
 
