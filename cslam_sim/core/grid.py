@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cslam_sim.core import compiled
+
 
 @dataclass(frozen=True)
 class Grid:
@@ -69,7 +71,15 @@ class Grid:
     def sample(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """Bilinear interpolation at points (vectorised). Outside the grid, or where a
         neighbouring cell is NaN, the result is NaN. Within half a cell of the edge the
-        edge value is held (clamped)."""
+        edge value is held (clamped). With numba loaded (``cslam_sim.core.compiled``) a
+        compiled loop does the same arithmetic point by point: the same values."""
+        x_arr, y_arr = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        if x_arr.ndim and compiled.wanted(x_arr.size):
+            out = np.empty(x_arr.shape)
+            x_min, x_max, y_min, y_max = self.extent
+            _sample_kernel(self.z, x_arr.ravel(), y_arr.ravel(), float(self.x0), float(self.y0),
+                           float(self.resolution_m), x_min, x_max, y_min, y_max, out.reshape(-1))
+            return out
         i, j = self.xy_to_ij(x, y)
         inside = self.contains(x, y)
         rows, cols = self.z.shape
@@ -99,3 +109,29 @@ class Grid:
     def valid(self) -> np.ndarray:
         """Boolean mask of cells holding data."""
         return np.isfinite(self.z)
+
+
+def _sample_loop(z, x, y, x0, y0, r, x_min, x_max, y_min, y_max, out):
+    """:meth:`Grid.sample` point by point (the same operations in the same order)."""
+    rows, cols = z.shape
+    i_top, j_top = max(rows - 2, 0), max(cols - 2, 0)
+    for k in range(x.shape[0]):
+        xk, yk = x[k], y[k]
+        if not (xk >= x_min and xk <= x_max and yk >= y_min and yk <= y_max):
+            out[k] = np.nan
+            continue
+        j = (xk - x0) / r - 0.5
+        i = (yk - y0) / r - 0.5
+        i = min(max(i, 0.0), rows - 1.0)
+        j = min(max(j, 0.0), cols - 1.0)
+        i0 = min(np.int64(np.floor(i)), i_top)
+        j0 = min(np.int64(np.floor(j)), j_top)
+        i1 = min(i0 + 1, rows - 1)
+        j1 = min(j0 + 1, cols - 1)
+        fi = i - i0
+        fj = j - j0
+        out[k] = (z[i0, j0] * (1 - fi) * (1 - fj) + z[i0, j1] * (1 - fi) * fj
+                  + z[i1, j0] * fi * (1 - fj) + z[i1, j1] * fi * fj)
+
+
+_sample_kernel = compiled.Kernel(_sample_loop)

@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
+from cslam_sim.core import compiled
 from cslam_sim.core.arrays import small_index
 from cslam_sim.core.grid import Grid
 from cslam_sim.core.plugins import plugin_error, validate_plugin
@@ -219,6 +220,11 @@ def _sample_bilinear(grid: Grid, x: np.ndarray, y: np.ndarray, zf: np.ndarray) -
         return np.asarray(grid.sample(x, y), dtype=float)
     r = grid.resolution_m
     x_min, x_max, y_min, y_max = grid.extent
+    if compiled.wanted(len(x)):  # the same arithmetic point by point (cslam_sim.core.compiled)
+        out = np.empty(len(x))
+        _bilinear_kernel(zf, np.asarray(x, dtype=float), np.asarray(y, dtype=float), rows, cols,
+                         float(grid.x0), float(grid.y0), float(r), x_min, x_max, y_min, y_max, out)
+        return out
     outside = (x < x_min) | (x > x_max) | (y < y_min) | (y > y_max)
     fi = y - (grid.y0 + 0.5 * r)
     fi *= 1.0 / r
@@ -251,6 +257,31 @@ def _sample_bilinear(grid: Grid, x: np.ndarray, y: np.ndarray, zf: np.ndarray) -
     north += south_e
     north[outside] = np.nan
     return north
+
+
+def _bilinear_loop(zf, x, y, rows, cols, x0, y0, r, x_min, x_max, y_min, y_max, out):
+    """:func:`_sample_bilinear`'s numpy arithmetic point by point, in the same order."""
+    oy, ox, inv = y0 + 0.5 * r, x0 + 0.5 * r, 1.0 / r
+    for k in range(x.shape[0]):
+        xk, yk = x[k], y[k]
+        if xk < x_min or xk > x_max or yk < y_min or yk > y_max or xk != xk or yk != yk:
+            out[k] = np.nan
+            continue
+        fi = min(max((yk - oy) * inv, 0.0), rows - 1.0)
+        fj = min(max((xk - ox) * inv, 0.0), cols - 1.0)
+        i0 = min(np.int64(fi), rows - 2)  # fi >= 0, so truncation is floor
+        j0 = min(np.int64(fj), cols - 2)
+        fi -= i0
+        fj -= j0
+        idx = i0 * cols + j0
+        south = zf[idx]
+        south_e = (zf[idx + 1] - south) * fj + south
+        north_w = zf[idx + cols]
+        north = (zf[idx + cols + 1] - north_w) * fj + north_w
+        out[k] = (north - south_e) * fi + south_e
+
+
+_bilinear_kernel = compiled.Kernel(_bilinear_loop)
 
 
 def _keys_weights(t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
