@@ -30,6 +30,17 @@ def loaded() -> bool:
     return "numba" in sys.modules
 
 
+def preload() -> bool:
+    """Import numba now (when installed), so that every compiled loop is taken from here
+    on, also for small inputs: for work known to be large, e.g. a long mission, whose
+    many small calls (a submap's gridding, a verification's sampling) then save more than
+    the import costs. Returns whether numba is loaded."""
+    if available() and not loaded():
+        import numba  # noqa: F401 - loaded for the loops to come
+
+    return loaded()
+
+
 def wanted(n_points: int, min_points: int = MIN_POINTS) -> bool:
     """Whether a computation over ``n_points`` points should take its compiled loop."""
     return available() and (loaded() or n_points >= min_points)

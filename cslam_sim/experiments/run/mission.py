@@ -18,6 +18,7 @@ import numpy as np
 
 from cslam_sim.codecs.config import codec_label
 from cslam_sim.errors import OutputError, write_failure
+from cslam_sim.core import compiled
 from cslam_sim.core.allocator import keep_freed_memory
 from cslam_sim.experiments.run.closures import (
     loop_closure_metrics,
@@ -51,6 +52,8 @@ def run_scenario(scenario: Scenario, progress: bool = False, store_path: str | P
     (``Mission``; the metrics are the same either way)."""
     wall0 = time.perf_counter()
     keep_freed_memory()  # big freed arrays are reused, not faulted in afresh
+    if vehicle_hours(scenario) >= COMPILED_VEHICLE_HOURS:
+        compiled.preload()  # the mission's gridding and sampling take the compiled loops too
     mission = Mission(scenario, reuse_sensing=reuse_sensing)
     try:
         store = SqliteStore(store_path, mode="w") if store_path is not None else None
@@ -127,6 +130,18 @@ METRICS_ORDER = ("scenario", "seed", "codec", "submaps", "ate_m", "dr_ate_m", "c
 """The documented order of ``metrics.json``'s leading keys (docs/outputs.md): the run's own
 and its products' keys in the layout users know; other keys of the products follow, then
 ``sim_time_s`` and ``timing``."""
+
+
+COMPILED_VEHICLE_HOURS = 2.0
+"""Vehicle-hours from which a run loads numba before its mission (``core.compiled``), so
+that the mission's many small gridding and sampling calls take the compiled loops (the
+same numbers): the import (~0.5 s) then pays for itself. Shorter runs load it at
+scoring, for large inputs only."""
+
+
+def vehicle_hours(scenario: Scenario) -> float:
+    """The scenario's vehicles times its duration, in hours (the server vehicle counted)."""
+    return len(scenario.vehicles) * float(scenario.duration_s) / 3600.0
 
 
 def scored_kinds(scenario: Scenario) -> list[str]:
