@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cslam_sim.core import compiled as core_compiled
 from cslam_sim.core.grid import Grid
 from cslam_sim.metrics import moments_kernel
 from cslam_sim.metrics.tiles import SubmapCloud, row_bands
@@ -296,7 +297,7 @@ def _bin_moments(
     The same reference point's submap decides "≥ 2 submaps": a bin is mixed when any of
     its points has a different submap. ``compiled``: sum with the compiled loop
     (``moments_kernel``, the same numbers) or numpy's ``bincount``; by default as
-    ``moments_kernel.use`` decides."""
+    ``cslam_sim.core.compiled.wanted`` decides."""
     ref = np.empty(n_bins, dtype=np.int64)
     for sl in slices:  # one point index per occupied bin: the last of it
         ref[bins[sl]] = np.arange(sl.start, sl.stop)
@@ -307,7 +308,7 @@ def _bin_moments(
     s1 = np.zeros((3, n_bins))
     pairs = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)]
     s2 = np.zeros((len(pairs), n_bins))
-    compiled = moments_kernel.use(len(bins)) if compiled is None else compiled
+    compiled = core_compiled.wanted(len(bins)) if compiled is None else compiled
     for sl in slices:  # each slice's partial sums, added in order
         if compiled:  # the same sums in one compiled pass (moments_kernel)
             part = moments_kernel.slice_moments(xyz, codes, bins, ref_xyz, ref_code, sl, n_bins)

@@ -44,11 +44,6 @@ def _slice_moments(x, y, z, codes, bins, ref_x, ref_y, ref_z, ref_code, start, s
 _kernel = compiled.Kernel(_slice_moments)
 
 
-def use(n_points: int) -> bool:
-    """Whether to take the compiled pass over ``n_points`` points (``core.compiled.wanted``)."""
-    return compiled.wanted(n_points)
-
-
 def slice_moments(xyz: list[np.ndarray], codes: np.ndarray, bins: np.ndarray, ref_xyz: list[np.ndarray],
                   ref_code: np.ndarray, sl: slice, n_bins: int) -> tuple[np.ndarray, ...]:
     """``(count, mixed, s1, s2)`` of the points in ``sl``: partial sums as above."""
