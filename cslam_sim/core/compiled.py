@@ -30,15 +30,13 @@ def loaded() -> bool:
     return "numba" in sys.modules
 
 
-def preload() -> bool:
+def preload() -> None:
     """Import numba now (when installed), so that every compiled loop is taken from here
     on, also for small inputs: for work known to be large, e.g. a long mission, whose
     many small calls (a submap's gridding, a verification's sampling) then save more than
-    the import costs. Returns whether numba is loaded."""
+    the import costs."""
     if available() and not loaded():
         import numba  # noqa: F401 - loaded for the loops to come
-
-    return loaded()
 
 
 def wanted(n_points: int, min_points: int = MIN_POINTS) -> bool:
@@ -53,11 +51,6 @@ class Kernel:
     def __init__(self, fn: Callable) -> None:
         self.fn = fn
         self._compiled = None
-
-    @property
-    def ready(self) -> bool:
-        """True once compiled (or read from numba's cache) in this process."""
-        return self._compiled is not None
 
     def __call__(self, *args):  # noqa: ANN002, ANN204 - the loop's own arguments
         if self._compiled is None:

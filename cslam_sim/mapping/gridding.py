@@ -132,14 +132,12 @@ def idw_rows(pts: np.ndarray, x0: float, y0: float, r: float, rows: tuple[int, i
                 if fast:
                     _idw_kernel(pts, float(x0), float(y0), r, i0, i1, cols, di, dj,
                                 float(radius_cells), part_num, part_den)
-                    num += part_num
-                    den += part_den
-                    continue
-                for start in range(0, n, IDW_CHUNK_POINTS):
-                    flat, w, wz = _idw_offset(pts[start:start + IDW_CHUNK_POINTS], x0, y0, r, rows, cols, di,
-                                              dj, radius_cells, power)
-                    np.add.at(part_num, flat, wz)
-                    np.add.at(part_den, flat, w)
+                else:
+                    for start in range(0, n, IDW_CHUNK_POINTS):
+                        flat, w, wz = _idw_offset(pts[start:start + IDW_CHUNK_POINTS], x0, y0, r, rows,
+                                                  cols, di, dj, radius_cells, power)
+                        np.add.at(part_num, flat, wz)
+                        np.add.at(part_den, flat, w)
                 num += part_num
                 den += part_den
     with np.errstate(invalid="ignore", divide="ignore"):

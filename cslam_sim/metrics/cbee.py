@@ -63,6 +63,7 @@ try:  # a faster k-d tree with the same arithmetic (tree_nearest)
 except ImportError:  # pragma: no cover - scipy's tree gives the same values
     _PyKDTree = None
 
+from cslam_sim.core import compiled
 from cslam_sim.core.rng import RngStreams
 from cslam_sim.metrics import cbee_kernel
 from cslam_sim.metrics.consistency import clean_point_inputs
@@ -73,7 +74,7 @@ DEFAULT_PER_CELL = 20
 DEFAULT_DRAWS = 10
 _SEARCH_BOUND_CELLS = 2.0
 """First-pass bound of the nearest-point search, in cells (a speed setting only)."""
-COMPILED_MIN_POINTS = 200_000
+COMPILED_MIN_POINTS = compiled.MIN_POINTS
 """Kept points from which the compiled search is the default while the process has not
 loaded it: below, the numpy search takes well under a second and a process need not load
 numba (~0.15 GB, ~0.5 s). Once loaded (``cbee_kernel.loaded``), every layout uses it."""
@@ -442,12 +443,10 @@ def _band_layout(cloud: SubmapCloud, subs: np.ndarray, offsets: np.ndarray, code
     cloud.drop_below(y_lo)  # bands go south to north: submaps below this one are done
     for s in subs:
         s = int(s)
-        placed, cand = cloud.between(s, y_lo, y_hi)
-        whole = len(cand) == len(placed)  # every point a candidate: no gathered copy
-        rows = grid.rows(placed[:, 1] if whole else placed[cand, 1])
+        placed, cand, y = cloud.between(s, y_lo, y_hi)
+        rows = grid.rows(y)
         inside = (rows >= a) & (rows < b)
-        sel = np.flatnonzero(inside) if whole else cand[inside]
-        rows = rows[inside]
+        sel, rows = cand[inside], rows[inside]
         if sel.size == 0:
             continue
         end = at + sel.size
@@ -584,8 +583,8 @@ def nearest_other_submap(lay: _Layout, needed: np.ndarray | None = None,
         return np.full(0, np.inf)
     if backend is None:
         # the threshold spares a small run loading numba; once loaded it is the faster one
-        compiled = cbee_kernel.available() and (k >= COMPILED_MIN_POINTS or cbee_kernel.loaded())
-        backend = "compiled" if compiled else "numpy"
+        fast = cbee_kernel.available() and (k >= COMPILED_MIN_POINTS or cbee_kernel.loaded())
+        backend = "compiled" if fast else "numpy"
     if backend == "compiled":
         flags = np.ones(k, dtype=bool) if needed is None else np.asarray(needed, dtype=bool)
         return cbee_kernel.search(lay.points, lay.keep, lay.sub, lay.row, lay.col, flags, lay.g_start,

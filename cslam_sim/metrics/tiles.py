@@ -119,13 +119,16 @@ class SubmapCloud:
         ``cache_points`` most recently used)."""
         return self._entry(s).points
 
-    def between(self, s: int, y_lo: float, y_hi: float) -> tuple[np.ndarray, np.ndarray]:
-        """``(points, idx)``: submap ``s``'s placed points and the ascending indices of those
+    def between(self, s: int, y_lo: float, y_hi: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(points, idx, y)``: submap ``s``'s placed points, the ascending indices of those
         in the strips of y that ``[y_lo, y_hi]`` overlaps — every point with
         ``y_lo <= y <= y_hi`` and a few near it, which the caller sorts out exactly (found
-        in the kept strip order, not by a pass over the points)."""
+        in the kept strip order, not by a pass over the points) — and their y (the points'
+        y column itself, not a copy, when every point is among them)."""
         entry = self._entry(s)
-        return entry.points, entry.between(y_lo, y_hi)
+        idx = entry.between(y_lo, y_hi)
+        pts = entry.points
+        return pts, idx, pts[:, 1] if len(idx) == len(pts) else pts[idx, 1]
 
     def extra(self, s: int, key: object, make: Callable[[], np.ndarray]) -> np.ndarray:
         """A per-submap array a metric keeps beside the placed points while they are kept
@@ -232,11 +235,8 @@ class SubmapCloud:
         below ``y_lo`` are dropped first (:meth:`drop_below`)."""
         self.drop_below(y_lo)
         for s in self.reaching(y_lo, y_hi):
-            pts, idx = self.between(int(s), y_lo, y_hi)
-            if len(idx) == len(pts):  # the whole submap: its y column as it is, no copy
-                keep = np.flatnonzero(select(pts[:, 1]))
-            else:
-                keep = idx[select(pts[idx, 1])]
+            pts, idx, y = self.between(int(s), y_lo, y_hi)
+            keep = idx[select(y)]
             if keep.size:
                 yield int(s), pts, keep
 
