@@ -86,3 +86,32 @@ def mean_errors_over_fleet(trajs: Mapping) -> dict[str, float]:
     est_pairs, dr_pairs = position_pairs(trajs)
     return {"mean_position_error_m": mean_position_error(est_pairs),
             "dr_mean_position_error_m": mean_position_error(dr_pairs)}
+
+
+def rigid_decomposition(true_xy: np.ndarray, est_xy: np.ndarray) -> dict[str, float]:
+    """How much of a trajectory's mean position error is one rigid motion of the whole
+    trajectory and how much is its shape (docs/metrics.md, "Offset and shape"):
+
+    - ``offset_m``: the length of the mean error vector ``mean(est − true)``;
+    - ``aligned_error_m``: the mean Euclidean error left after the least-squares rotation
+      and translation of ``est`` onto ``true`` (2-D Kabsch, no scale);
+    - ``rotation_deg``: the estimate's rotation relative to the truth in that fit.
+
+    The scored errors themselves stay unaligned (the start pose is known); these only
+    tell an offset shared by every pose (e.g. inherited from the first scans) from errors
+    in the trajectory's shape. Rows where either is non-finite are left out; NaNs for
+    fewer than two rows."""
+    d = _finite_differences(true_xy, est_xy)  # true - est over the finite rows (checks the shapes)
+    ok = np.isfinite(true_xy).all(axis=1) & np.isfinite(est_xy).all(axis=1)
+    t = np.asarray(true_xy, dtype=float)[ok]
+    if len(t) < 2:
+        return {"offset_m": float("nan"), "aligned_error_m": float("nan"), "rotation_deg": float("nan")}
+    tc = t - t.mean(axis=0)
+    ec = (t - d) - (t - d).mean(axis=0)
+    # the estimate's rotation relative to the truth: the angle maximising sum (R(-a) ec_i) . tc_i
+    angle = float(np.arctan2(np.sum(tc[:, 0] * ec[:, 1] - tc[:, 1] * ec[:, 0]), np.sum(ec * tc)))
+    c, s = np.cos(angle), np.sin(angle)
+    aligned = ec @ np.array([[c, -s], [s, c]])  # each row turned by -angle
+    return {"offset_m": float(np.hypot(*d.mean(axis=0))),
+            "aligned_error_m": float(np.hypot(*(aligned - tc).T).mean()),
+            "rotation_deg": float(np.degrees(angle))}

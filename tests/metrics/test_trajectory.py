@@ -5,7 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cslam_sim.metrics.trajectory import ate_over_vehicles, per_vehicle_rmse, position_rmse
+from cslam_sim.metrics.trajectory import (
+    ate_over_vehicles,
+    mean_position_error,
+    per_vehicle_rmse,
+    position_rmse,
+    rigid_decomposition,
+)
 
 
 def test_identical_trajectories_have_zero_error() -> None:
@@ -75,3 +81,22 @@ def test_mean_errors_over_fleet_counts_missing_estimates_with_dr() -> None:
                                   "b": SimpleNamespace(true=true, dr=dr, est=None)})
     assert out["mean_position_error_m"] == pytest.approx((1 + 2 + 2 + 2) / 4)
     assert out["dr_mean_position_error_m"] == pytest.approx(2.0)
+
+
+def test_rigid_decomposition_separates_a_whole_trajectory_motion_from_its_shape() -> None:
+    rng = np.random.default_rng(3)
+    true = rng.uniform(0.0, 4.0, (400, 2))
+    a = np.deg2rad(2.5)
+    rot = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+    moved = (true - true.mean(axis=0)) @ rot.T + true.mean(axis=0) + [0.20, -0.10]
+    d = rigid_decomposition(true, moved)  # a rigid motion only: no shape error
+    assert d["aligned_error_m"] < 1e-12
+    assert d["offset_m"] == pytest.approx(np.hypot(0.20, 0.10), rel=1e-9)
+    assert d["rotation_deg"] == pytest.approx(2.5, rel=1e-9)
+    noise = rng.normal(0.0, 0.03, true.shape)  # plus a shape error: the fit leaves it
+    d = rigid_decomposition(true, moved + noise)
+    assert d["aligned_error_m"] == pytest.approx(np.hypot(*noise.T).mean(), rel=0.05)
+    assert d["aligned_error_m"] < mean_position_error({"v": (true, moved + noise)})
+    with_nan = np.vstack([moved + noise, [np.nan, 0.0]])
+    assert rigid_decomposition(np.vstack([true, [1.0, 1.0]]), with_nan) == d  # a non-finite row is left out
+    assert np.isnan(rigid_decomposition(true[:1], moved[:1])["aligned_error_m"])

@@ -143,6 +143,9 @@ def test_a_run_folder_reports_the_three_methods(tmp_path) -> None:
     assert m["scan_time_s"] == pytest.approx(19.9, abs=0.01)
     for name in METHODS:
         assert m[name]["mean_error_m"] > 0 and m[name]["error_std_m"] > 0 and m[name]["scan_lines"] > 900
+        # the mean error vector is never longer than the mean error; the rigid fit leaves some of it
+        assert 0 <= m[name]["offset_m"] <= m[name]["mean_error_m"]
+        assert 0 < m[name]["aligned_error_m"] and abs(m[name]["rotation_deg"]) < 10
         assert metrics["timing"]["methods"][name]["time_per_scan_wall_s"] > 0
         assert 0 <= m[name]["wall_rms_m"] <= 1.0  # the tank's walls
         assert (tmp_path / "mss" / f"{name}_map.png").exists()

@@ -3,7 +3,9 @@
 The three methods the server ran on the same lines (``cslam_sim.slam.mss_scan``: ``dr``,
 ``sota``, ``ssf``) are scored against the truth side table at every scan-line: the
 Euclidean error of each line's final pose, its mean and its standard deviation over the
-run's lines (the MSS paper's Table 2), per vehicle where there are several; the
+run's lines (the MSS paper's Table 2), how much of it is one rigid motion of all the
+lines (``offset_m``, ``aligned_error_m``: ``cslam_sim.metrics.trajectory.rigid_decomposition``),
+per vehicle where there are several; the
 registrations each made (and how many lie within 2 pixels and 2° of the truth); with
 walls in the scene, the wall error: each line's strongest return above
 ``WALL_RETURN_MIN`` placed with the method's final line pose, its distance to the nearest
@@ -30,6 +32,7 @@ from cslam_sim.experiments.run.products.base import (
 from cslam_sim.experiments.run.result import RunResult
 from cslam_sim.mapping.products.mss_scan import KIND
 from cslam_sim.mapping.ssf import ScanGrid, form_scan, polar_image
+from cslam_sim.metrics.trajectory import rigid_decomposition
 from cslam_sim.metrics.walls import wall_distance_m
 from cslam_sim.sensors.mss import scan_time_s
 from cslam_sim.slam.mss_scan import METHODS
@@ -83,15 +86,16 @@ def score_mss(si: ScoringInput) -> ProductScore:
         m = methods.get(name)
         if m is None or not m.vehicles:
             continue
-        truth_of, errors, per_vehicle, wall_err, placed = {}, [], {}, [], []
+        truth_of, errors, per_vehicle, wall_err, placed, pairs = {}, [], {}, [], [], []
         lines_total = 0
         for vehicle, v in m.vehicles.items():
             true = truth_of[vehicle] = _true_lines(mission, vehicle, v)
             poses = m.line_poses(vehicle)
             e = np.linalg.norm(poses[:, :2] - true[:, :2], axis=1)
             errors.append(e)
+            pairs.append((true[:, :2], poses[:, :2]))
             per_vehicle[vehicle] = {"mean_error_m": float(e.mean()), "error_std_m": float(e.std()),
-                                    "scan_lines": int(len(e))}
+                                    "scan_lines": int(len(e)), **rigid_decomposition(*pairs[-1])}
             f = v.formation
             gamma, inten = np.asarray(f._gamma), np.stack(f._intensity)
             if walls:
@@ -100,7 +104,8 @@ def score_mss(si: ScoringInput) -> ProductScore:
             lines_total += len(e)
             k = f.lines_per_scan
         e = np.concatenate(errors)
-        entry = {"mean_error_m": float(e.mean()), "error_std_m": float(e.std()), "scan_lines": int(len(e))}
+        entry = {"mean_error_m": float(e.mean()), "error_std_m": float(e.std()), "scan_lines": int(len(e)),
+                 **rigid_decomposition(*(np.concatenate(side) for side in zip(*pairs)))}
         if len(m.vehicles) > 1:
             entry["per_vehicle"] = per_vehicle
         first = next(iter(m.vehicles.values()))
