@@ -16,19 +16,16 @@ oracle variants (their rows equal the shipped ones). Every run is recorded in
 from __future__ import annotations
 
 import argparse
-import json
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
+from cslam_sim.testing.study_runs import MSS_SCENARIOS, load_runs, record_runs
+
 ROOT = Path(__file__).resolve().parents[2]
 OUT = ROOT / "results" / "mss" / "oracle.md"
-SCENARIOS = {
-    "circles": "scenarios/mss_pool_circles.yaml",
-    "S-curves": "scenarios/mss_pool_scurves.yaml",
-    "rectangles": "scenarios/mss_pool_rectangles.yaml",
-}
+SCENARIOS = MSS_SCENARIOS
+POOL = ("circles", "S-curves", "rectangles")
 VARIANTS = {
     "shipped": "the shipped methods",
     "oracle": "sota's scans formed once from the true line poses (the rest as shipped)",
@@ -37,6 +34,7 @@ VARIANTS = {
 }
 METHODS = ("dr", "sota", "ssf")
 KEYS = ("mean_error_m", "offset_m", "aligned_error_m")
+RECORDED = (*KEYS, "wall_rms_m")
 
 
 def _first_scan_at_start() -> None:
@@ -109,7 +107,7 @@ def run_one(job: tuple[str, str, int]) -> dict:
         _first_scan_at_start()
     m = run_scenario(load_scenario(ROOT / SCENARIOS[name], seed=seed)).metrics["methods"]
     return {"variant": variant, "name": name, "seed": seed,
-            **{key: {k: m[k][key] for k in METHODS} for key in KEYS}}
+            **{key: {k: m[k].get(key) for k in METHODS} for key in RECORDED}}
 
 
 def _mean(rows: list[dict], key: str, method: str) -> float:
@@ -120,12 +118,14 @@ def report(runs: list[dict], command: str) -> str:
     lines = ["# MSS pool runs: the oracle of scan formation, and how much of each error is an offset", "",
              f"`{command}` (docs/mss.md, \"What limits the methods\"); every run is kept in `oracle.json`, "
              "`--report` writes this page.", "",
-             ("Seeds 1–5, each seed's mean over its scan-lines, then the mean over seeds (m). *error*: the "
+             ("Seeds 1–5 (the basin: 1–3), each seed's mean over its scan-lines, then the mean over seeds (m). "
+              "*error*: the "
               "unaligned mean line error (Table 2's); *offset*: the length of the mean error vector; "
               "*shape*: the mean error left after the best rigid 2-D fit of the lines onto their true "
               "positions (docs/metrics.md, \"Offset and shape\"). In the oracle variants the sota column "
               "is the oracle: sota's graph, candidates and registration, its scans formed once from the "
-              "true line poses (a diagnostic that reads the truth)."), ""]
+              "true line poses (a diagnostic that reads the truth). *wall RMS*: `wall_rms_m`, each line's "
+              "strongest return placed with the method's line pose against the nearest true wall face."), ""]
     for variant, what in VARIANTS.items():
         mine = [r for r in runs if r["variant"] == variant]
         if not mine:
@@ -133,8 +133,8 @@ def report(runs: list[dict], command: str) -> str:
         sota = "oracle" if variant.startswith("oracle") else "sota"
         lines += [f"## {variant}", "", what + ".", "",
                   f"| run | dr error | {sota} error / offset / shape | ssf error / offset / shape | "
-                  f"ssf / {sota} (ssf wins) | shape: ssf / {sota} (ssf wins) |",
-                  "|---|---|---|---|---|---|"]
+                  f"ssf / {sota} (ssf wins) | shape: ssf / {sota} (ssf wins) | wall RMS {sota} / ssf |",
+                  "|---|---|---|---|---|---|---|"]
         for name in SCENARIOS:
             rows = sorted((r for r in mine if r["name"] == name), key=lambda r: r["seed"])
             if not rows:
@@ -147,7 +147,8 @@ def report(runs: list[dict], command: str) -> str:
                 f"{_mean(rows, 'mean_error_m', 'ssf') / _mean(rows, 'mean_error_m', 'sota'):.2f} "
                 f"({wins}/{len(rows)}) | "
                 f"{_mean(rows, 'aligned_error_m', 'ssf') / _mean(rows, 'aligned_error_m', 'sota'):.2f} "
-                f"({shape_wins}/{len(rows)}) |")
+                f"({shape_wins}/{len(rows)}) | "
+                f"{_mean(rows, 'wall_rms_m', 'sota'):.3f} / {_mean(rows, 'wall_rms_m', 'ssf'):.3f} |")
         lines += ["", f"Per seed, {sota} and ssf error (offset): " + "; ".join(
             f"{name} " + ", ".join(
                 f"{r['seed']}: {r['mean_error_m']['sota']:.3f} ({r['offset_m']['sota']:.3f}) and "
@@ -160,25 +161,23 @@ def report(runs: list[dict], command: str) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n", 1)[0])
     parser.add_argument("--variants", nargs="+", choices=list(VARIANTS), default=list(VARIANTS))
-    parser.add_argument("--only", nargs="+", choices=list(SCENARIOS), default=list(SCENARIOS))
+    parser.add_argument("--only", nargs="+", choices=list(SCENARIOS), default=list(POOL))
     parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
     parser.add_argument("--jobs", type=int, default=1)
     parser.add_argument("--report", action="store_true", help="only write the page from the recorded runs")
     parser.add_argument("--out", type=Path, default=OUT)
     args = parser.parse_args(argv)
     raw = args.out.with_suffix(".json")
-    runs: list[dict] = json.loads(raw.read_text()) if raw.exists() else []
+    runs = load_runs(raw)
     if not args.report:
         jobs = [(v, n, s) for v in args.variants for n in args.only for s in args.seeds]
-        with ProcessPoolExecutor(max_workers=args.jobs, max_tasks_per_child=1) as pool:
-            for rec in pool.map(run_one, jobs):
-                runs = [r for r in runs if (r["variant"], r["name"], r["seed"]) !=
-                        (rec["variant"], rec["name"], rec["seed"])] + [rec]
-                raw.write_text(json.dumps(runs, indent=1))
-                print(rec["variant"], rec["name"], rec["seed"],
-                      " ".join(f"{k} {rec['mean_error_m'][k]:.4f}" for k in METHODS), flush=True)
+        runs = record_runs(run_one, jobs, raw, args.jobs, show=lambda rec: " ".join(
+            [str(rec[k]) for k in ("variant", "name", "seed")]
+            + [f"{k} {rec['mean_error_m'][k]:.4f}" for k in METHODS]))
     runs.sort(key=lambda r: (list(VARIANTS).index(r["variant"]), list(SCENARIOS).index(r["name"]), r["seed"]))
-    args.out.write_text(report(runs, "python benchmarks/studies/mss_oracle.py --jobs 2"))
+    args.out.write_text(report(runs, "python benchmarks/studies/mss_oracle.py --jobs 2` (the pool runs), then "
+                                     "`python benchmarks/studies/mss_oracle.py --jobs 2 --only basin --seeds 1 2 3 "
+                                     "--variants shipped oracle oracle_first_scan"))
     return 0
 
 

@@ -11,21 +11,16 @@ them, so only scan formation differs between the two. Every run is recorded in
 from __future__ import annotations
 
 import argparse
-import json
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from cslam_sim.testing.study_runs import MSS_SCENARIOS, load_runs, record_runs
+
 ROOT = Path(__file__).resolve().parents[2]
 OUT = ROOT / "results" / "mss" / "variants.md"
-SCENARIOS = {
-    "circles": "scenarios/mss_pool_circles.yaml",
-    "S-curves": "scenarios/mss_pool_scurves.yaml",
-    "rectangles": "scenarios/mss_pool_rectangles.yaml",
-    "basin": "scenarios/mss_basin.yaml",
-}
+SCENARIOS = MSS_SCENARIOS
 @dataclass(frozen=True)
 class Variant:
     """What a variant changes: module constants of ``cslam_sim.slam.mss_scan``, scenario
@@ -123,19 +118,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=OUT)
     args = parser.parse_args(argv)
     raw = args.out.with_suffix(".json")
-    runs: list[dict] = json.loads(raw.read_text()) if raw.exists() else []
+    runs = load_runs(raw)
     command = ("python benchmarks/studies/mss_variants.py --jobs 2` (the pool runs), then `python "
                "benchmarks/studies/mss_variants.py --jobs 2 --variants shipped previous_rotation --only basin "
                "--seeds 1 2 3")
     if not args.report:
         jobs = [(v, n, s) for v in args.variants for n in args.only for s in args.seeds]
-        with ProcessPoolExecutor(max_workers=args.jobs, max_tasks_per_child=1) as pool:
-            for rec in pool.map(run_one, jobs):
-                runs = [r for r in runs if (r["variant"], r["name"], r["seed"]) !=
-                        (rec["variant"], rec["name"], rec["seed"])] + [rec]
-                raw.write_text(json.dumps(runs, indent=1))
-                print(rec["variant"], rec["name"], rec["seed"],
-                      " ".join(f"{k} {rec['error_m'][k]:.4f}" for k in METHODS), flush=True)
+        runs = record_runs(run_one, jobs, raw, args.jobs, show=lambda rec: " ".join(
+            [str(rec[k]) for k in ("variant", "name", "seed")] + [f"{k} {rec['error_m'][k]:.4f}" for k in METHODS]))
     runs.sort(key=lambda r: (list(VARIANTS).index(r["variant"]), list(SCENARIOS).index(r["name"]), r["seed"]))
     args.out.write_text(report(runs, command))
     return 0
