@@ -101,17 +101,17 @@ def rigid_decomposition(true_xy: np.ndarray, est_xy: np.ndarray) -> dict[str, fl
     tell an offset shared by every pose (e.g. inherited from the first scans) from errors
     in the trajectory's shape. Rows where either is non-finite are left out; NaNs for
     fewer than two rows."""
-    d = _finite_differences(true_xy, est_xy)  # true - est over the finite rows (checks the shapes)
-    ok = np.isfinite(true_xy).all(axis=1) & np.isfinite(est_xy).all(axis=1)
-    t = np.asarray(true_xy, dtype=float)[ok]
+    _finite_differences(true_xy, est_xy)  # checks the shapes
+    t, e = (np.asarray(a, dtype=float) for a in (true_xy, est_xy))
+    ok = np.isfinite(t).all(axis=1) & np.isfinite(e).all(axis=1)
+    t, e = t[ok], e[ok]
     if len(t) < 2:
         return {"offset_m": float("nan"), "aligned_error_m": float("nan"), "rotation_deg": float("nan")}
-    tc = t - t.mean(axis=0)
-    ec = (t - d) - (t - d).mean(axis=0)
+    tc, ec = t - t.mean(axis=0), e - e.mean(axis=0)
     # the estimate's rotation relative to the truth: the angle maximising sum (R(-a) ec_i) . tc_i
     angle = float(np.arctan2(np.sum(tc[:, 0] * ec[:, 1] - tc[:, 1] * ec[:, 0]), np.sum(ec * tc)))
     c, s = np.cos(angle), np.sin(angle)
     aligned = ec @ np.array([[c, -s], [s, c]])  # each row turned by -angle
-    return {"offset_m": float(np.hypot(*d.mean(axis=0))),
+    return {"offset_m": float(np.hypot(*(e - t).mean(axis=0))),
             "aligned_error_m": float(np.hypot(*(aligned - tc).T).mean()),
             "rotation_deg": float(np.degrees(angle))}
