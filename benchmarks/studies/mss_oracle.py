@@ -119,8 +119,7 @@ def report(runs: list[dict], command: str) -> str:
              f"`{command}` (docs/mss.md, \"What limits the methods\"); every run is kept in `oracle.json`, "
              "`--report` writes this page.", "",
              ("Seeds 1–5 (the basin: 1–3), each seed's mean over its scan-lines, then the mean over seeds (m). "
-              "*error*: the "
-              "unaligned mean line error (Table 2's); *offset*: the length of the mean error vector; "
+              "*error*: the unaligned mean line error (Table 2's); *offset*: the length of the mean error vector; "
               "*shape*: the mean error left after the best rigid 2-D fit of the lines onto their true "
               "positions (docs/metrics.md, \"Offset and shape\"). In the oracle variants the sota column "
               "is the oracle: sota's graph, candidates and registration, its scans formed once from the "
