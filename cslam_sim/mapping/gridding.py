@@ -2,8 +2,8 @@
 "After gridding the submap using inverse distance weighting interpolation").
 
 Each point contributes to the cells whose centres lie within ``radius_cells`` cells of
-it, with weight ``1 / (d + eps)^power``. Cells with no contribution are NaN. The
-implementation is vectorised (``np.bincount`` over a small stencil), so a 300-ping
+it, with weight ``1 / (d + eps)^power`` (``d`` and ``eps = IDW_EPS_CELLS`` in cells).
+Cells with no contribution are NaN. The implementation is vectorised (``np.bincount`` over a small stencil), so a 300-ping
 submap (~75k points) grids in a few milliseconds; with numba loaded (or for large
 inputs, ``cslam_sim.core.compiled``) a compiled loop adds the same terms in the same
 order (inverse-square weights), bit for bit the same grid.
@@ -29,6 +29,9 @@ def grid_bounds(xy: np.ndarray, resolution_m: float, pad_cells: int = 0) -> tupl
     return float(x0), float(y0), rows, cols
 
 
+IDW_EPS_CELLS = 0.05
+"""``eps`` of the weight ``1 / (d + eps)^power``, ``d`` in cells: a point at a cell's
+centre weighs much, but finitely."""
 IDW_CHUNK_POINTS = 1 << 18
 """Points per chunk of ``idw_grid``'s per-point arithmetic (its working memory; the sums
 are the same for any chunk size)."""
@@ -49,7 +52,7 @@ def _idw_offset(pts: np.ndarray, x0: float, y0: float, r: float, rows: tuple[int
     i0, i1 = rows
     ok = (d <= radius_cells) & (ii >= i0) & (ii < i1) & (jj >= 0) & (jj < cols)
     # zero weights instead of masked copies
-    t = d + 0.05
+    t = d + IDW_EPS_CELLS
     wt = 1.0 / (t * t) if power == 2.0 else t ** -power
     wt[~ok] = 0.0
     return (np.clip(ii, i0, i1 - 1) - i0) * cols + np.clip(jj, 0, cols - 1), wt, wt * pts[:, 2]
@@ -68,7 +71,7 @@ def _idw_offset_loop(pts, x0, y0, r, i0, i1, cols, di, dj, radius_cells, part_nu
         dj_f = fj - jj
         d = np.sqrt(di_f * di_f + dj_f * dj_f)
         if d <= radius_cells and ii >= i0 and ii < i1 and jj >= 0 and jj < cols:
-            t = d + 0.05
+            t = d + IDW_EPS_CELLS
             wt = 1.0 / (t * t)
             flat = (ii - i0) * cols + jj
             part_num[flat] += wt * pts[k, 2]

@@ -17,9 +17,9 @@ from pathlib import Path
 import numpy as np
 
 from cslam_sim.codecs.config import codec_label
-from cslam_sim.errors import OutputError, write_failure
 from cslam_sim.core import compiled
 from cslam_sim.core.allocator import keep_freed_memory
+from cslam_sim.errors import OutputError, write_failure
 from cslam_sim.experiments.run.closures import (
     loop_closure_metrics,
     loop_closure_rows,
