@@ -40,10 +40,13 @@ rows, with one row of halo on either side for the 3 × 3 neighbourhoods, gathers
 points from the submaps reaching it, in cloud order, with the ties of their positions
 in the whole cloud (drawn by advancing a copy of the generator's state), and lays them
 out as the whole cloud would: a group lies in one row, so the band's groups are whole
-and keep the same points in the same order. The band's groups' draws are taken at their
-positions in ``rng.random((draws, G))`` the same way, its cells' values computed, and the
-RMS runs over all bands' positive values in ascending cell order: the same numbers bit
-for bit as the whole-array computation, with one band's points in memory.
+and keep the same points in the same order. A band's lower halo rows (and its first
+row) were laid out by the band below, so their kept points are taken from that band's
+layout and only the rows above it are gathered: each row is laid out once. The band's
+groups' draws are taken at their positions in ``rng.random((draws, G))`` the same way,
+its cells' values computed, and the RMS runs over all bands' positive values in
+ascending cell order: the same numbers bit for bit as the whole-array computation, with
+one band's points in memory.
 """
 
 from __future__ import annotations
@@ -166,6 +169,21 @@ class _Layout:
     g_count: np.ndarray  # (G,)
     g_cell: np.ndarray  # (G,) flat cell of each group (groups sorted by cell)
     grid: _Grid
+    rows_to: int = -1
+    """One past the last grid row a band's layout covers (-1: not a band's)."""
+
+    def rows(self, a: int, c: int) -> _Layout:
+        """The part of a compact layout (:func:`_compact`) in grid rows ``a..c-1``, copied
+        (the rest can be let go): the same kept points and groups, in the same order (a
+        row's groups are contiguous)."""
+        cells = self.grid.cells
+        k0, k1 = (int(i) for i in np.searchsorted(self.cell, [a * cells, c * cells]))
+        g0, g1 = (int(i) for i in np.searchsorted(self.g_cell, [a * cells, c * cells]))
+        return _Layout(points=self.points[k0:k1].copy(), keep=self.keep[:k1 - k0].copy(),
+                       sub=self.sub[k0:k1].copy(), cell=self.cell[k0:k1].copy(),
+                       row=self.row[k0:k1].copy(), col=self.col[k0:k1].copy(),
+                       g_start=self.g_start[g0:g1] - k0, g_count=self.g_count[g0:g1].copy(),
+                       g_cell=self.g_cell[g0:g1].copy(), grid=self.grid, rows_to=c)
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -259,17 +277,29 @@ def consistency_cbee_banded(
     span_lo, span_hi = cloud.row_span(grid.y0, grid.dy, cells)
     offsets = cloud.offsets
     parts = []
+    lay = None  # the last band's layout (its kept points): the next band's lower rows
     for r0, r1 in split_rows(row_points, band_points, min_rows=BAND_MIN_ROWS):
         a, b = max(r0 - 1, 0), min(r1 + 1, cells)  # the band and one row of halo each side
-        subs = np.flatnonzero((span_lo < b) & (span_hi >= a))
-        lay = _band_layout(cloud, subs, offsets, codes, grid, a, b, int(row_points[a:b].sum()),
-                           per_cell, source)
+        # rows a.. the last band laid out already come from its layout; only the rows
+        # above it are gathered and laid out (each row once, not once per band it reaches)
+        c = a if lay is None else max(a, min(lay.rows_to, b))
+        if c < b:
+            low = None if c == a else lay.rows(a, c)
+            del lay  # the rows below ``a`` are done with
+            subs = np.flatnonzero((span_lo < b) & (span_hi >= c))
+            lay = _compact(_band_layout(cloud, subs, offsets, codes, grid, c, b,
+                                        int(row_points[c:b].sum()), per_cell, source), c, b)
+            if low is not None:
+                lay = _joined(low, lay)
+            del low
+        else:  # the last band's layout reaches this band's top already
+            lay = lay.rows(a, b)
         h0, h1 = (int(i) for i in np.searchsorted(lay.g_cell, [r0 * cells, r1 * cells]))
         if h1 - h0 != int(row_groups[r0:r1].sum()):
             raise RuntimeError("a submap placed different points on a second call")
         u = source.doubles(n, (d * n_groups + int(groups_before[r0]) for d in range(draws)), h1 - h0)
         parts.append(_band_values(lay, _picks_of(lay, u, h0), lay.g_cell[h0:h1], search))
-        del lay
+    del lay
     cloud.drop_extras(source)
     source.finish(n, draws * n_groups)
     return _result(parts, grid)
@@ -374,6 +404,31 @@ def _subsampled(pts: np.ndarray, tie: np.ndarray, group: np.ndarray | None, grid
     row_k, col_k = np.divmod(cell_k, small(grid.cells))
     return _Layout(points=pts, keep=keep, sub=sub_k, cell=cell_k, row=row_k, col=col_k,
                    g_start=g_start, g_count=g_count, g_cell=cell_k[g_start], grid=grid)
+
+
+def _compact(lay: _Layout, a: int, b: int) -> _Layout:
+    """``lay``, the layout of grid rows ``a..b-1``, holding its kept points only (in layout
+    order, ``keep`` then counting up): what the search and the draws read of it is the
+    same, and the band's other points are let go."""
+    k = len(lay.keep)
+    keep = np.arange(k, dtype=lay.keep.dtype)
+    return _Layout(points=lay.points.take(lay.keep, axis=0), keep=keep, sub=lay.sub, cell=lay.cell,
+                   row=lay.row, col=lay.col, g_start=lay.g_start, g_count=lay.g_count,
+                   g_cell=lay.g_cell, grid=lay.grid, rows_to=b)
+
+
+def _joined(low: _Layout, high: _Layout) -> _Layout:
+    """The compact layout of ``low``'s rows then ``high``'s (adjacent, ``low`` below): the
+    layout of all those rows, since groups are sorted by cell and a row's cells are
+    contiguous."""
+    k = len(low.keep)
+    cat = np.concatenate
+    return _Layout(points=cat([low.points, high.points]),
+                   keep=np.arange(k + len(high.keep), dtype=high.keep.dtype),
+                   sub=cat([low.sub, high.sub]), cell=cat([low.cell, high.cell]),
+                   row=cat([low.row, high.row]), col=cat([low.col, high.col]),
+                   g_start=cat([low.g_start, high.g_start + k]), g_count=cat([low.g_count, high.g_count]),
+                   g_cell=cat([low.g_cell, high.g_cell]), grid=high.grid, rows_to=high.rows_to)
 
 
 def stable_argsort(key: np.ndarray) -> np.ndarray:

@@ -85,6 +85,22 @@ def test_banded_equals_whole_array_bit_for_bit(monkeypatch, band_points, search,
         assert r_whole.random() == r_band.random()
 
 
+@pytest.mark.parametrize("min_rows", [1, cb.BAND_MIN_ROWS])
+def test_each_row_is_laid_out_once(monkeypatch, min_rows) -> None:
+    """A band's halo rows come from the band below's layout: the rows the banded metric
+    gathers and lays out tile the grid from south to north, none twice (and the result
+    is still the whole-array one)."""
+    monkeypatch.setattr(cb, "BAND_MIN_ROWS", min_rows)
+    parts = _parts(2)
+    cloud = SubmapCloud.from_places(lambda s: parts[s], len(parts))
+    bands = _count_bands(monkeypatch)
+    banded = cb.consistency_cbee_banded(cloud, np.random.default_rng(2), cells=40, band_points=300)
+    assert len(bands) > 10 // min_rows
+    assert bands[0][0] == 0 and bands[-1][1] == 40
+    assert all(lo[1] == hi[0] and hi[0] < hi[1] for lo, hi in zip(bands, bands[1:]))
+    _same(_whole(cloud, np.random.default_rng(2), cells=40), banded)
+
+
 def test_non_finite_points_are_dropped_by_both() -> None:
     """NaN and inf rows in the arrays: the whole-array metric drops them, and so does the
     cloud built from the same arrays (each submap's finite points)."""
