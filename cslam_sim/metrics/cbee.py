@@ -210,12 +210,18 @@ class _Layout:
         """The larger side of a cell, metres."""
         return max(self.dx, self.dy)
 
+    @property
+    def compact(self) -> bool:
+        """Whether ``points`` holds the kept points only, in layout order (a band's layout,
+        :func:`_compact`)."""
+        return self.rows_to >= 0
+
     @cached_property
     def xyz(self) -> np.ndarray:
-        """(K, 3) the kept points in layout order (a copy, made when the numpy search first
-        asks for it and kept with the layout; the compiled search makes its own and drops
-        it on return)."""
-        return self.points.take(self.keep, axis=0)
+        """(K, 3) the kept points in layout order (``points`` itself in a compact layout;
+        else a copy, made when the numpy search first asks for it and kept with the layout,
+        while the compiled search makes its own and drops it on return)."""
+        return self.points if self.compact else self.points.take(self.keep, axis=0)
 
     def __len__(self) -> int:
         return len(self.keep)
@@ -642,7 +648,8 @@ def nearest_other_submap(lay: _Layout, needed: np.ndarray | None = None,
         backend = "compiled" if fast else "numpy"
     if backend == "compiled":
         flags = np.ones(k, dtype=bool) if needed is None else np.asarray(needed, dtype=bool)
-        return cbee_kernel.search(lay.points, lay.keep, lay.sub, lay.row, lay.col, flags, lay.g_start,
+        keep = None if lay.compact else lay.keep
+        return cbee_kernel.search(lay.points, keep, lay.sub, lay.row, lay.col, flags, lay.g_start,
                                   lay.g_count, lay.g_cell, lay.shape, lay.x0, lay.y0, lay.dx, lay.dy)
     if backend != "numpy":
         raise ValueError(f"backend must be 'compiled' or 'numpy', got {backend!r}")

@@ -95,20 +95,21 @@ def loaded() -> bool:
     return compiled.loaded()
 
 
-def search(pts: np.ndarray, keep: np.ndarray, sub: np.ndarray, row: np.ndarray, col: np.ndarray,
+def search(pts: np.ndarray, keep: np.ndarray | None, sub: np.ndarray, row: np.ndarray, col: np.ndarray,
            needed: np.ndarray, g_start: np.ndarray, g_count: np.ndarray,
            g_cell: np.ndarray, shape: tuple[int, int], x0: float, y0: float, dx: float,
            dy: float) -> np.ndarray:
     """``d`` of the kept points flagged in ``needed`` (``inf`` elsewhere); the arguments are
     ``cbee``'s layout (the cloud, its kept rows sorted by (cell, submap), their groups) and
-    its grid geometry."""
+    its grid geometry; ``keep`` None: ``pts`` are the kept points, in layout order."""
     nrows, ncols = shape
     cell_start = np.searchsorted(g_cell, np.arange(nrows * ncols + 1)).astype(np.int64)
     g_sub = sub[g_start]
-    out = np.full(len(keep), np.inf)
-    # the kept points copied in layout order: a group's points are then contiguous, which
-    # the loop reads ~1.5x faster than through ``keep`` (the copy is dropped on return)
-    xyz = np.asarray(pts, dtype=np.float64).take(keep, axis=0)
+    # the kept points in layout order: a group's points are then contiguous, which the
+    # loop reads ~1.5x faster than through ``keep`` (a copy, dropped on return)
+    xyz = (np.ascontiguousarray(pts, dtype=np.float64) if keep is None
+           else np.asarray(pts, dtype=np.float64).take(keep, axis=0))
+    out = np.full(len(xyz), np.inf)
     _kernel(xyz, sub, row, col, needed, cell_start,
               g_start, g_count, g_sub, nrows, ncols, float(x0), float(y0), float(dx), float(dy),
               _MARGIN_M, out)
