@@ -35,13 +35,11 @@ from cslam_sim.mapping.store.dem import COVER_RADIUS_CELLS, placed_cells
 from cslam_sim.metrics.cbee import cbee_memo_params, cbee_of_cloud
 from cslam_sim.metrics.consistency import (
     ConsistencyResult,
-    consistency_bins,
     consistency_bins_banded,
 )
 from cslam_sim.metrics.mapping import (
     error_grid,
     fuse_cloud,
-    fuse_points,
     map_coverage,
     mean_abs_error,
 )
@@ -196,27 +194,29 @@ class ServerMapScores:
     """Signed per-cell error ``server map − truth`` (for the figure)."""
 
 
-def server_map_cloud(entries, anchors: dict[tuple[str, int], np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    """Merged ``(points (N,3), submap ids (N,))`` of the server's held grids, each moved by
-    the rigid correction ``est_anchor ⊖ dr_anchor`` of its optimised anchor."""
-    clouds, ids = [], []
-    for sid, (key, entry) in enumerate(entries.items()):
-        pts = placed_cells(entry.grid, entry.anchor_dr, anchors[key])
-        clouds.append(pts)
-        ids.append(np.full(len(pts), sid, dtype=np.int64))
-    if not clouds:
-        return np.zeros((0, 3)), np.zeros(0, dtype=np.int64)
-    return np.concatenate(clouds), np.concatenate(ids)
+def server_map_cloud(entries, anchors: dict[tuple[str, int], np.ndarray]) -> SubmapCloud:
+    """The merged cloud of the server's held grids (their valid cell centres, each grid
+    moved by the rigid correction ``est_anchor ⊖ dr_anchor`` of its optimised anchor; submap
+    ids: the order of ``entries``), given grid by grid (``metrics.tiles``): it is scored
+    band by band like the pose sets' clouds, never held whole."""
+    held = list(entries.items())
+
+    def place(s: int) -> np.ndarray:
+        key, entry = held[s]
+        return finite_rows(placed_cells(entry.grid, entry.anchor_dr, anchors[key]))
+
+    return SubmapCloud.from_places(place, len(held))
 
 
-def score_server_map(cloud: tuple[np.ndarray, np.ndarray], n_submaps: int, reference: Grid,
+def score_server_map(cloud: SubmapCloud, n_submaps: int, reference: Grid,
                      truth_depth) -> ServerMapScores:
     """The server map on the lattice of ``reference`` (the true-pose DEM, whose covered cells
     are also the surveyed area): map error vs truth, consistency error (bins
-    ``SERVER_MAP_BIN_FACTOR`` cells wide) and coverage of the surveyed area."""
-    pts, sid = cloud
-    dem = fuse_points(pts, reference.resolution_m, like=reference, radius_cells=SERVER_MAP_RADIUS_CELLS)
-    cons = consistency_bins(pts, sid, SERVER_MAP_BIN_FACTOR * reference.resolution_m)
+    ``SERVER_MAP_BIN_FACTOR`` cells wide) and coverage of the surveyed area, band by band
+    (bit for bit the whole-array metrics of the merged cloud)."""
+    dem = fuse_cloud(cloud, reference, radius_cells=SERVER_MAP_RADIUS_CELLS)
+    cons = consistency_bins_banded(cloud, SERVER_MAP_BIN_FACTOR * reference.resolution_m)
+    cloud.forget()
     err = error_grid(dem, truth_depth)
     return ServerMapScores(dem, n_submaps, mean_abs_error(err), cons.error_m, map_coverage(dem, reference), err)
 

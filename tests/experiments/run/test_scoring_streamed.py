@@ -196,3 +196,48 @@ def test_pose_set_clouds_place_what_place_pose_set_places() -> None:
         assert np.array_equal(merged, place_pose_set(subs, truth, name, est_anchor))
         assert list(cloud.counts) == [50, 80, 30] and list(cloud.ids) == [0, 1, 2]
         assert cloud.bbox() == (merged[:, 0].min(), merged[:, 0].max(), merged[:, 1].min(), merged[:, 1].max())
+
+
+@pytest.mark.parametrize("band_points", [400, 10**9])
+def test_the_server_map_scored_band_by_band_is_its_merged_cloud(band_points, monkeypatch) -> None:
+    """The server's held grids (valid cells, some NaN; each moved by its anchor correction)
+    scored as a cloud given grid by grid: DEM, consistency, map error, coverage and CBEE
+    bit for bit those of the merged arrays, with many bands and with one."""
+    from types import SimpleNamespace
+
+    from cslam_sim.experiments.run.scoring import (
+        SERVER_MAP_BIN_FACTOR,
+        SERVER_MAP_RADIUS_CELLS,
+        score_server_map,
+        server_map_cloud,
+    )
+    from cslam_sim.mapping.store.dem import placed_cells
+    from cslam_sim.metrics import tiles
+
+    monkeypatch.setattr(tiles, "BAND_POINTS", band_points)
+    rng = np.random.default_rng(8)
+    entries, anchors = {}, {}
+    for k in range(5):
+        x0, y0 = 20.0 * k, 15.0 * (k % 2)
+        xs, ys = np.meshgrid(x0 + 2.0 * (np.arange(40) + 0.5), y0 + 2.0 * (np.arange(30) + 0.5))
+        z = (_depth(xs, ys) + rng.normal(0, 0.05, xs.shape)).astype(np.float32)
+        z[rng.random(z.shape) < 0.1] = np.nan
+        key = ("auv1" if k % 2 else "auv2", k)
+        anchor_dr = np.array([x0 + 40.0, y0 + 30.0, 0.1 * k])
+        entries[key] = SimpleNamespace(grid=Grid(z=z, x0=x0, y0=y0, resolution_m=2.0), anchor_dr=anchor_dr)
+        anchors[key] = anchor_dr + (rng.normal(0, 1.0, 3) * [1, 1, 0.01] if k else 0.0)
+    pts = [placed_cells(e.grid, e.anchor_dr, anchors[key]) for key, e in entries.items()]
+    merged = np.concatenate(pts)
+    ids = np.repeat(np.arange(len(pts)), [len(p) for p in pts])
+    lo, hi = merged[:, :2].min(0) - 5, merged[:, :2].max(0) + 5
+    reference = Grid(z=np.zeros((int((hi[1] - lo[1]) / 2), int((hi[0] - lo[0]) / 2)), dtype=np.float32),
+                     x0=float(lo[0]), y0=float(lo[1]), resolution_m=2.0)
+    cloud = server_map_cloud(entries, anchors)
+    assert cloud.n_points == len(merged)
+    got = score_server_map(cloud, len(entries), reference, _depth)
+    dem = fuse_points(merged, 2.0, like=reference, radius_cells=SERVER_MAP_RADIUS_CELLS)
+    assert np.array_equal(got.dem.z, dem.z, equal_nan=True)
+    assert got.consistency_error_m == consistency_bins(merged, ids, SERVER_MAP_BIN_FACTOR * 2.0).error_m
+    assert got.map_error_m == mean_abs_error(error_grid(dem, _depth))
+    assert got.map_coverage == map_coverage(dem, reference)
+    assert cloud_cbee(cloud, 4, "metrics/cbee/server") == cbee.cbee_of_stream((merged, ids), 4, "metrics/cbee/server")

@@ -28,7 +28,7 @@ from cslam_sim.experiments.run.scoring import (
     server_map_cloud,
 )
 from cslam_sim.io.raster import write_geotiff
-from cslam_sim.metrics.cbee import POSE_SET_KEYS, cbee_of_stream
+from cslam_sim.metrics.cbee import POSE_SET_KEYS
 
 
 def score_bathy(si: ScoringInput) -> ProductScore:
@@ -50,7 +50,7 @@ def score_bathy(si: ScoringInput) -> ProductScore:
     entries = server.own_entries() if server is not None else {}
     server_cloud = server_map_cloud(entries, server.anchor_estimates() if server is not None else {})
     server_map = score_server_map(server_cloud, len(entries), scores.dems["true"], mission.terrain.depth)
-    server_cbee = cbee_of_stream(server_cloud, scenario.seed, "metrics/cbee/server", memo=memo)
+    server_cbee = cloud_cbee(server_cloud, scenario.seed, "metrics/cbee/server", memo=memo)
     cons = scores.consistency
     metrics = {
         "submaps": len(submaps),
