@@ -294,9 +294,7 @@ def consistency_cbee_banded(
             del lay  # the rows below ``a`` are done with
             subs = np.flatnonzero((span_lo < b) & (span_hi >= c))
             lay = _compact(_band_layout(cloud, subs, offsets, codes, grid, c, b,
-                                        int(row_points[c:b].sum()), per_cell, source), c, b)
-            if low is not None:
-                lay = _joined(low, lay)
+                                        int(row_points[c:b].sum()), per_cell, source), b, low)
             del low
         else:  # the last band's layout reaches this band's top already
             lay = lay.rows(a, b)
@@ -412,29 +410,26 @@ def _subsampled(pts: np.ndarray, tie: np.ndarray, group: np.ndarray | None, grid
                    g_start=g_start, g_count=g_count, g_cell=cell_k[g_start], grid=grid)
 
 
-def _compact(lay: _Layout, a: int, b: int) -> _Layout:
-    """``lay``, the layout of grid rows ``a..b-1``, holding its kept points only (in layout
-    order, ``keep`` then counting up): what the search and the draws read of it is the
-    same, and the band's other points are let go."""
-    k = len(lay.keep)
-    keep = np.arange(k, dtype=lay.keep.dtype)
-    return _Layout(points=lay.points.take(lay.keep, axis=0), keep=keep, sub=lay.sub, cell=lay.cell,
-                   row=lay.row, col=lay.col, g_start=lay.g_start, g_count=lay.g_count,
-                   g_cell=lay.g_cell, grid=lay.grid, rows_to=b)
-
-
-def _joined(low: _Layout, high: _Layout) -> _Layout:
-    """The compact layout of ``low``'s rows then ``high``'s (adjacent, ``low`` below): the
-    layout of all those rows, since groups are sorted by cell and a row's cells are
-    contiguous."""
-    k = len(low.keep)
+def _compact(lay: _Layout, rows_to: int, low: _Layout | None = None) -> _Layout:
+    """The compact layout (its kept points only, in layout order, ``keep`` then counting up)
+    of ``low``'s rows, when given (a compact layout of the rows just below), then those of
+    ``lay`` (a band's layout, up to row ``rows_to``), each kept point copied once: what the
+    search and the draws read of it is the same, since groups are sorted by cell and a
+    row's cells are contiguous, and the band's other points are let go."""
+    parts = [] if low is None else [low]
+    k = 0 if low is None else len(low.keep)
+    points = np.empty((k + len(lay.keep), 3))
+    if low is not None:
+        points[:k] = low.points
+    np.take(lay.points, lay.keep, axis=0, out=points[k:])
     cat = np.concatenate
-    return _Layout(points=cat([low.points, high.points]),
-                   keep=np.arange(k + len(high.keep), dtype=high.keep.dtype),
-                   sub=cat([low.sub, high.sub]), cell=cat([low.cell, high.cell]),
-                   row=cat([low.row, high.row]), col=cat([low.col, high.col]),
-                   g_start=cat([low.g_start, high.g_start + k]), g_count=cat([low.g_count, high.g_count]),
-                   g_cell=cat([low.g_cell, high.g_cell]), grid=high.grid, rows_to=high.rows_to)
+    return _Layout(points=points,
+                   keep=np.arange(k + len(lay.keep), dtype=lay.keep.dtype),
+                   sub=cat([p.sub for p in parts] + [lay.sub]), cell=cat([p.cell for p in parts] + [lay.cell]),
+                   row=cat([p.row for p in parts] + [lay.row]), col=cat([p.col for p in parts] + [lay.col]),
+                   g_start=cat([p.g_start for p in parts] + [lay.g_start + k]),
+                   g_count=cat([p.g_count for p in parts] + [lay.g_count]),
+                   g_cell=cat([p.g_cell for p in parts] + [lay.g_cell]), grid=lay.grid, rows_to=rows_to)
 
 
 def stable_argsort(key: np.ndarray) -> np.ndarray:
