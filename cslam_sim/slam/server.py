@@ -151,8 +151,15 @@ class Server:
         self._estimate: dict[tuple[str, int], np.ndarray] = {}
         self._estimated_indices: dict[str, list[int]] = {}
         """Per vehicle, the sorted submap indices that have an optimised estimate."""
+        self._n_indexed = 0
+        """Keys of ``_estimate`` in ``_estimated_indices``."""
         self._anchor_estimate: dict[ProductKey, np.ndarray] = {}
         """The optimised anchor of every product without a grid entry."""
+        self._anchor_order: dict[ProductKey, int] = {}
+        """Position of each product in ``anchors``."""
+        self._held_since: list[tuple[str, int]] = []
+        """Nodes given a grid entry since the last optimisation (their estimate moves from
+        ``_anchor_estimate`` to ``_estimate`` at the next)."""
         self._ingested: list[str] = []
         """Product kinds ingested so far, in first-ingest order (their hooks run in it)."""
         self._state: dict[str, dict] = {}
@@ -269,6 +276,7 @@ class Server:
         node = PRODUCTS.get(product).node_offset + int(index) + 1
         anchor = Anchor(node, float(nav.t_anchor_s), np.asarray(nav.anchor_dr, dtype=float),
                         np.asarray(nav.anchor_cov, dtype=float))
+        self._anchor_order[key] = len(self.anchors)
         self.anchors[key] = anchor
         self._node_key[(vehicle, node)] = key
         self._add_node(vehicle, anchor)
@@ -327,6 +335,7 @@ class Server:
         entry = MapEntry(key, node, grid, np.asarray(nav.anchor_dr, dtype=float),
                          np.asarray(nav.anchor_cov, dtype=float), float(nav.t_anchor_s), product=product)
         self._hold(entry, (self.mission, vehicle, product, int(index)))
+        self._held_since.append((vehicle, node))
         return entry
 
     def close_loops(self, entry: MapEntry) -> dict[int, float] | None:
@@ -504,25 +513,35 @@ class Server:
         res = self.graph.optimize(final=final)
         self.optimizations += 1
         prior_vehicle = {char: veh for veh, char in self._prior_chars.items()}
-        for (veh, node), pose in res.poses.items():
+        # the estimates the solve left as they were are already here: only the moved (and
+        # new) ones are written, so a cheap solve's cost follows its region, not the map —
+        # unless a node got a grid entry after its first estimate, which moves it
+        held, self._held_since = self._held_since, []
+        every = any(label not in res.moved for label in held)
+        written: list[ProductKey] = []
+        for (veh, node), pose in (res.poses if every else res.moved).items():
             if veh in self.vehicles and node > 0:
                 key = self._node_key.get((veh, node))
                 if key is None:
                     continue
+                written.append(key)
                 entry = self._grid_entry(key)
                 if entry is not None and entry.node == node:
-                    self._estimate[entry.key] = np.asarray(pose)
+                    self._set_estimate(entry.key, np.asarray(pose))
                 else:
                     self._anchor_estimate[key] = np.asarray(pose)
             elif veh in prior_vehicle:
-                self._estimate[(prior_vehicle[veh], node)] = np.asarray(pose)
-        self._estimated_indices = {}
-        for veh, idx in sorted(self._estimate):
-            self._estimated_indices.setdefault(veh, []).append(idx)
+                self._set_estimate((prior_vehicle[veh], node), np.asarray(pose))
+        if len(self._estimate) != self._n_indexed:  # some written elsewhere (a prior map's): index anew
+            self._estimated_indices = {}
+            for veh, idx in sorted(self._estimate):
+                self._estimated_indices.setdefault(veh, []).append(idx)
+            self._n_indexed = len(self._estimate)
+        logged = None if every else sorted(written, key=self._anchor_order.__getitem__)
         if res.cheap:
             # a bounded schedule's cheap solve: the store gets the estimates of the full
             # solves only (one transaction of every anchor each; finish() writes the final ones)
-            self._log_estimates()
+            self._log_estimates(logged)
             self._after_optimize()
             return
         # the submap being received is stored after its loop closures: it gets its anchor then
@@ -531,14 +550,23 @@ class Server:
         update.update({(self.mission, *key): (pose, self.anchors[key].anchor_cov)
                        for key, pose in self._anchor_estimate.items() if key in self._stored_products})
         self.store.update_anchors(update)
-        self._log_estimates()
+        self._log_estimates(logged)
         self._after_optimize()
 
-    def _log_estimates(self) -> None:
+    def _set_estimate(self, key: tuple[str, int], pose: np.ndarray) -> None:
+        """An optimised grid anchor; a first one joins its vehicle's sorted indices."""
+        if key not in self._estimate:
+            bisect.insort(self._estimated_indices.setdefault(key[0], []), key[1])
+            self._n_indexed += 1
+        self._estimate[key] = pose
+
+    def _log_estimates(self, keys: list[ProductKey] | None = None) -> None:
         """Append the anchors this optimisation moved (or first estimated) to ``estimate_rows``
-        (the test for each anchor in one array operation: this runs after every solve)."""
-        keys, poses = [], []
-        for key in self.anchors:
+        (the test for each anchor in one array operation: this runs after every solve).
+        ``keys``: the anchors whose estimate the solve wrote, in ``anchors`` order (the
+        others cannot have moved); default every anchor."""
+        keys_in, keys, poses = keys, [], []
+        for key in self.anchors if keys_in is None else keys_in:
             pose = self._optimised(key)
             if pose is not None:
                 keys.append(key)

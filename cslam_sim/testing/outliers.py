@@ -92,13 +92,14 @@ def spec_from_pose_graph(pg: PoseGraph) -> GraphSpec:
 
 
 def replay_incrementally(
-    spec: GraphSpec, cfg: BackendConfig, watch: list | None = None
+    spec: GraphSpec, cfg: BackendConfig, watch: list | None = None, results: list | None = None
 ) -> tuple[PoseGraph, list[int], list[str]]:
     """Build ``spec`` step by step (one node of every vehicle per step), optimising after
     each step that added closures and once more with ``final``; returns the graph, the lc
     ids in closure order and the method of every solve. ``watch``: a list that gets the
-    graph's poses after every solve. This is how the server sees a survey: nodes and
-    odometry in time order, each closure as soon as both of its nodes exist."""
+    graph's poses after every solve, ``results`` its ``OptimizeResult``. This is how the
+    server sees a survey: nodes and odometry in time order, each closure as soon as both
+    of its nodes exist."""
     pg = PoseGraph(cfg)
     for v in spec.vehicles:
         pg.add_vehicle(v.name, v.char, v.prior_pose, v.prior_cov)
@@ -124,12 +125,17 @@ def replay_incrementally(
         pending = [(k, c) for k, c in pending if k not in ids]
         if ready:
             methods.append(pg.optimize().method)
-            if watch is not None:
-                watch.append(pg.poses())
+            _record(pg, watch, results)
     methods.append(pg.optimize(final=True).method)
+    _record(pg, watch, results)
+    return pg, [ids[k] for k in range(len(spec.closures))], methods
+
+
+def _record(pg: PoseGraph, watch: list | None, results: list | None) -> None:
     if watch is not None:
         watch.append(pg.poses())
-    return pg, [ids[k] for k in range(len(spec.closures))], methods
+    if results is not None:
+        results.append(pg.last_result)
 
 
 def replace_with_false_closures(

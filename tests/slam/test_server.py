@@ -157,3 +157,42 @@ def test_anchors_received_after_the_last_optimisation_keep_its_correction(missio
     last = msgs[3][0]
     k = int(np.searchsorted(tr.t_s, float(last.ping_times_s[last.anchor_ping])))
     assert np.allclose(traj[k:, :2], se2.compose(np.broadcast_to(corr, tr.dr[k:].shape), tr.dr[k:])[:, :2], atol=1e-6)
+
+
+def test_after_every_solve_the_server_holds_each_anchor_as_the_graph_does():
+    """The server rewrites only the estimates a solve moved: after every solve, full or
+    cheap, each anchor's optimised pose is still bit for bit the graph's, and the sorted
+    indices the server predicts unoptimised anchors from are those of every estimate."""
+    from cslam_sim.slam.config import ServerConfig
+
+    sc = load_scenario({**SMALL, "server": {"frontend": {"kind": "none"}}, "codec": {"kind": "png"}})
+    m = Mission(sc)
+    m.run()  # the whole 25 minutes: a few solves with closures
+    cfg = ServerConfig.model_validate({**sc.server.model_dump(), "frontend": {"kind": "ttt"},
+                                       "backend": {"schedule": "bounded", "bounded": {"step": "local", "growth": 100.0}}})
+    names = m.vehicle_names
+    server = Server(cfg, build_codec(sc.codec), names, {n: m.tracks[n].dr[0] for n in names},
+                    {n: 0.0 for n in names}, {v.name: v.dr.noise_level for v in sc.vehicles}, m.streams,
+                    owner=sc.server_vehicle)
+    solve, methods = server.optimize, []
+
+    def checked(final: bool = False) -> None:
+        solve(final)
+        res = server.graph.last_result
+        methods.append(res.method)
+        for key, anchor in server.anchors.items():
+            label = (key[0], anchor.node)
+            if label in res.poses:
+                assert server._optimised(key).tobytes() == res.poses[label].tobytes(), (key, res.method)
+        indices: dict = {}
+        for veh, idx in sorted(server._estimate):
+            indices.setdefault(veh, []).append(idx)
+        assert server._estimated_indices == indices
+
+    server.optimize = checked
+    sent = sorted(((float(sm.t_end_s), msg) for v in names for sm, msg in messages(sc, m, v)),
+                  key=lambda t: t[0])
+    for t, msg in sent:
+        server.receive_message(msg, t)
+    server.optimize(final=True)
+    assert any(meth.endswith("-frozen") for meth in methods) and not methods[-1].endswith("-frozen"), methods

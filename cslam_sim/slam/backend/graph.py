@@ -107,6 +107,12 @@ class PoseGraph:
         self._pose_row: dict[NodeLabel | int, int] = {}
         """Row of each pose node in node order (of ``_pose_nodes``)."""
         self._pose_nodes: list[_Node] = []
+        self._pose_keys: list[int] = []
+        """Key of each pose node, by row."""
+        self._pose_labels: list[NodeLabel] = []
+        """Label of each pose node, by row."""
+        self._landmark_nodes: list[_Node] = []
+        """The landmark nodes, in the order they were added."""
         self._pose_estimates = np.zeros((0, 3))
         """The last optimisation's estimate of each pose node then in the graph, by row."""
         self._by_index: dict[tuple[str, NodeKind], tuple[list[int], list[_Node]]] = {}
@@ -478,11 +484,8 @@ class PoseGraph:
 
     def landmarks(self) -> dict[int, np.ndarray]:
         """Latest estimate of every landmark (initial position if never optimised)."""
-        return {
-            int(n.label): self._estimate.get(k, n.dr).copy()  # type: ignore[arg-type]
-            for k, n in self._nodes.items()
-            if n.kind == "landmark"
-        }
+        return {int(n.label): self._estimate.get(n.key, n.dr).copy()  # type: ignore[arg-type]
+                for n in self._landmark_nodes}
 
     def lc_weight(self, lc_id: int) -> float | None:
         """Weight of a robust edge at the last solve (None: added after it)."""
@@ -559,7 +562,6 @@ class PoseGraph:
                 solved, iters, weights = solve_lm(self._graph, self._warm_start(), lm_params)
                 method = "lm"
             else:
-                dims = {idx: self._builders[idx][0] for idx in robust_idx}
                 if self.cfg.schedule == "bounded" and not self._full_due(final, len(robust_idx)):
                     frozen = self._solve_frozen(lm_params, robust_idx)
                     if frozen is None:
@@ -570,6 +572,7 @@ class PoseGraph:
                     self.frozen_solves += 1
                 else:
                     values = self._warm_start()
+                    dims = {idx: self._builders[idx][0] for idx in robust_idx}
                     solved, iters, weights = solve_gnc(
                         self.cfg,
                         self._graph,
@@ -588,12 +591,18 @@ class PoseGraph:
                     self._step_isam = None
                     self._local = None
         self._solved_upto = int(self._graph.size())
-        pose_rows = self._pose_estimates = self._read_poses(solved)
-        rows = iter(pose_rows)
-        self._estimate = {
-            k: np.asarray(solved.atPoint2(k), dtype=float).copy() if n.kind == "landmark" else next(rows)
-            for k, n in self._nodes.items()
-        }
+        pose_rows = self._read_poses(solved)
+        moved = self._moved_rows(pose_rows)
+        self._pose_estimates = pose_rows
+        if moved.size:
+            # only the estimates this solve changed (bit for bit) or first gave are written
+            # again: a cheap solve moves a region, so this stays proportional to it
+            fresh = pose_rows[moved]
+            fresh.setflags(write=False)
+            for k, row in zip(map(self._pose_keys.__getitem__, moved.tolist()), fresh, strict=True):
+                self._estimate[k] = row
+        for n in self._landmark_nodes:
+            self._estimate[n.key] = np.asarray(solved.atPoint2(n.key), dtype=float).copy()
         self._weights = {lc_id: weights[lc.factor_index] for lc_id, lc in self._closures.items()}
         self._obs_weights = {
             o.obs_id: weights[o.factor_index] for o in self._observations if o.robust
@@ -607,9 +616,11 @@ class PoseGraph:
             error = self._graph.error(solved) - sum(
                 (1.0 - float(weights[idx])) * self._graph.at(idx).error(solved) for idx in robust_idx
             )
-        labels = [n.label for n in self._pose_nodes]
+        labels = self._pose_labels
+        poses = dict(zip(labels, pose_rows.copy(), strict=True))  # = self.poses(), each a copy
         self._last = OptimizeResult(
-            poses=dict(zip(labels, pose_rows.copy(), strict=True)),  # = self.poses(), each a copy
+            poses=poses,
+            moved={labels[i]: poses[labels[i]] for i in moved.tolist()},
             lc_weights=dict(self._weights),
             iterations=iters,
             error=float(error),
@@ -702,9 +713,10 @@ class PoseGraph:
     def _outside_gate(self, solved: gtsam.Values, robust_idx: list[int], weights: np.ndarray) -> bool:
         """Whether a robust factor added since the last full solve, at weight ≥ 0.5, ends
         with d² above its gate at ``solved``."""
+        full = self._full_size
         return any(self._unjudged(idx, weights)
                    and 2.0 * float(self._graph.at(idx).error(solved)) > self.cfg.gate(self._builders[idx][0])
-                   for idx in robust_idx)
+                   for idx in robust_idx if idx >= full)  # type: ignore[operator]
 
     def _judge_region(self, lm_params: gtsam.LevenbergMarquardtParams,
                       weights: np.ndarray) -> tuple[gtsam.Values, int]:
@@ -736,11 +748,15 @@ class PoseGraph:
         every node, or ``None`` when the region outgrew ``bounded.local_max_fraction``."""
         # the step's values hold every node that has an estimate (and only those): the
         # others are the new nodes, which seed the region
-        new = [k for k in self._nodes if k not in self._estimate]
+        # (every node in the graph at the last solve has an estimate: the pose nodes added
+        # since are the rows after the last estimate's)
+        new = [self._nodes[k] for k in self._pose_keys[len(self._pose_estimates):]]
+        new += [n for n in self._landmark_nodes if n.key not in self._estimate]
         if self._local is None:
             self._local = LocalStep(self._frozen, self._warm_start(), self._landmark_keys(self._nodes))  # type: ignore[arg-type]
         elif new:
-            self._local.insert(self._warm_start(skip=self._estimate.keys()), self._landmark_keys(new))
+            self._local.insert(self._warm_start(among=new), {n.key for n in new if n.kind == "landmark"})
+        new = [n.key for n in new]
         seeds = set(new)
         for idx in range(self._solved_upto, int(self._graph.size())):
             seeds.update(int(k) for k in self._graph.at(idx).keys())
@@ -763,11 +779,19 @@ class PoseGraph:
             weights[self._observations[obs_id].factor_index] = w
         return weights
 
+    def _moved_rows(self, pose_rows: np.ndarray) -> np.ndarray:
+        """Rows of ``pose_rows`` whose bits differ from the last optimisation's estimate,
+        and the rows of pose nodes added since (ascending)."""
+        last = self._pose_estimates
+        m = len(last)
+        same = (np.ascontiguousarray(pose_rows[:m]).view(np.int64) == last.view(np.int64)).all(axis=1)
+        return np.concatenate([np.flatnonzero(~same), np.arange(m, len(pose_rows))])
+
     def _read_poses(self, solved: gtsam.Values) -> np.ndarray:
         """(n, 3) read-only estimates of the pose nodes in ``solved``, in node order: read in
         one call (``extractPose2`` gives them in key order), the same numbers as
         ``from_pose2`` of each."""
-        pose_keys = [n.key for n in self._pose_nodes]
+        pose_keys = self._pose_keys
         by_key = np.asarray(gtsam.utilities.extractPose2(solved), dtype=float)
         if by_key.shape != (len(pose_keys), 3):  # other Pose2 values in it: one by one
             out = np.array([from_pose2(solved.atPose2(k)) for k in pose_keys], dtype=float).reshape(-1, 3)
@@ -777,15 +801,17 @@ class PoseGraph:
         out.setflags(write=False)
         return out
 
-    def _warm_start(self, skip: AbstractSet[int] | None = None) -> gtsam.Values:
+    def _warm_start(self, skip: AbstractSet[int] | None = None,
+                    among: list[_Node] | None = None) -> gtsam.Values:
         """Initial values: estimate where optimised, else DR moved by the latest
         correction ``est ⊕ dr⁻¹`` of the same vehicle and node kind (identity if none
         yet); landmarks at their estimate or added position. Keys in ``skip`` are left
-        out (iSAM2, or the local step, already holds them)."""
+        out (iSAM2, or the local step, already holds them); ``among``: only these nodes
+        (each vehicle's in the graph's order), the rest as if skipped."""
         start: dict[int, np.ndarray] = {}
         skip = skip or set()
         corrections: dict[int, np.ndarray] = {}
-        for node in self._nodes.values():
+        for node in self._nodes.values() if among is None else among:
             if node.key in skip:
                 continue
             if node.key in self._estimate:
@@ -927,6 +953,10 @@ class PoseGraph:
         if kind != "landmark":
             self._pose_row[label] = len(self._pose_nodes)
             self._pose_nodes.append(node)
+            self._pose_keys.append(key)
+            self._pose_labels.append(label)  # type: ignore[arg-type]
+        else:
+            self._landmark_nodes.append(node)
         if vehicle:
             indices, nodes = self._by_index.setdefault((vehicle, kind), ([], []))
             at = bisect.bisect_right(indices, label[1])  # type: ignore[index]

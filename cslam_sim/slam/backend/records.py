@@ -99,6 +99,9 @@ class OptimizeResult:
     ``gnc-gm-frozen`` for a bounded schedule's cheap solve (LM, GNC weights frozen)."""
     wall_s: float = 0.0
     """Wall-clock time of the call."""
+    moved: dict[NodeLabel, np.ndarray] = field(default_factory=dict)
+    """The entries of ``poses`` this call changed (any bit) or gave a node first: the
+    others are the previous call's estimates, unchanged."""
     rejected: list[int] = field(default_factory=list)
     """Loop-closure ids with weight < 0.5."""
     landmarks: dict[int, np.ndarray] = field(default_factory=dict)

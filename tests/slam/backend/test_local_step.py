@@ -179,3 +179,25 @@ def test_a_local_escalation_rejects_a_false_closure_without_a_full_solve(survey:
 def test_a_local_escalation_needs_the_local_step() -> None:
     with pytest.raises(ValueError, match="escalation: local needs step: local"):
         BackendConfig(schedule="bounded", bounded={"step": "lm", "escalation": "local"})
+
+
+@pytest.mark.parametrize("cfg", [bounded("local"), BackendConfig()], ids=["bounded-local", "every"])
+def test_a_solve_reports_the_estimates_it_moved(survey: tuple, cfg: BackendConfig) -> None:
+    """``moved`` holds exactly the poses whose bits this solve changed, and the nodes it
+    estimated first: laid over the previous solve's poses they give this one's, so a reader
+    that keeps only ``moved`` (the server) holds every estimate. Cheap solves move a
+    region, not the graph."""
+    spec, _ = survey
+    results: list = []
+    replay_incrementally(spec, cfg, results=results)
+    held: dict = {}
+    for res in results:
+        changed = {k for k, p in res.poses.items() if k not in held or p.tobytes() != held[k].tobytes()}
+        assert set(res.moved) == changed
+        assert all(res.moved[k] is res.poses[k] for k in res.moved)
+        held.update(res.moved)
+        assert held.keys() == res.poses.keys()
+    cheap = [res for res in results if res.cheap]
+    assert (len(cheap) > 10) == (cfg.schedule == "bounded")
+    if cheap:
+        assert np.median([len(r.moved) / len(r.poses) for r in cheap]) < 0.5
