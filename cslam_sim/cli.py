@@ -33,6 +33,14 @@ def _add_scenario_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=None, help="override the scenario seed")
 
 
+class RunInterrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM reached a run. A subclass, not ``KeyboardInterrupt`` itself:
+    CPython remembers a bare ``KeyboardInterrupt`` that escapes code run from a string
+    (``exec`` of source text, which libraries use to build functions) and then, under
+    ``python -m``, ends the process by SIGINT even after a clean exit with status 130;
+    it only remembers that exact class."""
+
+
 class _Interrupts:
     """The signals :func:`_signals_as_interrupt` received."""
 
@@ -45,12 +53,12 @@ class _Interrupts:
         through ctypes, which prints such an exception and carries on) never reaches the
         run."""
         if self.received:
-            raise KeyboardInterrupt
+            raise RunInterrupted
 
 
 @contextlib.contextmanager
 def _signals_as_interrupt() -> Iterator[_Interrupts]:
-    """Turn SIGINT and SIGTERM into ``KeyboardInterrupt`` while a run is in progress, so
+    """Turn SIGINT and SIGTERM into :class:`RunInterrupted` while a run is in progress, so
     ``kill`` cleans up the temporary folder as Ctrl-C does. An interrupt that lands inside a
     library's C code can come out as another exception (matplotlib turns it into a
     ``ValueError`` while drawing): once a signal has arrived, whatever escapes is an
@@ -61,7 +69,7 @@ def _signals_as_interrupt() -> Iterator[_Interrupts]:
 
     def handler(signum: int, frame: object) -> None:
         received.append(signum)
-        raise KeyboardInterrupt
+        raise RunInterrupted
 
     try:
         previous = {sig: signal.signal(sig, handler) for sig in (signal.SIGINT, signal.SIGTERM)}
@@ -72,7 +80,7 @@ def _signals_as_interrupt() -> Iterator[_Interrupts]:
         yield interrupts
     except BaseException as exc:
         if received and not isinstance(exc, KeyboardInterrupt):
-            raise KeyboardInterrupt from exc
+            raise RunInterrupted from exc
         raise
     finally:
         for sig, old in previous.items():

@@ -181,13 +181,37 @@ def test_interrupted_run_leaves_no_run_json(tmp_path, small_scenario, sig):
     time.sleep(1.5)
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=120)
-    # exit 130; about one run in ten, with the signal landing in scoring, the process
-    # instead ends by SIGINT after printing "interrupted" and cleaning up (why is not yet
-    # found): a shell reports that as 130 too, and everything below still holds
-    assert proc.returncode in (130, -signal.SIGINT), err
+    assert proc.returncode == 130, err
     assert not out.exists() and siblings(out) == []
     assert "interrupted" in err.splitlines()
     assert "Traceback" not in err
+
+
+def test_an_interrupt_inside_code_run_from_a_string_still_exits_130(tmp_path):
+    """The signal lands while ``exec`` runs source text (as libraries do to build functions):
+    the run still ends with exit 130 under ``python -m``, not by SIGINT. CPython marks a
+    bare ``KeyboardInterrupt`` escaping such code as unhandled and ends the process by the
+    signal after a clean exit; the run's interrupt is a subclass, which it does not mark."""
+    pkg = tmp_path / "interrupt_probe"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("")
+    (pkg / "__main__.py").write_text(
+        "import sys\n"
+        "from cslam_sim.cli import _signals_as_interrupt\n"
+        "try:\n"
+        "    with _signals_as_interrupt():\n"
+        "        print('ready', flush=True)\n"
+        "        exec('while True:\\n    pass')\n"
+        "except KeyboardInterrupt:\n"
+        "    sys.exit(130)\n")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), str(tmp_path)])}
+    proc = subprocess.Popen([sys.executable, "-m", "interrupt_probe"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env=env)
+    assert proc.stdout.readline().strip() == "ready", proc.stderr.read()
+    time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
 
 
 @pytest.mark.slow
