@@ -272,7 +272,7 @@ def test_fifty_racing_pairs_lose_no_finished_run(tmp_path):
 
 def _interrupt_swallowed_in_a_callback() -> None:
     """SIGINT to this process while a Python callback called from C runs: the callback
-    gets the KeyboardInterrupt, and ctypes prints it and carries on (as with numba's
+    gets the run's interrupt, and ctypes prints it and carries on (as with numba's
     compiler, which calls back through ctypes)."""
 
     def callback() -> None:
@@ -303,6 +303,6 @@ def test_an_interrupt_swallowed_in_a_callback_still_stops_the_run(tmp_path, shor
     out = tmp_path / "run"
     code = cli.main(["run", str(short_file), "--out", str(out), "--quiet", "--no-figures"])
     err = capsys.readouterr().err
-    assert swallowed == [KeyboardInterrupt]  # the interrupt really was swallowed on the way
+    assert swallowed == [cli.RunInterrupted]  # the interrupt really was swallowed on the way
     assert code == 130 and "interrupted" in err.splitlines()
     assert not out.exists() and siblings(out) == []
