@@ -750,14 +750,13 @@ class PoseGraph:
         # others are the new nodes, which seed the region
         # (every node in the graph at the last solve has an estimate: the pose nodes added
         # since are the rows after the last estimate's)
-        new = [self._nodes[k] for k in self._pose_keys[len(self._pose_estimates):]]
-        new += [n for n in self._landmark_nodes if n.key not in self._estimate]
+        added = [self._nodes[k] for k in self._pose_keys[len(self._pose_estimates):]]
+        added += [n for n in self._landmark_nodes if n.key not in self._estimate]
         if self._local is None:
             self._local = LocalStep(self._frozen, self._warm_start(), self._landmark_keys(self._nodes))  # type: ignore[arg-type]
-        elif new:
-            self._local.insert(self._warm_start(among=new), {n.key for n in new if n.kind == "landmark"})
-        new = [n.key for n in new]
-        seeds = set(new)
+        elif added:
+            self._local.insert(self._warm_start(among=added), {n.key for n in added if n.kind == "landmark"})
+        seeds = {n.key for n in added}
         for idx in range(self._solved_upto, int(self._graph.size())):
             seeds.update(int(k) for k in self._graph.at(idx).keys())
         b = self.cfg.bounded
