@@ -422,14 +422,14 @@ def _compact(lay: _Layout, rows_to: int, low: _Layout | None = None) -> _Layout:
     if low is not None:
         points[:k] = low.points
     np.take(lay.points, lay.keep, axis=0, out=points[k:])
-    cat = np.concatenate
-    return _Layout(points=points,
-                   keep=np.arange(k + len(lay.keep), dtype=lay.keep.dtype),
-                   sub=cat([p.sub for p in parts] + [lay.sub]), cell=cat([p.cell for p in parts] + [lay.cell]),
-                   row=cat([p.row for p in parts] + [lay.row]), col=cat([p.col for p in parts] + [lay.col]),
-                   g_start=cat([p.g_start for p in parts] + [lay.g_start + k]),
-                   g_count=cat([p.g_count for p in parts] + [lay.g_count]),
-                   g_cell=cat([p.g_cell for p in parts] + [lay.g_cell]), grid=lay.grid, rows_to=rows_to)
+
+    def joined(name: str, last: np.ndarray | None = None) -> np.ndarray:
+        return np.concatenate([getattr(p, name) for p in parts] + [getattr(lay, name) if last is None else last])
+
+    return _Layout(points=points, keep=np.arange(k + len(lay.keep), dtype=lay.keep.dtype),
+                   sub=joined("sub"), cell=joined("cell"), row=joined("row"), col=joined("col"),
+                   g_start=joined("g_start", lay.g_start + k), g_count=joined("g_count"),
+                   g_cell=joined("g_cell"), grid=lay.grid, rows_to=rows_to)
 
 
 def stable_argsort(key: np.ndarray) -> np.ndarray:

@@ -106,7 +106,8 @@ def search(pts: np.ndarray, keep: np.ndarray | None, sub: np.ndarray, row: np.nd
     cell_start = np.searchsorted(g_cell, np.arange(nrows * ncols + 1)).astype(np.int64)
     g_sub = sub[g_start]
     # the kept points in layout order: a group's points are then contiguous, which the
-    # loop reads ~1.5x faster than through ``keep`` (a copy, dropped on return)
+    # loop reads ~1.5x faster than through ``keep`` (a copy, dropped on return, unless
+    # ``pts`` already are them)
     xyz = (np.ascontiguousarray(pts, dtype=np.float64) if keep is None
            else np.asarray(pts, dtype=np.float64).take(keep, axis=0))
     out = np.full(len(xyz), np.inf)

@@ -151,12 +151,8 @@ class Server:
         self._estimate: dict[tuple[str, int], np.ndarray] = {}
         self._estimated_indices: dict[str, list[int]] = {}
         """Per vehicle, the sorted submap indices that have an optimised estimate."""
-        self._n_indexed = 0
-        """Keys of ``_estimate`` in ``_estimated_indices``."""
         self._anchor_estimate: dict[ProductKey, np.ndarray] = {}
         """The optimised anchor of every product without a grid entry."""
-        self._anchor_order: dict[ProductKey, int] = {}
-        """Position of each product in ``anchors``."""
         self._held_since: list[tuple[str, int]] = []
         """Nodes given a grid entry since the last optimisation (their estimate moves from
         ``_anchor_estimate`` to ``_estimate`` at the next)."""
@@ -276,7 +272,6 @@ class Server:
         node = PRODUCTS.get(product).node_offset + int(index) + 1
         anchor = Anchor(node, float(nav.t_anchor_s), np.asarray(nav.anchor_dr, dtype=float),
                         np.asarray(nav.anchor_cov, dtype=float))
-        self._anchor_order[key] = len(self.anchors)
         self.anchors[key] = anchor
         self._node_key[(vehicle, node)] = key
         self._add_node(vehicle, anchor)
@@ -518,7 +513,7 @@ class Server:
         # unless a node got a grid entry after its first estimate, which moves it
         held, self._held_since = self._held_since, []
         every = any(label not in res.moved for label in held)
-        written: list[ProductKey] = []
+        written: list[ProductKey] = []  # in ``anchors`` order: the graph's nodes are in add_anchor's
         for (veh, node), pose in (res.poses if every else res.moved).items():
             if veh in self.vehicles and node > 0:
                 key = self._node_key.get((veh, node))
@@ -532,12 +527,12 @@ class Server:
                     self._anchor_estimate[key] = np.asarray(pose)
             elif veh in prior_vehicle:
                 self._set_estimate((prior_vehicle[veh], node), np.asarray(pose))
-        if len(self._estimate) != self._n_indexed:  # some written elsewhere (a prior map's): index anew
+        if len(self._estimate) != sum(map(len, self._estimated_indices.values())):
+            # some were written elsewhere (a prior map's grids): index them all anew
             self._estimated_indices = {}
             for veh, idx in sorted(self._estimate):
                 self._estimated_indices.setdefault(veh, []).append(idx)
-            self._n_indexed = len(self._estimate)
-        logged = None if every else sorted(written, key=self._anchor_order.__getitem__)
+        logged = None if every else written
         if res.cheap:
             # a bounded schedule's cheap solve: the store gets the estimates of the full
             # solves only (one transaction of every anchor each; finish() writes the final ones)
@@ -557,7 +552,6 @@ class Server:
         """An optimised grid anchor; a first one joins its vehicle's sorted indices."""
         if key not in self._estimate:
             bisect.insort(self._estimated_indices.setdefault(key[0], []), key[1])
-            self._n_indexed += 1
         self._estimate[key] = pose
 
     def _log_estimates(self, keys: list[ProductKey] | None = None) -> None:
