@@ -46,15 +46,30 @@ def wanted(n_points: int, min_points: int = MIN_POINTS) -> bool:
 
 class Kernel:
     """A Python function compiled by numba at its first call (nopython, one thread, cached
-    on disk)."""
+    on disk).
 
-    def __init__(self, fn: Callable) -> None:
+    ``calls``: plain Python functions the loop calls, made callable from compiled code
+    (numba's ``register_jitable``: compiled into the loop, and still plain Python outside
+    it). Keep them in the loop's own module: numba's disk cache is refreshed when the
+    loop's source file changes, not when another file does."""
+
+    def __init__(self, fn: Callable, calls: tuple[Callable, ...] = ()) -> None:
         self.fn = fn
+        self.calls = calls
         self._compiled = None
 
     def __call__(self, *args):  # noqa: ANN002, ANN204 - the loop's own arguments
         if self._compiled is None:
             import numba
+            from numba.extending import register_jitable
 
+            for fn in self.calls:
+                if fn not in _JITABLE:
+                    register_jitable(fn)
+                    _JITABLE.add(fn)
             self._compiled = numba.njit(cache=True, nogil=True)(self.fn)
         return self._compiled(*args)
+
+
+_JITABLE: set[Callable] = set()
+"""The functions made callable from compiled code so far (each registered once)."""

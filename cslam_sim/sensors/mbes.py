@@ -27,6 +27,7 @@ import numpy as np
 from cslam_sim.sensors.base import SENSORS, MbesPing, World
 from cslam_sim.sensors.config import MbesConfig
 from cslam_sim.world.raycast import Cols, first_crossing
+from cslam_sim.world.terrain import Terrain
 
 DepthFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
@@ -144,7 +145,11 @@ class Mbes:
                     - (ray_d[cols] + s * ray_cos[cols]))
 
         groups = np.repeat(np.arange(n_pings), beams) if n_pings > 1 else None
-        s, stop = first_crossing(gap, s_grid, self.refine_steps, groups=groups)
+        bracket = None
+        if isinstance(self.world, Terrain):  # the march as one compiled loop, same values
+            bracket = self.world.bracket_straight_rays(
+                (ray_x, ray_y, ray_px, ray_py, ray_d, ray_sin, ray_cos), s_grid, self.refine_steps)
+        s, stop = first_crossing(gap, s_grid, self.refine_steps, groups=groups, bracket=bracket)
         if self.world is not None and self.world.has_objects:
             # objects and walls: exact entry points, kept where nearer than the seabed
             dirs = np.stack([ray_sin * ray_px, ray_sin * ray_py, ray_cos], axis=1)

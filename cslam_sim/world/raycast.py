@@ -87,7 +87,8 @@ class RayHits:
 
 
 def first_crossing(gap: GapFn, s_grid: np.ndarray, refine_steps: int,
-                   groups: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+                   groups: np.ndarray | None = None,
+                   bracket: tuple[np.ndarray, ...] | None = None) -> tuple[np.ndarray, np.ndarray]:
     """First range where ``gap`` (> 0 above the seabed) turns non-positive, per ray.
 
     ``s_grid`` (n, N): increasing sample ranges of each ray (column); ``gap(s, cols)``
@@ -105,16 +106,15 @@ def first_crossing(gap: GapFn, s_grid: np.ndarray, refine_steps: int,
     +inf when it never reached the seabed). Without holes this is one march and one
     bisection. ``groups`` (N,) labels rays that belong together (one sonar ping each, when
     several pings are cast at once): the extra bisections after a hole are counted per
-    group, so a batch of pings refines each ray exactly as a ping cast alone would."""
-    n = s_grid.shape[0]
+    group, so a batch of pings refines each ray exactly as a ping cast alone would.
+    ``bracket``: the march's and first bisection's results (:func:`march_bracket`) computed
+    elsewhere, e.g. by a compiled loop (``Terrain.bracket_straight_rays``); they must be
+    the values :func:`march_bracket` gives."""
     cols = np.arange(s_grid.shape[1])
-    first, crossed, has, last_above = _march(gap, s_grid)
-    lo = np.where(has, s_grid[last_above, cols], 0.0)
+    if bracket is None:
+        bracket = march_bracket(gap, s_grid, refine_steps)
+    first, crossed, has, last_above, lo, hi, glo, ghi = bracket
     hi_first = s_grid[first, cols]
-    lo, hi = _bisect(gap, lo, hi_first, refine_steps, False, ALL)
-    # final linear interpolation between the bracket ends
-    g2 = gap(np.stack([lo, hi]), ALL)
-    glo, ghi = g2[0], g2[1]
     redo_all = np.flatnonzero(crossed & ~(np.isfinite(glo) & np.isfinite(ghi)))
     # brackets that closed on a hole (only these rays are refined further), group by group
     batches = [redo_all] if groups is None or not redo_all.size else [
@@ -142,6 +142,19 @@ def first_crossing(gap: GapFn, s_grid: np.ndarray, refine_steps: int,
     s = np.where(crossed & np.isfinite(glo) & np.isfinite(ghi), s, np.nan)
     stop = np.where(crossed, np.where(np.isfinite(s), s, lo), np.inf)
     return s, stop
+
+
+def march_bracket(gap: GapFn, s_grid: np.ndarray, refine_steps: int) -> tuple[np.ndarray, ...]:
+    """The march and first bisection of :func:`first_crossing`: per ray the first sample
+    index with ``gap <= 0`` (0 if none), whether there is one, whether a sample before it
+    has ``gap > 0``, the last such index (``n - 1`` where there is none), the bracket
+    ``[lo, hi]`` after ``refine_steps`` bisections and ``gap`` at its two ends."""
+    cols = np.arange(s_grid.shape[1])
+    first, crossed, has, last_above = _march(gap, s_grid)
+    lo = np.where(has, s_grid[last_above, cols], 0.0)
+    lo, hi = _bisect(gap, lo, s_grid[first, cols], refine_steps, False, ALL)
+    g2 = gap(np.stack([lo, hi]), ALL)  # for the final linear interpolation
+    return first, crossed, has, last_above, lo, hi, g2[0], g2[1]
 
 
 MARCH_CHUNK = 4

@@ -48,3 +48,68 @@ def test_terrain_bilinear_compiled_equals_numpy(monkeypatch) -> None:
     monkeypatch.setattr(compiled, "wanted", lambda n_points: True)
     np.testing.assert_array_equal(base._sample_bilinear(grid, x, y, zf), ref)
     assert np.isnan(ref).any() and np.isfinite(ref).sum() > 40_000
+
+
+def _rough_terrain_with_a_hole():
+    from cslam_sim.world.terrain.base import Terrain
+
+    rng = np.random.default_rng(7)
+    z = 150.0 + np.cumsum(rng.normal(0, 0.6, (300, 300)), axis=0)  # steep ridges occlude
+    z[100:130, 90:140] = np.nan  # rays land in it, pass over it, or end on its far edge
+    return Terrain(grid=Grid(z=z, x0=0.0, y0=0.0, resolution_m=2.0), name="test")
+
+
+def test_compiled_ray_march_equals_the_numpy_march_bit_for_bit(monkeypatch) -> None:
+    """The multibeam's march as one compiled loop (``Terrain.bracket_straight_rays``) gives
+    the numpy march's brackets, and so the same slant ranges, over ridges and a hole."""
+    from cslam_sim.sensors.config import MbesConfig
+    from cslam_sim.sensors.mbes import Mbes
+    from cslam_sim.world import raycast
+    from cslam_sim.world.terrain.base import Terrain
+
+    terrain = _rough_terrain_with_a_hole()
+    rng = np.random.default_rng(3)
+    poses = np.column_stack([rng.uniform(60, 540, 120), rng.uniform(60, 540, 120),
+                             rng.uniform(-np.pi, np.pi, 120)])
+    poses[:20, :2] = rng.uniform(180, 280, (20, 2))  # over and around the hole
+    depths = rng.uniform(60.0, 120.0, 120)
+    mbes = Mbes(MbesConfig(), terrain, np.random.default_rng(0))
+    numpy_bracket, compiled_bracket = raycast.march_bracket, Terrain.bracket_straight_rays
+    seen: dict[str, list] = {"numpy": [], "compiled": []}
+
+    def numpy_spy(gap, s_grid, refine_steps):  # noqa: ANN001, ANN202 - march_bracket's own
+        seen["numpy"].append(numpy_bracket(gap, s_grid, refine_steps))
+        return seen["numpy"][-1]
+
+    def compiled_spy(self, rays, s_grid, refine_steps):  # noqa: ANN001, ANN202
+        seen["compiled"].append(compiled_bracket(self, rays, s_grid, refine_steps))
+        return seen["compiled"][-1]
+
+    monkeypatch.setattr(raycast, "march_bracket", numpy_spy)
+    monkeypatch.setattr(Terrain, "bracket_straight_rays", compiled_spy)
+    monkeypatch.setattr(compiled, "wanted", lambda n_points, min_points=0: False)
+    ref = mbes.slant_ranges_many(poses, depths)
+    monkeypatch.setattr(compiled, "wanted", lambda n_points, min_points=0: True)
+    got = mbes.slant_ranges_many(poses, depths)
+    np.testing.assert_array_equal(got, ref)
+    assert np.isnan(ref).mean() > 0.01 and np.isfinite(ref).mean() > 0.5
+    (want,), (have,) = seen["numpy"], seen["compiled"][1:]  # the first: None, not wanted
+    assert seen["compiled"][0] is None and len(have) == len(want) == 8
+    crossed, has = want[1], want[2]
+    assert 0.5 < crossed.mean() < 1.0 and (crossed & ~has).any() and has.any()
+    for k, (h, w) in enumerate(zip(have, want)):
+        assert h.dtype == w.dtype
+        # the bracket and its gaps matter only for rays that cross (the rest end at +inf)
+        np.testing.assert_array_equal(h[crossed] if k >= 4 else h, w[crossed] if k >= 4 else w)
+    glo, ghi = want[6][crossed], want[7][crossed]
+    assert (~np.isfinite(glo) | ~np.isfinite(ghi)).any()  # some brackets closed on the hole
+
+
+def test_the_ray_march_is_not_compiled_on_a_grid_too_small_to_interpolate(monkeypatch) -> None:
+    from cslam_sim.world.terrain.base import Terrain
+
+    monkeypatch.setattr(compiled, "wanted", lambda n_points, min_points=0: True)
+    one_row = Terrain(grid=Grid(z=np.full((1, 50), 100.0), x0=0.0, y0=0.0, resolution_m=1.0),
+                      name="test")
+    rays = tuple(np.zeros(3) for _ in range(7))
+    assert one_row.bracket_straight_rays(rays, np.ones((4, 3)), 5) is None

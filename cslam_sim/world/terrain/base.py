@@ -125,6 +125,31 @@ class Terrain:
         """Whether objects or walls stand on the seabed."""
         return self.scene is not None
 
+    def bracket_straight_rays(self, rays: tuple[np.ndarray, ...], s_grid: np.ndarray,
+                              refine_steps: int) -> tuple[np.ndarray, ...] | None:
+        """The march and first bisection of ``cslam_sim.world.raycast.first_crossing`` on
+        the bare (bilinear) seabed, as a compiled loop, for straight rays ``rays = (x, y,
+        px, py, depth, sin, cos)`` (N, each) whose point at range ``s`` is ``(x + s·sin·px,
+        y + s·sin·py)`` at depth ``depth + s·cos``: per ray the first sample below the
+        seabed, whether there is one, whether a sample above it precedes it, the last such,
+        the bisected bracket and the gap at its two ends — what the numpy march gives, bit
+        for bit. ``None`` where there is no compiled loop to take (numba missing or not
+        worth loading for so few samples, or a grid under 2 x 2 cells)."""
+        rows, cols = self.grid.shape
+        if rows < 2 or cols < 2 or not compiled.wanted(s_grid.size):
+            return None
+        n_rays = s_grid.shape[1]
+        first, last_above = np.empty(n_rays, dtype=np.int64), np.empty(n_rays, dtype=np.int64)
+        crossed, has = np.empty(n_rays, dtype=bool), np.empty(n_rays, dtype=bool)
+        lo, hi, glo, ghi = (np.empty(n_rays) for _ in range(4))
+        x_min, x_max, y_min, y_max = self.grid.extent
+        _bracket_kernel(self._z_flat, rows, cols, float(self.grid.x0), float(self.grid.y0),
+                        float(self.grid.resolution_m), x_min, x_max, y_min, y_max,
+                        *(np.ascontiguousarray(a, dtype=float) for a in rays),
+                        np.asarray(s_grid, dtype=float), int(refine_steps), first, crossed, has,
+                        last_above, lo, hi, glo, ghi)
+        return first, crossed, has, last_above, lo, hi, glo, ghi
+
     def object_range(self, origins_depth: np.ndarray, dirs_depth: np.ndarray, t_max: np.ndarray) -> np.ndarray:
         """Range along each ray to the first object or wall within ``t_max`` (+inf: none);
         rays as ``[x, y, depth]`` origins and unit directions (depth positive down). Only
@@ -259,29 +284,82 @@ def _sample_bilinear(grid: Grid, x: np.ndarray, y: np.ndarray, zf: np.ndarray) -
     return north
 
 
+def _bilinear_at(zf, xk, yk, rows, cols, ox, oy, inv, x_min, x_max, y_min, y_max):
+    """:func:`_sample_bilinear`'s numpy arithmetic at one point, in the same order
+    (``ox``, ``oy``: the first cell centre; ``inv``: one over the resolution)."""
+    if xk < x_min or xk > x_max or yk < y_min or yk > y_max or xk != xk or yk != yk:
+        return np.nan
+    fi = min(max((yk - oy) * inv, 0.0), rows - 1.0)
+    fj = min(max((xk - ox) * inv, 0.0), cols - 1.0)
+    i0 = min(np.int64(fi), rows - 2)  # fi >= 0, so truncation is floor
+    j0 = min(np.int64(fj), cols - 2)
+    fi -= i0
+    fj -= j0
+    idx = i0 * cols + j0
+    south = zf[idx]
+    south_e = (zf[idx + 1] - south) * fj + south
+    north_w = zf[idx + cols]
+    north = (zf[idx + cols + 1] - north_w) * fj + north_w
+    return (north - south_e) * fi + south_e
+
+
 def _bilinear_loop(zf, x, y, rows, cols, x0, y0, r, x_min, x_max, y_min, y_max, out):
-    """:func:`_sample_bilinear`'s numpy arithmetic point by point, in the same order."""
+    """:func:`_sample_bilinear` point by point."""
     oy, ox, inv = y0 + 0.5 * r, x0 + 0.5 * r, 1.0 / r
     for k in range(x.shape[0]):
-        xk, yk = x[k], y[k]
-        if xk < x_min or xk > x_max or yk < y_min or yk > y_max or xk != xk or yk != yk:
-            out[k] = np.nan
-            continue
-        fi = min(max((yk - oy) * inv, 0.0), rows - 1.0)
-        fj = min(max((xk - ox) * inv, 0.0), cols - 1.0)
-        i0 = min(np.int64(fi), rows - 2)  # fi >= 0, so truncation is floor
-        j0 = min(np.int64(fj), cols - 2)
-        fi -= i0
-        fj -= j0
-        idx = i0 * cols + j0
-        south = zf[idx]
-        south_e = (zf[idx + 1] - south) * fj + south
-        north_w = zf[idx + cols]
-        north = (zf[idx + cols + 1] - north_w) * fj + north_w
-        out[k] = (north - south_e) * fi + south_e
+        out[k] = _bilinear_at(zf, x[k], y[k], rows, cols, ox, oy, inv, x_min, x_max, y_min, y_max)
 
 
-_bilinear_kernel = compiled.Kernel(_bilinear_loop)
+_bilinear_kernel = compiled.Kernel(_bilinear_loop, calls=(_bilinear_at,))
+
+
+def _ray_gap(zf, rows, cols, ox, oy, inv, x_min, x_max, y_min, y_max, x, y, px, py, d, sa, ca, s):
+    """Seabed depth minus ray depth at range ``s`` of a straight ray (the multibeam's
+    ``gap``, the same operations in the same order): > 0 above the seabed, NaN over no data."""
+    return (_bilinear_at(zf, x + s * sa * px, y + s * sa * py, rows, cols, ox, oy, inv,
+                         x_min, x_max, y_min, y_max) - (d + s * ca))
+
+
+def _bracket_loop(zf, rows, cols, x0, y0, r, x_min, x_max, y_min, y_max, ray_x, ray_y, ray_px,
+                  ray_py, ray_d, ray_sin, ray_cos, s_grid, refine_steps, first, crossed, has,
+                  last_above, lo, hi, glo, ghi):
+    """The march and first bisection of ``raycast.first_crossing`` ray by ray (its
+    ``_march``, ``_bisect`` and final pair of samples, the same values)."""
+    oy, ox, inv = y0 + 0.5 * r, x0 + 0.5 * r, 1.0 / r
+    n = s_grid.shape[0]
+    for q in range(s_grid.shape[1]):
+        x, y, px, py = ray_x[q], ray_y[q], ray_px[q], ray_py[q]
+        d, sa, ca = ray_d[q], ray_sin[q], ray_cos[q]
+        f, above = 0, -1
+        hit = False
+        for k in range(n):
+            g = _ray_gap(zf, rows, cols, ox, oy, inv, x_min, x_max, y_min, y_max,
+                         x, y, px, py, d, sa, ca, s_grid[k, q])
+            if g <= 0:
+                f, hit = k, True
+                break
+            if g > 0:
+                above = k
+        ok = hit and above >= 0
+        first[q], crossed[q], has[q] = f, hit, ok
+        last_above[q] = above if ok else n - 1
+        a = s_grid[above, q] if ok else 0.0
+        b = s_grid[f, q]
+        for _ in range(refine_steps):
+            mid = 0.5 * (a + b)
+            if _ray_gap(zf, rows, cols, ox, oy, inv, x_min, x_max, y_min, y_max,
+                        x, y, px, py, d, sa, ca, mid) > 0:
+                a = mid
+            else:
+                b = mid
+        lo[q], hi[q] = a, b
+        glo[q] = _ray_gap(zf, rows, cols, ox, oy, inv, x_min, x_max, y_min, y_max,
+                          x, y, px, py, d, sa, ca, a)
+        ghi[q] = _ray_gap(zf, rows, cols, ox, oy, inv, x_min, x_max, y_min, y_max,
+                          x, y, px, py, d, sa, ca, b)
+
+
+_bracket_kernel = compiled.Kernel(_bracket_loop, calls=(_bilinear_at, _ray_gap))
 
 
 def _keys_weights(t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
