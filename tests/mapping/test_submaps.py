@@ -125,6 +125,33 @@ def test_rerender_with_dr_pings_reproduces_the_dr_map():
     assert np.allclose(rerender(sm, tr.true[k]), m.truth[sm.product_key].points_true_world, atol=1e-3)
 
 
+def test_compiled_rerender_equals_the_numpy_one_bit_for_bit(monkeypatch) -> None:
+    """The compiled placement of a submap's points (taken once numba is loaded) gives the
+    numpy placement's coordinates exactly, for pose sets far from the DR one."""
+    import pytest
+
+    from cslam_sim.core import compiled
+    from cslam_sim.experiments.run.scoring import rerender
+
+    if not compiled.available():
+        pytest.skip("numba is not installed")
+    m = Mission(scenario({"kind": "fractal"}, duration=400))
+    m.run()
+    sm = m.submaps[0]
+    tr = m.tracks[sm.vehicle]
+    poses = tr.dr[np.searchsorted(tr.t_s, sm.ping_times_s)]
+    moved = se2.compose(np.array([350.0, -20.0, 2.5]), poses)
+    moved[:, 2] += np.linspace(0.0, 0.3, len(moved))  # a different turn for every ping
+    monkeypatch.setattr(compiled, "wanted", lambda n_points, min_points=0: False)
+    ref = [rerender(sm, p) for p in (poses, moved)]
+    monkeypatch.setattr(compiled, "wanted", lambda n_points, min_points=0: True)
+    for p, want in zip((poses, moved), ref):
+        got = rerender(sm, p)
+        assert got.dtype == want.dtype == np.float64
+        np.testing.assert_array_equal(got, want)
+    assert np.abs(ref[1] - ref[0]).max() > 100.0
+
+
 def test_soundings_are_kept_as_float32_in_the_anchor_frame_within_1e4_m() -> None:
     """The builder keeps each sounding as float32 anchor-frame coordinates and a 16-bit ping
     number (14 bytes instead of 32); placed again they are within 1e-4 m of the float64
