@@ -13,12 +13,14 @@ same order as the whole-array computation does.
 
 from __future__ import annotations
 
+import math
 from collections import OrderedDict
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from cslam_sim.core import compiled
 from cslam_sim.core.arrays import finite_rows
 
 BAND_POINTS = 500_000
@@ -49,10 +51,11 @@ class _Placed:
     strip_m: float = 1.0
     extras: dict = field(default_factory=dict)
 
-    def between(self, y_lo: float, y_hi: float) -> np.ndarray:
+    def between(self, y_lo: float, y_hi: float) -> tuple[np.ndarray, np.ndarray]:
         """Ascending indices of the points of the strips that ``[y_lo, y_hi]`` overlaps (a
         superset of those with ``y_lo <= y <= y_hi``, which callers keep exactly): a slice
-        of the strip order, re-sorted, not a pass over the submap."""
+        of the strip order, re-sorted, not a pass over the submap; and the y of those
+        points (the points' y column itself, not a copy, when every point is among them)."""
         if self.order is None:
             y = self.points[:, 1]
             self.y0 = float(y.min()) if len(y) else 0.0
@@ -61,22 +64,55 @@ class _Placed:
             strip = self._strip(y)
             self.order = np.argsort(strip, kind="stable").astype(np.int32)  # radix: 16-bit keys
             self.strips = strip[self.order]
-        a = np.searchsorted(self.strips, self._strip(y_lo), "left")
-        b = np.searchsorted(self.strips, self._strip(y_hi), "right")
+        a = int(np.searchsorted(self.strips, self._strip_of(y_lo), "left"))
+        b = int(np.searchsorted(self.strips, self._strip_of(y_hi), "right"))
         n = len(self.points)
+        y_col = self.points[:, 1]
         if b - a == n:
-            return np.arange(n, dtype=np.int64)
+            return np.arange(n, dtype=np.int64), y_col
         if 16 * (b - a) < n:  # a few points: sort them
-            return np.sort(self.order[a:b]).astype(np.int64)
-        mask = np.zeros(n, dtype=bool)  # many: flag them (the same ascending indices)
-        mask[self.order[a:b]] = True
-        return np.flatnonzero(mask)
+            idx = np.sort(self.order[a:b]).astype(np.int64)
+        elif compiled.wanted(n):  # many: flag them and read them off in one compiled pass
+            idx, y = np.empty(b - a, dtype=np.int64), np.empty(b - a)
+            _flagged_kernel(self.order[a:b], y_col, np.zeros(n, dtype=np.bool_), idx, y)
+            return idx, y
+        else:  # many: flag them (the same ascending indices)
+            mask = np.zeros(n, dtype=bool)
+            mask[self.order[a:b]] = True
+            idx = np.flatnonzero(mask)
+        return idx, y_col.take(idx)
 
     def _strip(self, y: np.ndarray | float) -> np.ndarray:
         """Strip number of each ``y``, clipped to -1 .. Y_BUCKETS (an infinite query bound
         lands past every strip)."""
         k = np.floor((np.asarray(y, dtype=float) - self.y0) / self.strip_m)
         return np.clip(k, -1, Y_BUCKETS).astype(np.int16)
+
+    def _strip_of(self, y: float) -> int:
+        """:meth:`_strip` of one query bound, in plain float arithmetic (the same number:
+        a band asks twice per submap, and numpy's scalar overhead was most of the cost)."""
+        k = (float(y) - self.y0) / self.strip_m
+        if k != k:  # NaN: whatever numpy makes of it
+            return int(self._strip(y))
+        if k == math.inf or k == -math.inf:
+            return Y_BUCKETS if k > 0 else -1
+        return min(max(math.floor(k), -1), Y_BUCKETS)
+
+
+def _flagged_loop(picked, y_col, mask, idx, y):
+    """The ascending indices ``idx`` of the points ``picked`` (distinct) and their ``y``:
+    flagged in ``mask`` (all False), then read off in index order."""
+    for i in picked:
+        mask[i] = True
+    j = 0
+    for i in range(mask.shape[0]):
+        if mask[i]:
+            idx[j] = i
+            y[j] = y_col[i]
+            j += 1
+
+
+_flagged_kernel = compiled.Kernel(_flagged_loop)
 
 
 @dataclass
@@ -126,9 +162,8 @@ class SubmapCloud:
         in the kept strip order, not by a pass over the points) — and their y (the points'
         y column itself, not a copy, when every point is among them)."""
         entry = self._entry(s)
-        idx = entry.between(y_lo, y_hi)
-        pts = entry.points
-        return pts, idx, pts[:, 1] if len(idx) == len(pts) else pts[idx, 1]
+        idx, y = entry.between(y_lo, y_hi)
+        return entry.points, idx, y
 
     def extra(self, s: int, key: object, make: Callable[[], np.ndarray]) -> np.ndarray:
         """A per-submap array a metric keeps beside the placed points while they are kept

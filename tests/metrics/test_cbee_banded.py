@@ -254,3 +254,51 @@ def test_a_cells_value_does_not_depend_on_the_other_cells() -> None:
         alone = cb._cell_values(g_cell[sel], d, picks[:, sel])
         assert alone[0].tolist() == [c]
         assert np.array_equal(alone[1], [v], equal_nan=True)
+
+
+def test_a_query_bound_falls_in_the_strip_numpy_gives_it() -> None:
+    """A band's y bounds are turned into strip numbers in plain float arithmetic; every
+    bound (inside, on a strip edge, beyond either end, infinite) gets numpy's strip, and
+    the points found between two bounds are every point with a y between them."""
+    from cslam_sim.metrics.tiles import Y_BUCKETS, _Placed
+
+    rng = np.random.default_rng(9)
+    pts = np.column_stack([rng.uniform(0, 50, 20_000), rng.uniform(-37.3, 412.9, 20_000),
+                           rng.normal(size=20_000)])
+    placed = _Placed(pts)
+    placed.between(0.0, 1.0)  # makes the strip order
+    edges = placed.y0 + placed.strip_m * np.arange(-3, Y_BUCKETS + 3)
+    bounds = np.concatenate([rng.uniform(-500, 900, 5000), edges, np.nextafter(edges, -np.inf),
+                             [np.inf, -np.inf, 1e300, -1e300]])
+    for y in bounds:
+        assert placed._strip_of(y) == int(placed._strip(y)), y
+    for lo, hi in rng.uniform(-60, 430, (200, 2)):
+        lo, hi = min(lo, hi), max(lo, hi)
+        idx, y = placed.between(lo, hi)
+        inside = np.flatnonzero((pts[:, 1] >= lo) & (pts[:, 1] <= hi))
+        assert np.all(np.diff(idx) > 0) and np.isin(inside, idx).all()
+        np.testing.assert_array_equal(y, pts[idx, 1])
+
+
+def test_compiled_strip_selection_equals_the_numpy_one(monkeypatch) -> None:
+    """Where a band takes many of a submap's points, the compiled pass that flags and reads
+    them off gives numpy's indices and y; the whole cloud's banded CBEE is unchanged."""
+    from cslam_sim.core import compiled
+    from cslam_sim.metrics.tiles import _Placed
+
+    if not compiled.available():
+        pytest.skip("numba is not installed")
+    rng = np.random.default_rng(10)
+    pts = np.column_stack([rng.uniform(0, 50, 30_000), rng.uniform(0, 300, 30_000),
+                           rng.normal(size=30_000)])
+    spans = [(20.0, 200.0), (0.0, 150.0), (100.0, 300.0), (-5.0, 31.0), (40.0, 41.0)]
+    seen = {}
+    for name, flag in (("numpy", False), ("compiled", True)):
+        monkeypatch.setattr(compiled, "wanted", lambda n_points, min_points=0, f=flag: f)
+        placed = _Placed(pts)
+        seen[name] = [placed.between(lo, hi) for lo, hi in spans]
+    for (i_np, y_np), (i_c, y_c) in zip(seen["numpy"], seen["compiled"]):
+        assert i_np.dtype == i_c.dtype == np.int64 and y_c.dtype == np.float64
+        np.testing.assert_array_equal(i_c, i_np)
+        np.testing.assert_array_equal(y_c, y_np)
+    assert 16 * len(seen["numpy"][0][0]) > len(pts) > len(seen["numpy"][0][0])  # the many path
