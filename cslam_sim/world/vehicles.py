@@ -72,11 +72,24 @@ class VehicleTrack:
 
     def position(self, t_s: float) -> np.ndarray:
         """True ENU position (x, y, z up) at any time, linear between steps, held at the
-        ends."""
-        x = np.interp(t_s, self.t_s, self.true[:, 0])
-        y = np.interp(t_s, self.t_s, self.true[:, 1])
-        d = np.interp(t_s, self.t_s, self.depth_m)
-        return np.array([x, y, -d])
+        ends: ``np.interp`` of each column, value for value, with one search for the three
+        (the channel asks for positions at every frame it carries)."""
+        t = float(t_s)
+        if t != t:
+            return np.full(3, np.nan)
+        j = int(np.searchsorted(self.t_s, t, "right")) - 1  # t_s[j] <= t < t_s[j + 1]
+        last = len(self.t_s) - 1
+        if j < 0 or j >= last:
+            k = 0 if j < 0 else last
+            x, y = self.true[k, :2].tolist()
+            return np.array([x, y, -float(self.depth_m[k])])
+        t0, t1 = self.t_s[j:j + 2].tolist()
+        (x0, y0, _), (x1, y1, _) = self.true[j:j + 2].tolist()
+        d0, d1 = self.depth_m[j:j + 2].tolist()
+        if t0 == t:
+            return np.array([x0, y0, -d0])
+        return np.array([_lerp(t, t0, t1, x0, x1), _lerp(t, t0, t1, y0, y1),
+                         -_lerp(t, t0, t1, d0, d1)])
 
     def states_at(self, times: np.ndarray):  # noqa: ANN201 - a generator of tuples
         """``(t, true pose, DR pose, DR covariance, depth)`` at each of ``times``: the
@@ -99,6 +112,18 @@ class VehicleTrack:
         depth = (1.0 - f) * self.depth_m[k] + f * self.depth_m[k1]
         for j in range(len(t)):
             yield float(t[j]), true[j], dr[j], cov[j], depth[j]
+
+
+def _lerp(t: float, t0: float, t1: float, v0: float, v1: float) -> float:
+    """``np.interp``'s arithmetic between two samples (``t0 < t < t1``), its fallback for
+    a non-finite slope included."""
+    slope = (v1 - v0) / (t1 - t0)
+    v = slope * (t - t0) + v0
+    if v != v:
+        v = slope * (t - t1) + v1
+        if v != v and v0 == v1:
+            v = v0
+    return v
 
 
 def _lerp_poses(a: np.ndarray, b: np.ndarray, f: np.ndarray) -> np.ndarray:
