@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 
+from cslam_sim.core import compiled
+
 
 def wrap_angle(a: np.ndarray | float) -> np.ndarray:
     """Wrap angles to [-pi, pi). One float is wrapped in float arithmetic (the same
@@ -62,6 +64,42 @@ def transform_points(pose: np.ndarray, pts: np.ndarray) -> np.ndarray:
     out[:, 0] = pose[0] + c * pts[:, 0] - s * pts[:, 1]
     out[:, 1] = pose[1] + s * pts[:, 0] + c * pts[:, 1]
     return out
+
+
+def transform_per_pose(poses: np.ndarray, pts: np.ndarray, index: np.ndarray,
+                       out: np.ndarray) -> np.ndarray:
+    """Points ``pts`` (N, 3: x, y, z) from the frames of ``poses[index]`` (one pose per
+    point, e.g. its ping's) to their parent frame, written into ``out`` (N, 3; any float
+    dtype: the arithmetic is float64 and stored in it) and returned; z is copied. One
+    cosine and sine per pose. Once numba is loaded (``cslam_sim.core.compiled``) a
+    compiled loop does the same arithmetic point by point (the same numbers)."""
+    cos_k, sin_k = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    if not len(pts):
+        return out
+    if compiled.wanted(len(pts)):
+        _per_pose_kernel(np.ascontiguousarray(poses[:, :2], dtype=float), cos_k, sin_k, index,
+                         pts, out)
+        return out
+    t = poses[index]
+    c, s = cos_k[index], sin_k[index]
+    out[:, 2] = pts[:, 2]
+    out[:, 0] = t[:, 0] + c * pts[:, 0] - s * pts[:, 1]
+    out[:, 1] = t[:, 1] + s * pts[:, 0] + c * pts[:, 1]
+    return out
+
+
+def _per_pose_loop(xy, cos_k, sin_k, index, pts, out):
+    """:func:`transform_per_pose`'s numpy arithmetic point by point, in the same order."""
+    for q in range(pts.shape[0]):
+        k = index[q]
+        c, s = cos_k[k], sin_k[k]
+        px, py = np.float64(pts[q, 0]), np.float64(pts[q, 1])
+        out[q, 0] = xy[k, 0] + c * px - s * py
+        out[q, 1] = xy[k, 1] + s * px + c * py
+        out[q, 2] = pts[q, 2]
+
+
+_per_pose_kernel = compiled.Kernel(_per_pose_loop)
 
 
 def adjoint(pose: np.ndarray) -> np.ndarray:

@@ -236,10 +236,4 @@ def _transform_per_ping(poses: np.ndarray, body: np.ndarray, ping: np.ndarray) -
     """Map body-frame points to the frame of ``poses[ping[k]]``'s parent."""
     if len(body) == 0:
         return np.zeros((0, 3))
-    p = poses[ping]
-    # one cosine and sine per ping, gathered per point (the same values)
-    c, s = np.cos(poses[:, 2])[ping], np.sin(poses[:, 2])[ping]
-    out = body.copy()
-    out[:, 0] = p[:, 0] + c * body[:, 0] - s * body[:, 1]
-    out[:, 1] = p[:, 1] + s * body[:, 0] + c * body[:, 1]
-    return out
+    return se2.transform_per_pose(poses, body, ping, np.empty_like(body))

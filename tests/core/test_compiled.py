@@ -113,3 +113,26 @@ def test_the_ray_march_is_not_compiled_on_a_grid_too_small_to_interpolate(monkey
                       name="test")
     rays = tuple(np.zeros(3) for _ in range(7))
     assert one_row.bracket_straight_rays(rays, np.ones((4, 3)), 5) is None
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_points_moved_pose_by_pose_compiled_equal_numpy(monkeypatch, dtype) -> None:
+    """``se2.transform_per_pose`` (a submap's soundings to its anchor or the world, scoring's
+    re-rendering): the compiled loop stores numpy's float64 arithmetic in the output's
+    dtype, point for point, for points and output of either precision."""
+    from cslam_sim.core import se2
+
+    rng = np.random.default_rng(11)
+    poses = np.column_stack([rng.uniform(-3e3, 3e3, 300), rng.uniform(-3e3, 3e3, 300),
+                             rng.uniform(-np.pi, np.pi, 300)])
+    pts = rng.normal(0, 40, (60_000, 3)).astype(dtype)
+    index = np.sort(rng.integers(0, 300, 60_000)).astype(np.uint16)
+    monkeypatch.setattr(compiled, "wanted", lambda n_points, min_points=0: False)
+    ref = se2.transform_per_pose(poses, pts, index, np.empty(pts.shape, dtype=dtype))
+    monkeypatch.setattr(compiled, "wanted", lambda n_points, min_points=0: True)
+    got = se2.transform_per_pose(poses, pts, index, np.empty(pts.shape, dtype=dtype))
+    assert got.dtype == ref.dtype == dtype
+    np.testing.assert_array_equal(got, ref)
+    np.testing.assert_array_equal(got[:, 2], pts[:, 2])
+    one = se2.transform_points(poses[index[5]], pts[5:6].astype(float))[0]
+    assert np.allclose(got[5], one, atol=1e-3 if dtype == np.float32 else 1e-9)

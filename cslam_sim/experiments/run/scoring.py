@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cslam_sim.core import compiled, se2
+from cslam_sim.core import se2
 from cslam_sim.core.arrays import finite_rows
 from cslam_sim.core.grid import Grid
 from cslam_sim.core.submap import Submap
@@ -70,37 +70,11 @@ def rerender(sm: Submap, ping_poses: np.ndarray) -> np.ndarray:
     """A submap's points placed ping by ping: ``pose_k ⊕ rel_k⁻¹ ⊕ p`` for each point ``p``
     (anchor frame) of ping ``k`` (``rel_k`` = the ping's DR pose relative to the anchor).
     The submap's points and ping numbers are read once each (they may be spilled to disk,
-    ``cslam_sim.core.spill``: every read is a copy). Once numba is loaded the points are
-    placed by a compiled loop (``cslam_sim.core.compiled``), the same numbers."""
+    ``cslam_sim.core.spill``: every read is a copy)."""
     per_ping = se2.compose(ping_poses, se2.inverse(sm.ping_poses_rel))
-    ping = np.asarray(sm.point_ping)
-    # one cosine and sine per ping (the same values for every point of the ping)
-    cos_k, sin_k = np.cos(per_ping[:, 2]), np.sin(per_ping[:, 2])
     p = np.asarray(sm.points_anchor)
     out = np.empty(p.shape)  # float64: world coordinates need it
-    if compiled.wanted(len(p)) and len(p):
-        _rerender_kernel(np.ascontiguousarray(per_ping[:, :2]), cos_k, sin_k, ping, p, out)
-        return out
-    t = per_ping[ping]
-    c, s = cos_k[ping], sin_k[ping]
-    out[:, 2] = p[:, 2]
-    out[:, 0] = t[:, 0] + c * p[:, 0] - s * p[:, 1]
-    out[:, 1] = t[:, 1] + s * p[:, 0] + c * p[:, 1]
-    return out
-
-
-def _rerender_loop(xy, cos_k, sin_k, ping, p, out):
-    """:func:`rerender`'s numpy arithmetic point by point, in the same order."""
-    for q in range(p.shape[0]):
-        k = ping[q]
-        c, s = cos_k[k], sin_k[k]
-        px, py = np.float64(p[q, 0]), np.float64(p[q, 1])
-        out[q, 0] = xy[k, 0] + c * px - s * py
-        out[q, 1] = xy[k, 1] + s * px + c * py
-        out[q, 2] = p[q, 2]
-
-
-_rerender_kernel = compiled.Kernel(_rerender_loop)
+    return se2.transform_per_pose(per_ping, p, np.asarray(sm.point_ping), out)
 
 
 def submap_ids(submaps: list[Submap]) -> np.ndarray:
