@@ -508,7 +508,7 @@ def _band_layout(cloud: SubmapCloud, subs: np.ndarray, offsets: np.ndarray, code
         end = at + sel.size
         if end > size:
             raise RuntimeError("a submap placed different points on a second call")
-        pts[at:end] = placed[sel]
+        pts[at:end] = placed.take(sel, axis=0)  # take: a faster row gather than [sel]
         del placed
         # the submap's ties, drawn once while its points are kept (bands share them)
         t = cloud.extra(s, source, lambda s=s: source.ties(int(offsets[s]), int(cloud.counts[s])))[sel]

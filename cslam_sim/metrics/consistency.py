@@ -168,7 +168,7 @@ def consistency_bins_banded(
 
         parts, part_codes, part_index = [], [], []
         for s, pts, keep in cloud.gather(y_lo, y_hi, in_band):
-            parts.append(pts[keep])
+            parts.append(pts.take(keep, axis=0))  # take: a faster row gather than [keep]
             part_codes.append(np.full(len(keep), cloud.ids[s], dtype=np.int64))
             part_index.append(offsets[s] + keep)  # the point's place in the merged cloud
         if not parts:

@@ -103,7 +103,7 @@ def fuse_cloud(cloud: SubmapCloud, like: Grid, *, radius_cells: float = 1.0,
     for i0, i1 in row_bands(cloud, like.y0, r, rows, band_points):
         # generous: a point reaches rows round((y - y0)/r - 0.5) ± reach only
         y_lo, y_hi = like.y0 + (i0 - reach - 1) * r, like.y0 + (i1 + reach + 1) * r
-        parts = [pts[keep] for _, pts, keep in
+        parts = [pts.take(keep, axis=0) for _, pts, keep in  # take: a faster row gather
                  cloud.gather(y_lo, y_hi, lambda y: (y >= y_lo) & (y <= y_hi))]
         pts = np.concatenate(parts) if parts else np.zeros((0, 3))
         del parts
