@@ -73,9 +73,9 @@ def transform_per_pose(poses: np.ndarray, pts: np.ndarray, index: np.ndarray,
     dtype: the arithmetic is float64 and stored in it) and returned; z is copied. One
     cosine and sine per pose. Once numba is loaded (``cslam_sim.core.compiled``) a
     compiled loop does the same arithmetic point by point (the same numbers)."""
-    cos_k, sin_k = np.cos(poses[:, 2]), np.sin(poses[:, 2])
     if not len(pts):
         return out
+    cos_k, sin_k = np.cos(poses[:, 2]), np.sin(poses[:, 2])
     if compiled.wanted(len(pts)):
         _per_pose_kernel(np.ascontiguousarray(poses[:, :2], dtype=float), cos_k, sin_k, index,
                          pts, out)
