@@ -2,7 +2,7 @@
 
 A few numeric floors — the CBEE's nearest-other-submap search, the consistency error's
 per-bin sums, IDW gridding, bilinear sampling, the multibeam's ray march, scoring's
-placement of points — have a compiled loop beside their numpy code. The numpy
+placement of points, block rotation — have a compiled loop beside their numpy code. The numpy
 code is the tested reference and the path without numba; each loop adds or compares the
 same numbers in the same order, so both give the same results bit for bit (tested
 module by module). numba is imported at the first compiled call only: it costs a process

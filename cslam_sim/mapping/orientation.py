@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from cslam_sim.core import compiled
+
 N_BINS = 36
 """Histogram bins of the main-orientation estimate (10° each, paper §III-A)."""
 
@@ -122,14 +124,70 @@ def _source_coords(
     rows, cols = shape
     ci = (rows - 1) / 2.0
     cj = (cols - 1) / 2.0
-    dy = (np.arange(out_shape[0]) - (out_shape[0] - 1) / 2.0)[:, None]  # rows run north: +y
-    dx = (np.arange(out_shape[1]) - (out_shape[1] - 1) / 2.0)[None, :]
+    dy, dx = _window_offsets(out_shape)
+    dy, dx = dy[:, None], dx[None, :]  # rows run north: +y
     c = np.cos(angles)[:, None, None]
     s = np.sin(angles)[:, None, None]
     # Output content at p comes from R(-a)·p in the source.
     src_x = c * dx + s * dy
     src_y = -s * dx + c * dy
     return ci + src_y, cj + src_x
+
+
+def _window_offsets(out_shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+    """Cell offsets (rows, columns) of an output window from its centre."""
+    dy = np.arange(out_shape[0]) - (out_shape[0] - 1) / 2.0
+    dx = np.arange(out_shape[1]) - (out_shape[1] - 1) / 2.0
+    return dy, dx
+
+
+def _rotate_loop(blocks, cos_a, sin_a, dy, dx, out):
+    """:func:`rotate_blocks`' bilinear numpy arithmetic (``order=1``) cell by cell, in the
+    same order. Its NaN-aware sums equal the plain ones when every source cell is finite
+    (a zero weight's ``+ 0.0`` included), so this one loop gives both paths' numbers."""
+    n, rows, cols = blocks.shape
+    ci = (rows - 1) / 2.0
+    cj = (cols - 1) / 2.0
+    eps = 1e-6
+    i_max = max(rows - 2, 0)
+    j_max = max(cols - 2, 0)
+    di = 1 if rows > 1 else 0
+    dj = 1 if cols > 1 else 0
+    for m in range(n):
+        c = cos_a[m]
+        s = sin_a[m]
+        for r in range(dy.shape[0]):
+            for q in range(dx.shape[0]):
+                si = ci + (-s * dx[q] + c * dy[r])
+                sj = cj + (c * dx[q] + s * dy[r])
+                inside = (si >= -eps) and (si <= rows - 1 + eps) and (sj >= -eps) and (sj <= cols - 1 + eps)
+                si = min(max(si, 0.0), rows - 1.0)
+                sj = min(max(sj, 0.0), cols - 1.0)
+                i0 = min(np.int64(si), i_max)
+                j0 = min(np.int64(sj), j_max)
+                fi = si - i0
+                fj = sj - j0
+                total = 0.0
+                bad = 0.0
+                for corner in range(4):
+                    if corner == 0:
+                        v, w = blocks[m, i0, j0], (1 - fi) * (1 - fj)
+                    elif corner == 1:
+                        v, w = blocks[m, i0, j0 + dj], (1 - fi) * fj
+                    elif corner == 2:
+                        v, w = blocks[m, i0 + di, j0], fi * (1 - fj)
+                    else:
+                        v, w = blocks[m, i0 + di, j0 + dj], fi * fj
+                    if np.isfinite(v):
+                        total += w * v
+                        bad += w * 0.0
+                    else:
+                        total += w * 0.0
+                        bad += w * 1.0
+                out[m, r, q] = total if inside and bad < 1e-9 else np.nan
+
+
+_rotate_kernel = compiled.Kernel(_rotate_loop)
 
 
 def rotate_blocks(
@@ -141,6 +199,8 @@ def rotate_blocks(
     the output NaN), 0 = nearest neighbour. Output cells whose source lies outside the
     block are NaN. ``out_size`` (optional) returns only the centred ``out_size²`` window
     of the rotated block (same centre), e.g. to crop a wide patch after rotation.
+    Bilinear rotation takes a compiled loop once numba is loaded
+    (``cslam_sim.core.compiled``): the same numbers.
     """
     blocks = np.asarray(blocks, dtype=np.float64)
     angles = np.asarray(angles, dtype=np.float64).reshape(-1)
@@ -152,6 +212,11 @@ def rotate_blocks(
     out_shape = (rows, cols) if out_size is None else (int(out_size), int(out_size))
     if n == 0:
         return np.zeros((0, *out_shape))
+    if order == 1 and compiled.wanted(n * out_shape[0] * out_shape[1]):
+        dy, dx = _window_offsets(out_shape)
+        out = np.empty((n, *out_shape))
+        _rotate_kernel(np.ascontiguousarray(blocks), np.cos(angles), np.sin(angles), dy, dx, out)
+        return out
     si, sj = _source_coords((rows, cols), angles, out_shape)
     eps = 1e-6
     inside = (si >= -eps) & (si <= rows - 1 + eps) & (sj >= -eps) & (sj <= cols - 1 + eps)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from cslam_sim.core import compiled
 from cslam_sim.mapping.orientation import (
     cell_orientations,
     main_orientation,
@@ -118,3 +119,26 @@ def test_vectorised_matches_scalar() -> None:
     for k in range(12):
         # Nearest-neighbour rotation only copies source values.
         assert np.isin(nearest[k][np.isfinite(nearest[k])], blocks[k]).all()
+
+
+@pytest.mark.skipif(not compiled.available(), reason="numba is not installed")
+@pytest.mark.parametrize("shape, out_size", [((9, 9), None), ((15, 15), 9), ((7, 12), None), ((1, 6), None)])
+def test_compiled_rotation_equals_the_numpy_one_bit_for_bit(monkeypatch, shape, out_size) -> None:
+    rng = np.random.default_rng(11)
+    blocks = 40.0 + np.cumsum(rng.normal(0, 1.0, (300, *shape)), axis=1)
+    angles = rng.uniform(-4.0, 4.0, 300)
+    angles[:4] = [0.0, np.pi / 2, -np.pi, 1e-12]  # exact and nearly exact turns: edges at eps
+    holes = blocks.copy()
+    holes[::3, shape[0] // 2, shape[1] // 3] = np.nan  # the NaN-aware path: some outputs NaN
+    holes[1::7, 0, 0] = np.inf
+    nan_cells = []
+    for stack in (blocks, holes):
+        monkeypatch.setattr(compiled, "wanted", lambda n_points: False)
+        ref = rotate_blocks(stack, angles, out_size=out_size)
+        monkeypatch.setattr(compiled, "wanted", lambda n_points: True)
+        got = rotate_blocks(stack, angles, out_size=out_size)
+        assert got.shape == ref.shape and got.dtype == ref.dtype
+        np.testing.assert_array_equal(got, ref)
+        assert np.isfinite(ref).mean() > (0.3 if shape[0] > 1 else 0.005)  # a 1-row block turns out of itself
+        nan_cells.append(int(np.isnan(ref).sum()))
+    assert nan_cells[1] > nan_cells[0]  # the holes reached the output
