@@ -56,14 +56,38 @@ def between(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def transform_points(pose: np.ndarray, pts: np.ndarray) -> np.ndarray:
     """Map (N, 2) or (N, 3) points from ``pose``'s frame to the parent frame.
 
-    A third column (depth) passes through unchanged."""
+    A third column (depth) passes through unchanged. Once numba is loaded
+    (``cslam_sim.core.compiled``) a compiled loop does the same arithmetic point by point
+    (the same numbers) from the points as given (e.g. float32 soundings)."""
     pose = np.asarray(pose, dtype=float)
-    pts = np.asarray(pts, dtype=float)
     c, s = np.cos(pose[2]), np.sin(pose[2])
+    src = np.asarray(pts)
+    if src.ndim == 2 and src.shape[1] in (2, 3) and src.dtype in _RIGID_DTYPES and compiled.wanted(len(src)):
+        out = np.empty(src.shape)
+        _rigid_kernel(float(pose[0]), float(pose[1]), float(c), float(s), src, out)
+        return out
+    pts = np.asarray(pts, dtype=float)
     out = pts.copy()
     out[:, 0] = pose[0] + c * pts[:, 0] - s * pts[:, 1]
     out[:, 1] = pose[1] + s * pts[:, 0] + c * pts[:, 1]
     return out
+
+
+_RIGID_DTYPES = (np.dtype(np.float32), np.dtype(np.float64))
+"""Point dtypes the compiled rigid placement takes (others go through numpy)."""
+
+
+def _rigid_loop(x0, y0, c, s, pts, out):
+    """:func:`transform_points`' numpy arithmetic point by point, in the same order."""
+    for q in range(pts.shape[0]):
+        px, py = np.float64(pts[q, 0]), np.float64(pts[q, 1])
+        out[q, 0] = x0 + c * px - s * py
+        out[q, 1] = y0 + s * px + c * py
+        for k in range(2, pts.shape[1]):
+            out[q, k] = pts[q, k]
+
+
+_rigid_kernel = compiled.Kernel(_rigid_loop)
 
 
 def transform_per_pose(poses: np.ndarray, pts: np.ndarray, index: np.ndarray,

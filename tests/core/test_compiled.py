@@ -136,3 +136,28 @@ def test_points_moved_pose_by_pose_compiled_equal_numpy(monkeypatch, dtype) -> N
     np.testing.assert_array_equal(got[:, 2], pts[:, 2])
     one = se2.transform_points(poses[index[5]], pts[5:6].astype(float))[0]
     assert np.allclose(got[5], one, atol=1e-3 if dtype == np.float32 else 1e-9)
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("columns", [2, 3])
+def test_points_moved_by_one_pose_compiled_equal_numpy(monkeypatch, dtype, columns) -> None:
+    """``se2.transform_points`` (a submap's soundings to the world at its anchor, as scoring
+    places them): the compiled loop gives numpy's float64 numbers from float32 or float64
+    points, the depth column copied, a NaN row staying NaN."""
+    from cslam_sim.core import se2
+
+    rng = np.random.default_rng(12)
+    pts = rng.normal(0, 60, (50_000, columns)).astype(dtype)
+    pts[7] = np.nan
+    pose = np.array([1834.25, -2210.5, 2.61])
+    monkeypatch.setattr(compiled, "wanted", lambda n_points, min_points=0: False)
+    ref = se2.transform_points(pose, pts)
+    monkeypatch.setattr(compiled, "wanted", lambda n_points, min_points=0: True)
+    got = se2.transform_points(pose, pts)
+    assert got.dtype == ref.dtype == np.float64 and got.shape == ref.shape == pts.shape
+    np.testing.assert_array_equal(got, ref)
+    assert np.isnan(got[7]).all() and np.isfinite(np.delete(got, 7, axis=0)).all()
+    if columns == 3:
+        np.testing.assert_array_equal(got[:, 2], pts[:, 2].astype(float))
+    strided = pts[::2]  # a view, not contiguous
+    np.testing.assert_array_equal(se2.transform_points(pose, strided), ref[::2])
