@@ -13,8 +13,8 @@ same order as the whole-array computation does.
 
 from __future__ import annotations
 
+import heapq
 import math
-from collections import OrderedDict
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
@@ -28,9 +28,12 @@ BAND_POINTS = 500_000
 With half a million the default mission's scoring peaks ~45 MB lower than with a
 million, for ~3 % more scoring CPU (more, smaller bands to gather and lay out)."""
 CACHE_POINTS = 24_000_000
-"""Placed points a cloud keeps for reuse (~40 bytes each with their y order), the most
-recently used submaps first: bands are taken in order, so the submaps reaching the next
-band are mostly those of the last one, and each is placed about once per pass."""
+"""Placed points a cloud keeps for reuse (~40 bytes each with their y order). Bands are
+taken from south to north, so the submaps reaching the next band are mostly those of the
+last one; when the kept points would pass this number, the cloud keeps the submaps that
+start furthest south (they are needed soonest and longest) and places the others again
+when asked, rather than letting go of the least recently used, which a sweep asks for
+again next (every band would then place every submap anew)."""
 
 
 Y_BUCKETS = 4096
@@ -61,9 +64,16 @@ class _Placed:
             self.y0 = float(y.min()) if len(y) else 0.0
             span = float(y.max()) - self.y0 if len(y) else 0.0
             self.strip_m = span / (Y_BUCKETS - 1) if span > 0 else 1.0
-            strip = self._strip(y)
-            self.order = np.argsort(strip, kind="stable").astype(np.int32)  # radix: 16-bit keys
-            self.strips = strip[self.order]
+            if compiled.wanted(len(y)):  # one counting sort: the stable sort's order
+                self.order = np.empty(len(y), dtype=np.int32)
+                self.strips = np.empty(len(y), dtype=np.int16)
+                if not _strip_order_kernel(y, self.y0, self.strip_m, np.zeros(Y_BUCKETS + 2, dtype=np.int64),
+                                           self.order, self.strips):
+                    self.order = None  # a non-finite y: numpy's order below
+            if self.order is None:
+                strip = self._strip(y)
+                self.order = np.argsort(strip, kind="stable").astype(np.int32)  # radix: 16-bit keys
+                self.strips = strip[self.order]
         a = int(np.searchsorted(self.strips, self._strip_of(y_lo), "left"))
         b = int(np.searchsorted(self.strips, self._strip_of(y_hi), "right"))
         n = len(self.points)
@@ -115,6 +125,33 @@ def _flagged_loop(picked, y_col, mask, idx, y):
 _flagged_kernel = compiled.Kernel(_flagged_loop)
 
 
+def _strip_order_loop(y, y0, strip_m, counts, order, strips):
+    """:meth:`_Placed._strip` of every ``y`` and their stable ascending order, by a counting
+    sort over the strips -1 .. Y_BUCKETS (``counts``: Y_BUCKETS + 2 zeros): ``order`` the
+    indices, ``strips`` their strips. False (and nothing kept) at a non-finite ``y``."""
+    n = y.shape[0]
+    for i in range(n):
+        if not math.isfinite(y[i]):
+            return False
+        k = min(max(math.floor((y[i] - y0) / strip_m), -1), Y_BUCKETS)  # np.floor, then clip
+        counts[k + 1] += 1
+    start = 0
+    for b in range(counts.shape[0]):
+        c = counts[b]
+        counts[b] = start
+        start += c
+    for i in range(n):
+        k = min(max(math.floor((y[i] - y0) / strip_m), -1), Y_BUCKETS)
+        j = counts[k + 1]
+        order[j] = i
+        strips[j] = k
+        counts[k + 1] = j + 1
+    return True
+
+
+_strip_order_kernel = compiled.Kernel(_strip_order_loop)
+
+
 @dataclass
 class SubmapCloud:
     """A merged cloud given submap by submap (see the module docstring)."""
@@ -129,30 +166,55 @@ class SubmapCloud:
     """(S,) int64: each submap's id (the merged cloud's submap id of its points)."""
     cache_points: int | None = None
     """How many placed points to keep for reuse (default ``CACHE_POINTS``; 0: none)."""
-    _cache: OrderedDict = field(default_factory=OrderedDict, init=False, repr=False)
+    _cache: dict = field(default_factory=dict, init=False, repr=False)
     _cached: int = field(default=0, init=False, repr=False)
+    _north_first: list = field(default_factory=list, init=False, repr=False)
+    """A heap of ``(-y min, -s)`` of the kept submaps (stale pairs skipped): which to let go."""
 
     def _entry(self, s: int) -> _Placed:
         s = int(s)
         entry = self._cache.get(s)
         if entry is not None:
-            self._cache.move_to_end(s)
             return entry
         pts = self.placer(s).view()
         pts.setflags(write=False)
         entry = _Placed(pts)
         budget = CACHE_POINTS if self.cache_points is None else int(self.cache_points)
-        if len(pts) <= budget:
+        if self._make_room(len(pts), float(self.bounds[s, 2]), budget):
             self._cache[s] = entry
             self._cached += len(pts)
-            while self._cached > budget:
-                _, old = self._cache.popitem(last=False)
-                self._cached -= len(old.points)
+            if len(pts):  # a submap without points costs nothing and has no y bounds
+                heapq.heappush(self._north_first, (-float(self.bounds[s, 2]), -s))
         return entry
 
+    def _make_room(self, n: int, y_min: float, budget: int) -> bool:
+        """Whether ``n`` more points, of a submap starting at ``y_min``, can be kept: kept
+        submaps starting further north are let go (the furthest first) until they fit."""
+        if n > budget:
+            return False
+        need = self._cached + n - budget
+        victims, chosen = [], set()
+        while need > 0 and self._north_first:
+            neg_y, neg_s = self._north_first[0]
+            if -neg_s not in self._cache or -neg_s in chosen:  # let go already, or a duplicate
+                heapq.heappop(self._north_first)
+                continue
+            if -neg_y <= y_min:  # the other kept submaps start no further north
+                break
+            victims.append(heapq.heappop(self._north_first))
+            chosen.add(-neg_s)
+            need -= len(self._cache[-neg_s].points)
+        if need > 0:  # they would not make room: keep them all
+            for pair in victims:
+                heapq.heappush(self._north_first, pair)
+            return False
+        for _, neg_s in victims:
+            self._cached -= len(self._cache.pop(-neg_s).points)
+        return True
+
     def place(self, s: int) -> np.ndarray:
-        """Submap ``s``'s finite points (read-only; kept for reuse while they are among the
-        ``cache_points`` most recently used)."""
+        """Submap ``s``'s finite points (read-only; kept for reuse while there is room, see
+        ``CACHE_POINTS``)."""
         return self._entry(s).points
 
     def between(self, s: int, y_lo: float, y_hi: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -185,11 +247,15 @@ class SubmapCloud:
         dead = [s for s in self._cache if self.bounds[s, 3] < y]
         for s in dead:
             self._cached -= len(self._cache.pop(s).points)
+        if len(self._north_first) > 2 * len(self._cache) + 64:  # mostly stale pairs: rebuild
+            self._north_first = [(-float(self.bounds[s, 2]), -s) for s, e in self._cache.items() if len(e.points)]
+            heapq.heapify(self._north_first)
 
     def forget(self) -> None:
         """Drop the kept placed points."""
         self._cache.clear()
         self._cached = 0
+        self._north_first.clear()
 
     @classmethod
     def from_places(cls, place: Callable[[int], np.ndarray], n_submaps: int,
