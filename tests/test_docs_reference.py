@@ -63,7 +63,7 @@ def test_every_output_file_and_run_json_key_is_documented():
     "ate_m", "dr_ate_m", "consistency_error_m", "dr_consistency_error_m", "truepose_consistency_error_m",
     "map_error_m", "dr_map_error_m", "truepose_map_error_m", "map_coverage", "sim_time_s",
     "candidates", "inlier_rate", "gnc_rejected", "offered", "energy_j", "frames_delivered",
-    "wall_time_s", "realtime_factor", "realtime_ratio",
+    "wall_time_s", "realtime_factor", "realtime_ratio", "resident_gb.mission_end",
 ])
 def test_metrics_keys_are_documented(metric):
     assert f"`{metric}`" in (ROOT / "docs" / "outputs.md").read_text()

@@ -71,3 +71,23 @@ def _glibc() -> ctypes.CDLL | None:
             return None
         _libc = libc
     return _libc
+
+
+def resident_gb() -> dict[str, float | None]:
+    """The process's resident set now and its peak so far, in GB (10⁹ bytes): ``now`` and
+    ``peak`` from ``/proc/self/status`` (Linux), else ``peak`` from ``getrusage`` and
+    ``now`` None. Both None where neither is available."""
+    try:
+        with open("/proc/self/status") as fh:
+            fields = dict(line.split(":", 1) for line in fh if ":" in line)
+        return {"now": int(fields["VmRSS"].split()[0]) * 1e3 / 1e9,
+                "peak": int(fields["VmHWM"].split()[0]) * 1e3 / 1e9}
+    except (OSError, KeyError, ValueError, IndexError):
+        pass
+    try:
+        import resource
+
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # kB on Linux, bytes on macOS
+        return {"now": None, "peak": peak / 1e9 if sys.platform == "darwin" else peak * 1e3 / 1e9}
+    except (ImportError, OSError):
+        return {"now": None, "peak": None}

@@ -44,6 +44,9 @@ def test_cli_run_writes_contract_files(tmp_path, small_scenario):
     assert {"offered", "delivered", "lost", "bytes_delivered", "latency_s", "frames_sent",
             "frames_delivered", "energy_j"} <= set(m["packets"])
     assert {"wall_time_s", "realtime_factor", "realtime_ratio"} <= set(m["timing"])
+    mem = m["timing"]["resident_gb"]
+    if sys.platform.startswith("linux"):  # read from /proc: the resident set and its peaks
+        assert 0.05 < mem["mission_end"] <= mem["peak_mission"] <= mem["peak_scored"] < 8.0
     assert header(out / "trajectories.csv") == list(TRAJECTORY_COLUMNS)
     assert header(out / "packets.csv") == list(PACKET_COLUMNS)
     assert header(out / "loop_closures.csv") == list(LOOP_CLOSURE_COLUMNS)

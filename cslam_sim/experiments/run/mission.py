@@ -18,7 +18,7 @@ import numpy as np
 
 from cslam_sim.codecs.config import codec_label
 from cslam_sim.core import compiled
-from cslam_sim.core.allocator import keep_freed_memory
+from cslam_sim.core.allocator import keep_freed_memory, resident_gb
 from cslam_sim.errors import OutputError, write_failure
 from cslam_sim.experiments.run.closures import (
     loop_closure_metrics,
@@ -89,10 +89,12 @@ def _run_and_score(scenario: Scenario, mission: Mission, pipeline, hooks: dict, 
     mission.run(progress=progress)
     pipeline.finalize()
     wall_sim = time.perf_counter() - wall0
+    at_mission_end = resident_gb()
     trajs = _trajectories(mission, pipeline)
     t_score = time.perf_counter()
     scored = _score(scenario, mission, pipeline, trajs, hooks, score_cache)
     wall_score = time.perf_counter() - t_score
+    scored_peak = resident_gb()["peak"]
     realtime_ratio = _realtime_ratio(mission, pipeline)
     timing = {
         "wall_time_s": time.perf_counter() - wall0,
@@ -102,9 +104,15 @@ def _run_and_score(scenario: Scenario, mission: Mission, pipeline, hooks: dict, 
         "server_cpu_s": pipeline.server.cpu_s,
         **({"score_cache_hits": scored.cache_hits} if score_cache is not None else {}),
         "sensing_reused": mission.sensing_reused,
+        "resident_gb": {"mission_end": _gb(at_mission_end["now"]), "peak_mission": _gb(at_mission_end["peak"]),
+                        "peak_scored": _gb(scored_peak)},
     }
     metrics = _metrics(scenario, mission, pipeline, trajs, scored, timing)
     return _result(scenario, mission, pipeline, trajs, scored, metrics)
+
+
+def _gb(value: float | None) -> float | None:
+    return None if value is None else round(value, 3)
 
 
 @dataclass
