@@ -1,10 +1,14 @@
-"""The multibeam's ray march and scoring's ping-by-ping placement: compiled loop against
-the numpy reference, on the fleet scenario's seabed (docs/performance.md, "Compiled loops").
+"""The multibeam's ray march, scoring's ping-by-ping placement and the descriptors' block
+rotation: compiled loop against the numpy reference (docs/performance.md, "Compiled loops").
 
 Ray march: ``Mbes.slant_ranges_many`` of blocks of 32 pings (the engine's block) of the
 default 256-beam multibeam at 75 m altitude over the fleet's 4.6 km fractal seabed (2 m
 cells), the ranges checked equal bit for bit. Placement: ``scoring.rerender`` of one
-submap of a short mission at a pose set away from DR, checked equal bit for bit. Each
+submap of a short mission at a pose set away from DR, checked equal bit for bit. Rotation:
+the Shape BoW retrieval features of that submap's grid (``extract_features``, whose
+descriptors turn every keypoint's patch to its main orientation), checked equal. Strip
+order: the y strips and their stable order that a scoring band's search reads in that
+submap's placed points (``metrics.tiles``), checked equal. Each
 timing is the best of ``--repeat`` (after one call that compiles or loads the cache).
 
     python benchmarks/speed/compiled_loops.py [--repeat 5]
@@ -24,6 +28,9 @@ import numpy as np
 
 from cslam_sim.core import compiled, se2
 from cslam_sim.experiments.run.scoring import rerender
+from cslam_sim.mapping.bow import RETRIEVAL_FEATURES
+from cslam_sim.mapping.features import extract_features
+from cslam_sim.metrics.tiles import _Placed
 from cslam_sim.scenario import load_scenario
 from cslam_sim.sensors.config import MbesConfig
 from cslam_sim.sensors.mbes import Mbes
@@ -74,7 +81,7 @@ def march(repeat: int) -> tuple[float, float, int]:
     return t_np, t_c, n
 
 
-def placement(repeat: int) -> tuple[float, float, int]:
+def _short_mission() -> Mission:
     scenario = load_scenario({
         "duration_s": 400, "seed": 5,
         "terrain": {"kind": "fractal", "extent_m": [1800, 1800], "mean_depth_m": 120},
@@ -84,12 +91,40 @@ def placement(repeat: int) -> tuple[float, float, int]:
     })
     mission = Mission(scenario)
     mission.run()
+    return mission
+
+
+def placement(mission: Mission, repeat: int) -> tuple[float, float, int]:
     sm = mission.submaps[0]
     track = mission.tracks[sm.vehicle]
     poses = se2.compose(np.array([40.0, -25.0, 0.2]),
                         track.dr[np.searchsorted(track.t_s, sm.ping_times_s)])
     t_np, t_c = _both(lambda: rerender(sm, poses), repeat)
     return t_np, t_c, len(sm.points_anchor)
+
+
+def rotation(mission: Mission, repeat: int) -> tuple[float, float, int]:
+    grid = mission.submaps[0].grid
+
+    def shapes() -> np.ndarray:
+        return extract_features(grid, RETRIEVAL_FEATURES).shape
+
+    t_np, t_c = _both(shapes, repeat)
+    return t_np, t_c, len(shapes())
+
+
+def strip_order(mission: Mission, repeat: int) -> tuple[float, float, int]:
+    sm = mission.submaps[0]
+    track = mission.tracks[sm.vehicle]
+    pts = rerender(sm, track.dr[np.searchsorted(track.t_s, sm.ping_times_s)])
+
+    def order() -> np.ndarray:
+        placed = _Placed(pts)
+        placed.between(0.0, 0.0)
+        return np.concatenate([placed.order, placed.strips])
+
+    t_np, t_c = _both(order, repeat)
+    return t_np, t_c, len(pts)
 
 
 def main() -> int:
@@ -103,11 +138,18 @@ def main() -> int:
     m_np, m_c, pings = march(args.repeat)
     rows.append(f"| ray march (`Mbes.slant_ranges_many`, {pings} pings x 256 beams) | "
                 f"{m_np * 1e3:.1f} | {m_c * 1e3:.1f} | {m_np / m_c:.2f}x |")
-    p_np, p_c, points = placement(args.repeat)
+    mission = _short_mission()
+    p_np, p_c, points = placement(mission, args.repeat)
     rows.append(f"| placement (`scoring.rerender`, one submap of {points} points) | "
                 f"{p_np * 1e3:.2f} | {p_c * 1e3:.2f} | {p_np / p_c:.2f}x |")
+    r_np, r_c, keypoints = rotation(mission, args.repeat)
+    rows.append(f"| rotation (`extract_features`, one submap's {keypoints} retrieval descriptors) | "
+                f"{r_np * 1e3:.2f} | {r_c * 1e3:.2f} | {r_np / r_c:.2f}x |")
+    o_np, o_c, points = strip_order(mission, args.repeat)
+    rows.append(f"| strip order (`metrics.tiles`, one placed submap of {points} points) | "
+                f"{o_np * 1e3:.2f} | {o_c * 1e3:.2f} | {o_np / o_c:.2f}x |")
     text = "\n".join([
-        "# Compiled loops: the ray march and the placement",
+        "# Compiled loops: the ray march, the placement, the rotation and the strip order",
         "",
         "`python benchmarks/speed/compiled_loops.py` (best of "
         f"{args.repeat} calls after a warm-up; one thread; {platform.machine()}, "
