@@ -74,20 +74,20 @@ def _glibc() -> ctypes.CDLL | None:
 
 
 def resident_gb() -> dict[str, float | None]:
-    """The process's resident set now and its peak so far, in GB (10⁹ bytes): ``now`` and
-    ``peak`` from ``/proc/self/status`` (Linux), else ``peak`` from ``getrusage`` and
-    ``now`` None. Both None where neither is available."""
+    """The process's resident set now and its peak so far, in GB as ``/usr/bin/time -v``
+    and ``/proc`` give them (their kB, 1024 bytes, over 10⁶): ``now`` and ``peak`` from
+    ``/proc/self/status`` (Linux), else ``peak`` from ``getrusage`` and ``now`` None. Both
+    None where neither is available."""
     try:
         with open("/proc/self/status") as fh:
             fields = dict(line.split(":", 1) for line in fh if ":" in line)
-        return {"now": int(fields["VmRSS"].split()[0]) * 1e3 / 1e9,
-                "peak": int(fields["VmHWM"].split()[0]) * 1e3 / 1e9}
+        return {"now": int(fields["VmRSS"].split()[0]) / 1e6, "peak": int(fields["VmHWM"].split()[0]) / 1e6}
     except (OSError, KeyError, ValueError, IndexError):
         pass
     try:
         import resource
 
         peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # kB on Linux, bytes on macOS
-        return {"now": None, "peak": peak / 1e9 if sys.platform == "darwin" else peak * 1e3 / 1e9}
+        return {"now": None, "peak": (peak / 1024 if sys.platform == "darwin" else peak) / 1e6}
     except (ImportError, OSError):
         return {"now": None, "peak": None}
