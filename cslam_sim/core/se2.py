@@ -63,8 +63,8 @@ def transform_points(pose: np.ndarray, pts: np.ndarray) -> np.ndarray:
     c, s = np.cos(pose[2]), np.sin(pose[2])
     src = np.asarray(pts)
     if src.ndim == 2 and src.shape[1] in (2, 3) and src.dtype in _RIGID_DTYPES and compiled.wanted(len(src)):
-        out = np.empty(src.shape)
-        _rigid_kernel(float(pose[0]), float(pose[1]), float(c), float(s), src, out)
+        out = np.empty(src.shape)  # every point in the frame of the one pose: index 0
+        _per_pose_kernel(pose[None, :2], np.array([c]), np.array([s]), np.zeros(len(src), dtype=np.uint8), src, out)
         return out
     pts = np.asarray(pts, dtype=float)
     out = pts.copy()
@@ -75,19 +75,6 @@ def transform_points(pose: np.ndarray, pts: np.ndarray) -> np.ndarray:
 
 _RIGID_DTYPES = (np.dtype(np.float32), np.dtype(np.float64))
 """Point dtypes the compiled rigid placement takes (others go through numpy)."""
-
-
-def _rigid_loop(x0, y0, c, s, pts, out):
-    """:func:`transform_points`' numpy arithmetic point by point, in the same order."""
-    for q in range(pts.shape[0]):
-        px, py = np.float64(pts[q, 0]), np.float64(pts[q, 1])
-        out[q, 0] = x0 + c * px - s * py
-        out[q, 1] = y0 + s * px + c * py
-        for k in range(2, pts.shape[1]):
-            out[q, k] = pts[q, k]
-
-
-_rigid_kernel = compiled.Kernel(_rigid_loop)
 
 
 def transform_per_pose(poses: np.ndarray, pts: np.ndarray, index: np.ndarray,
@@ -113,14 +100,16 @@ def transform_per_pose(poses: np.ndarray, pts: np.ndarray, index: np.ndarray,
 
 
 def _per_pose_loop(xy, cos_k, sin_k, index, pts, out):
-    """:func:`transform_per_pose`'s numpy arithmetic point by point, in the same order."""
+    """:func:`transform_per_pose`'s (and :func:`transform_points`') numpy arithmetic point
+    by point, in the same order; columns after x and y are copied."""
     for q in range(pts.shape[0]):
         k = index[q]
         c, s = cos_k[k], sin_k[k]
         px, py = np.float64(pts[q, 0]), np.float64(pts[q, 1])
         out[q, 0] = xy[k, 0] + c * px - s * py
         out[q, 1] = xy[k, 1] + s * px + c * py
-        out[q, 2] = pts[q, 2]
+        for col in range(2, pts.shape[1]):
+            out[q, col] = pts[q, col]
 
 
 _per_pose_kernel = compiled.Kernel(_per_pose_loop)

@@ -167,27 +167,22 @@ def _rotate_loop(blocks, cos_a, sin_a, dy, dx, out):
                 j0 = min(np.int64(sj), j_max)
                 fi = si - i0
                 fj = sj - j0
-                total = 0.0
-                bad = 0.0
-                for corner in range(4):
-                    if corner == 0:
-                        v, w = blocks[m, i0, j0], (1 - fi) * (1 - fj)
-                    elif corner == 1:
-                        v, w = blocks[m, i0, j0 + dj], (1 - fi) * fj
-                    elif corner == 2:
-                        v, w = blocks[m, i0 + di, j0], fi * (1 - fj)
-                    else:
-                        v, w = blocks[m, i0 + di, j0 + dj], fi * fj
-                    if np.isfinite(v):
-                        total += w * v
-                        bad += w * 0.0
-                    else:
-                        total += w * 0.0
-                        bad += w * 1.0
+                total, bad = _add_corner(blocks[m, i0, j0], (1 - fi) * (1 - fj), 0.0, 0.0)
+                total, bad = _add_corner(blocks[m, i0, j0 + dj], (1 - fi) * fj, total, bad)
+                total, bad = _add_corner(blocks[m, i0 + di, j0], fi * (1 - fj), total, bad)
+                total, bad = _add_corner(blocks[m, i0 + di, j0 + dj], fi * fj, total, bad)
                 out[m, r, q] = total if inside and bad < 1e-9 else np.nan
 
 
-_rotate_kernel = compiled.Kernel(_rotate_loop)
+def _add_corner(v: float, w: float, total: float, bad: float) -> tuple[float, float]:
+    """One corner of the NaN-aware bilinear sums: its weighted value (0 where not finite)
+    added to ``total``, its weight where not finite (else 0) to ``bad``."""
+    if np.isfinite(v):
+        return total + w * v, bad + w * 0.0
+    return total + w * 0.0, bad + w * 1.0
+
+
+_rotate_kernel = compiled.Kernel(_rotate_loop, calls=(_add_corner,))
 
 
 def rotate_blocks(

@@ -13,7 +13,7 @@ same order as the whole-array computation does.
 
 from __future__ import annotations
 
-import heapq
+import bisect
 import math
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
@@ -168,8 +168,8 @@ class SubmapCloud:
     """How many placed points to keep for reuse (default ``CACHE_POINTS``; 0: none)."""
     _cache: dict = field(default_factory=dict, init=False, repr=False)
     _cached: int = field(default=0, init=False, repr=False)
-    _north_first: list = field(default_factory=list, init=False, repr=False)
-    """A heap of ``(-y min, -s)`` of the kept submaps (stale pairs skipped): which to let go."""
+    _by_start: list = field(default_factory=list, init=False, repr=False)
+    """``(y min, s)`` of the kept submaps with points, ascending: the last go first."""
 
     def _entry(self, s: int) -> _Placed:
         s = int(s)
@@ -184,7 +184,7 @@ class SubmapCloud:
             self._cache[s] = entry
             self._cached += len(pts)
             if len(pts):  # a submap without points costs nothing and has no y bounds
-                heapq.heappush(self._north_first, (-float(self.bounds[s, 2]), -s))
+                bisect.insort(self._by_start, (float(self.bounds[s, 2]), s))
         return entry
 
     def _make_room(self, n: int, y_min: float, budget: int) -> bool:
@@ -193,23 +193,15 @@ class SubmapCloud:
         if n > budget:
             return False
         need = self._cached + n - budget
-        victims, chosen = [], set()
-        while need > 0 and self._north_first:
-            neg_y, neg_s = self._north_first[0]
-            if -neg_s not in self._cache or -neg_s in chosen:  # let go already, or a duplicate
-                heapq.heappop(self._north_first)
-                continue
-            if -neg_y <= y_min:  # the other kept submaps start no further north
-                break
-            victims.append(heapq.heappop(self._north_first))
-            chosen.add(-neg_s)
-            need -= len(self._cache[-neg_s].points)
-        if need > 0:  # they would not make room: keep them all
-            for pair in victims:
-                heapq.heappush(self._north_first, pair)
+        k = len(self._by_start)
+        while need > 0 and k and self._by_start[k - 1][0] > y_min:
+            k -= 1
+            need -= len(self._cache[self._by_start[k][1]].points)
+        if need > 0:  # those starting further north would not make room: keep them all
             return False
-        for _, neg_s in victims:
-            self._cached -= len(self._cache.pop(-neg_s).points)
+        for _, s in self._by_start[k:]:
+            self._cached -= len(self._cache.pop(s).points)
+        del self._by_start[k:]
         return True
 
     def place(self, s: int) -> np.ndarray:
@@ -247,15 +239,14 @@ class SubmapCloud:
         dead = [s for s in self._cache if self.bounds[s, 3] < y]
         for s in dead:
             self._cached -= len(self._cache.pop(s).points)
-        if len(self._north_first) > 2 * len(self._cache) + 64:  # mostly stale pairs: rebuild
-            self._north_first = [(-float(self.bounds[s, 2]), -s) for s, e in self._cache.items() if len(e.points)]
-            heapq.heapify(self._north_first)
+        if dead:
+            self._by_start = [pair for pair in self._by_start if pair[1] in self._cache]
 
     def forget(self) -> None:
         """Drop the kept placed points."""
         self._cache.clear()
         self._cached = 0
-        self._north_first.clear()
+        self._by_start.clear()
 
     @classmethod
     def from_places(cls, place: Callable[[int], np.ndarray], n_submaps: int,
